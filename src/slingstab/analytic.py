@@ -1,0 +1,134 @@
+"""The paper's closed forms, corrected where the OCR garbled them.
+
+All functions are nondimensional (paper's units: M, v_e, g) except
+:func:`critical_length_dimensional` (Eq. 18).  θe enters through
+D/W = tan θe everywhere.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .model import _trig
+
+
+def case1_quadratic(mass_ratio, length, drag_weight):
+    """Pendulum quadratic s² + p s + q of Eq. (11) (Case I, b = 1).
+
+    The full characteristic polynomial is s (s + 2 tan θe)(s² + p s + q) with
+    p = tan θe (1 + cos² θe - m̂) and q = (1+m̂)/(ℓ̂ cos θe) - m̂ tan² θe.
+    (The paper's printed linear coefficient is garbled.)
+
+    Returns
+    -------
+    p, q : ndarray
+    """
+    s, c, t = _trig(drag_weight)
+    m = np.asarray(mass_ratio, dtype=float)
+    l = np.asarray(length, dtype=float)
+    return t * (1.0 + c * c - m), (1.0 + m) / (l * c) - m * t * t
+
+
+def case1_characteristic(mass_ratio, length, drag_weight):
+    """Coefficients (highest first) of the quartic of Eq. (11), b = 1."""
+    p, q = case1_quadratic(mass_ratio, length, drag_weight)
+    t = np.asarray(drag_weight, dtype=float)
+    # s (s + 2t)(s² + p s + q)
+    return np.array([1.0, p + 2 * t, q + 2 * t * p, 2 * t * q, 0.0 * t])
+
+
+def speed_mode_eigenvalue(drag_weight):
+    """Real speed-mode root s = -2 tan θe of Eq. (11), b = 1 [g/v]."""
+    return -2.0 * np.asarray(drag_weight, dtype=float)
+
+
+def critical_mass_ratio_longitudinal(drag_weight):
+    """Condition (12): for b = 1 the pendulum is damped only if m̂ < 1 + cos² θe."""
+    s, c, t = _trig(drag_weight)
+    return 1.0 + c * c
+
+
+#: Condition (16): the lateral pendulum is damped only if m̂ < 1.
+CRITICAL_MASS_RATIO_LATERAL = 1.0
+
+
+def critical_length(mass_ratio, drag_weight):
+    """Critical tether length ℓ̂c = (1+m̂) / (m̂ sin θe tan θe), Eqs. (13), (17).
+
+    The lateral static boundary for every b, and the longitudinal one for
+    b = 1.  Infinite for D/W = 0 (Case II has no static boundary).
+
+    Returns
+    -------
+    length : ndarray
+        ℓ̂c = ℓc g / v² [-].
+    """
+    s, c, t = _trig(drag_weight)
+    m = np.asarray(mass_ratio, dtype=float)
+    with np.errstate(divide="ignore"):
+        return (1.0 + m) / (m * s * t)
+
+
+def critical_length_longitudinal(mass_ratio, drag_weight, ballistic_ratio=1.0):
+    """Longitudinal static boundary for any b (not in the paper).
+
+    The constant term of the deflated longitudinal cubic,
+    a₀ = 2 tan θe/(1+m̂) [(b+m̂)(1+m̂)/(ℓ̂ cos θe) - m̂ sin²θe (1 + b tan²θe) - m̂² tan²θe],
+    vanishes at
+
+        ℓ̂c,lon = (1+m̂)(b+m̂) / (m̂ sin θe tan θe (m̂ + cos²θe + b sin²θe)),
+
+    which reduces to Eq. (13) for b = 1.  For b < 1 it is shorter than the
+    lateral ℓ̂c, so the longitudinal divergence comes first.
+    """
+    s, c, t = _trig(drag_weight)
+    m = np.asarray(mass_ratio, dtype=float)
+    b = np.asarray(ballistic_ratio, dtype=float)
+    with np.errstate(divide="ignore"):
+        return (1.0 + m) * (b + m) / (m * s * t * (m + c * c + b * s * s))
+
+
+def case2_frequency(mass_ratio, length):
+    """Case II (θe = 0) pendulum frequency √((1+m̂)/ℓ̂), Eq. (14) [g/v].
+
+    Dimensionally √((M+m) g / (M ℓ)).
+    """
+    return np.sqrt((1.0 + np.asarray(mass_ratio, dtype=float)) / np.asarray(length, dtype=float))
+
+
+def lateral_characteristic(mass_ratio, length, drag_weight):
+    """Coefficients (highest first) of Eq. (15): s [s² + tanθe(1-m̂) s + (1+m̂)/(ℓ̂ cosθe) - m̂ tan²θe]."""
+    s, c, t = _trig(drag_weight)
+    m = np.asarray(mass_ratio, dtype=float)
+    l = np.asarray(length, dtype=float)
+    return np.array([1.0 + 0 * t, t * (1.0 - m), (1.0 + m) / (l * c) - m * t * t, 0.0 * t])
+
+
+def critical_length_dimensional(helicopter_mass, load_mass, load_drag_constant, speed, gravity):
+    """Dimensional critical length, Eq. (18).
+
+    ℓc = [(M+m)/K_L] √(κ² + 1) / κ with κ = K_L v² / (m g) = D/W.
+
+    Parameters
+    ----------
+    helicopter_mass, load_mass : array_like
+        M, m [kg].
+    load_drag_constant : array_like
+        K_L [kg/m].
+    speed : array_like
+        v [m/s].
+    gravity : float
+        g [m/s²].
+
+    Returns
+    -------
+    length : ndarray
+        ℓc [m].
+    """
+    kappa = load_drag_constant * np.asarray(speed, dtype=float) ** 2 / (load_mass * gravity)
+    with np.errstate(divide="ignore"):
+        return (helicopter_mass + load_mass) / load_drag_constant * np.sqrt(kappa**2 + 1.0) / kappa
+
+
+def critical_length_asymptote(helicopter_mass, load_mass, load_drag_constant):
+    """High-speed limit of Eq. (18): ℓc → (M+m)/K_L [m]."""
+    return (helicopter_mass + load_mass) / load_drag_constant

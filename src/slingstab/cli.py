@@ -1,0 +1,269 @@
+"""Command-line interface: parsing, validation and printing only.
+
+Every command funnels bad input into :class:`slingstab.errors.InputError`,
+which :func:`main` prints as one line with exit code 2.
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import sys
+from typing import Optional
+
+import typer
+
+from .errors import InputError
+
+app = typer.Typer(
+    name="slingstab",
+    help="Stability of a helicopter with a slung load (Cliff & Bailey, J. Aircraft 12(10), 1975).",
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+)
+
+# Options shared by the point commands --------------------------------------
+MassRatio = typer.Option(None, "--mass-ratio", help="m̂ = m/M, load over helicopter mass.")
+Length = typer.Option(None, "--length", help="ℓ̂ = ℓ g / v², dimensionless tether length.")
+DragWeight = typer.Option(None, "--drag-weight", help="D/W = tan θe of the load.")
+Ballistic = typer.Option(None, "--ballistic-ratio", "-b", help="b = (K_H/M)/(K_L/m); 1 if not given.")
+HeliMass = typer.Option(None, "--helicopter-mass", help="M with a unit, e.g. 620slug.")
+LoadMass = typer.Option(None, "--load-mass", help="m with a unit, e.g. 46.6slug.")
+Speed = typer.Option(None, "--speed", help="Airspeed with a unit, e.g. 100kt.")
+Tether = typer.Option(None, "--tether", help="Tether length with a unit, e.g. 200ft.")
+LoadArea = typer.Option(None, "--load-drag-area", help="Load drag area C_D·S, e.g. 64ft^2.")
+HeliArea = typer.Option(None, "--helicopter-drag-area", help="Helicopter drag area f, e.g. 50ft^2 (gives b).")
+Density = typer.Option(None, "--air-density", help="Air density, default sea-level ISA (1.225 kg/m^3).")
+Ch54 = typer.Option(False, "--ch54", help="The paper's CH-54 with an empty conex box at 100 kt.")
+Json = typer.Option(False, "--json", help="Print one JSON object instead of text.")
+
+
+def _check(name, value, *, allow_zero=False):
+    if value is None:
+        return
+    ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0)
+    if not ok:
+        raise InputError(f"--{name} must be a finite number {'>= 0' if allow_zero else '> 0'} (got {value:g})")
+
+
+def resolve_point(
+    *, mass_ratio=None, length=None, drag_weight=None, ballistic_ratio=None, helicopter_mass=None,
+    load_mass=None, speed=None, tether=None, load_drag_area=None, helicopter_drag_area=None,
+    air_density=None, ch54=False, need_length=True,
+):
+    """Turn the command-line options into (Nondimensional, Vehicle or None)."""
+    from . import model, vehicle
+
+    _check("mass-ratio", mass_ratio)
+    _check("length", length)
+    _check("drag-weight", drag_weight, allow_zero=True)
+    _check("ballistic-ratio", ballistic_ratio)
+    dimensional = [helicopter_mass, load_mass, speed, tether, load_drag_area, helicopter_drag_area, air_density]
+    if ch54 or any(x is not None for x in dimensional):
+        if mass_ratio is not None or length is not None:
+            raise InputError("give either nondimensional (--mass-ratio, --length) or dimensional inputs, not both")
+        if ballistic_ratio is not None and helicopter_drag_area is not None:
+            raise InputError("give either --ballistic-ratio or --helicopter-drag-area, not both")
+        from . import units
+
+        kw = {}
+        if tether is not None:
+            kw["tether_length"] = units.parse(tether, "length", "--tether")
+        if helicopter_drag_area is not None:
+            kw["helicopter_drag_area"] = units.parse(helicopter_drag_area, "area", "--helicopter-drag-area")
+        if ch54:
+            if any(x is not None for x in (helicopter_mass, load_mass, speed, load_drag_area, air_density)):
+                raise InputError("--ch54 fixes masses, speed and load drag; only --tether, "
+                                 "--helicopter-drag-area or --ballistic-ratio may be added")
+            veh = vehicle.ch54(**kw)
+            if drag_weight is not None:
+                veh = vehicle.Vehicle(**{**veh.__dict__, "drag_weight": drag_weight})
+        else:
+            missing = [n for n, v in (("--helicopter-mass", helicopter_mass), ("--load-mass", load_mass),
+                                      ("--speed", speed)) if v is None]
+            if missing:
+                raise InputError(f"dimensional inputs need {', '.join(missing)}")
+            if load_drag_area is not None:
+                kw["load_drag_area"] = units.parse(load_drag_area, "area", "--load-drag-area")
+            if air_density is not None:
+                kw["air_density"] = units.parse(air_density, "density", "--air-density")
+            veh = vehicle.Vehicle(
+                helicopter_mass=units.parse(helicopter_mass, "mass", "--helicopter-mass"),
+                load_mass=units.parse(load_mass, "mass", "--load-mass"),
+                speed=units.parse(speed, "speed", "--speed"),
+                drag_weight=math.nan if drag_weight is None else drag_weight,
+                **kw,
+            )
+        p = veh.nondimensional()
+        if ballistic_ratio is not None:
+            p = model.Nondimensional(p.mass_ratio, p.length, p.drag_weight, ballistic_ratio,
+                                     p.unit_length, p.unit_time)
+        if need_length and math.isnan(p.length):
+            raise InputError("--tether is needed (the tether length)")
+        return p, veh
+    missing = [n for n, v in (("--mass-ratio", mass_ratio), ("--length", length), ("--drag-weight", drag_weight))
+               if v is None and (n != "--length" or need_length)]
+    if missing:
+        raise InputError(f"missing {', '.join(missing)} (or give dimensional inputs, see --help)")
+    p = model.Nondimensional(mass_ratio, math.nan if length is None else length, drag_weight,
+                             1.0 if ballistic_ratio is None else ballistic_ratio)
+    return p, None
+
+
+@app.command()
+def modes(
+    mass_ratio: Optional[float] = MassRatio, length: Optional[float] = Length,
+    drag_weight: Optional[float] = DragWeight, ballistic_ratio: Optional[float] = Ballistic,
+    helicopter_mass: Optional[str] = HeliMass, load_mass: Optional[str] = LoadMass, speed: Optional[str] = Speed,
+    tether: Optional[str] = Tether, load_drag_area: Optional[str] = LoadArea,
+    helicopter_drag_area: Optional[str] = HeliArea, air_density: Optional[str] = Density,
+    ch54: bool = Ch54, as_json: bool = Json,
+):
+    """Eigenvalues, damping, frequencies, mode shapes and verdicts at one point."""
+    p, veh = resolve_point(**{k: v for k, v in locals().items() if k != "as_json"})
+    from . import report, stability
+
+    lon, lat = stability.modes(*p.params)
+    scale, unit = (p.unit_time, "s") if veh is not None else (1.0, "v/g")
+    out = {
+        "parameters": report.parameters_dict(p),
+        "time_unit": unit,
+        "longitudinal": report.modes_dict(lon, scale),
+        "lateral": report.modes_dict(lat, scale),
+    }
+    combined = stability.combine(lon.verdict, lat.verdict)
+    out["stable"] = bool(combined == stability.STABLE)
+    out["instability"] = stability.instability_kinds(combined)
+    out["verdict"] = stability.verdict_name(combined)
+    if as_json:
+        print(json.dumps(out, indent=2))
+        return
+    print(report.parameters_text(p))
+    if veh is not None:
+        print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
+    print()
+    print(report.modes_table("Longitudinal", out["longitudinal"], unit))
+    print()
+    print(report.modes_table("Lateral", out["lateral"], unit))
+    print()
+    print(f"vehicle: {out['verdict'].upper() if not out['stable'] else 'STABLE'}")
+
+
+@app.command("critical-length")
+def critical_length(
+    mass_ratio: Optional[float] = MassRatio, drag_weight: Optional[float] = DragWeight,
+    ballistic_ratio: Optional[float] = Ballistic, helicopter_mass: Optional[str] = HeliMass,
+    load_mass: Optional[str] = LoadMass, speed: Optional[str] = Speed, load_drag_area: Optional[str] = LoadArea,
+    helicopter_drag_area: Optional[str] = HeliArea, air_density: Optional[str] = Density,
+    ch54: bool = Ch54, as_json: bool = Json,
+):
+    """Longest tether for static stability, Eqs. (13), (17), (18) and the b ≠ 1 boundary."""
+    p, veh = resolve_point(**{k: v for k, v in locals().items() if k != "as_json"}, need_length=False)
+    from . import analytic
+
+    if p.drag_weight == 0:
+        raise InputError("D/W = 0 (Case II) has no critical length: the pendulum is neutrally stable at any length")
+    lat = float(analytic.critical_length(p.mass_ratio, p.drag_weight))
+    lon = float(analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio))
+    out = {
+        "mass_ratio": p.mass_ratio,
+        "drag_weight": p.drag_weight,
+        "theta_e_deg": math.degrees(math.atan(p.drag_weight)),
+        "ballistic_ratio": p.ballistic_ratio,
+        "critical_length": lat,
+        "critical_length_longitudinal": lon,
+        "critical_length_governing": min(lat, lon),
+        "governed_by": "lateral" if lat <= lon else "longitudinal",
+        "asymptote": (1 + p.mass_ratio) / (p.mass_ratio * p.drag_weight),
+    }
+    if veh is not None:
+        from .vehicle import FOOT, KNOT
+
+        unit = p.unit_length
+        asym = analytic.critical_length_asymptote(veh.helicopter_mass, veh.load_mass, veh.load_drag_constant)
+        eq18 = analytic.critical_length_dimensional(veh.helicopter_mass, veh.load_mass, veh.load_drag_constant,
+                                                    veh.speed, veh.gravity)
+        out.update(
+            {
+                "speed_kt": veh.speed / KNOT,
+                "speed_m_s": veh.speed,
+                "drag_weight_quoted": None if math.isnan(veh.drag_weight) else veh.drag_weight,
+                "drag_weight_from_area": None if math.isnan(veh.load_drag_area) else veh.drag_weight_from_area,
+                "drag_weight_source": "quoted" if not math.isnan(veh.drag_weight) else "drag area",
+                "ballistic_ratio_source": "helicopter drag area" if veh.helicopter_drag_constant is not None
+                and ballistic_ratio is None else ("given" if ballistic_ratio is not None else "assumed b = 1"),
+                "critical_length_ft": lat * unit / FOOT,
+                "critical_length_m": lat * unit,
+                "critical_length_eq18_ft": float(eq18) / FOOT,
+                "critical_length_longitudinal_ft": lon * unit / FOOT,
+                "critical_length_longitudinal_m": lon * unit,
+                "asymptote_ft": asym / FOOT,
+                "asymptote_m": asym,
+            }
+        )
+    if as_json:
+        print(json.dumps(out, indent=2))
+        return
+    print(f"mass ratio m̂ = {p.mass_ratio:.5g}")
+    if veh is not None and out["drag_weight_from_area"] is not None and out["drag_weight_quoted"] is not None:
+        print(f"load D/W = {p.drag_weight:.4g} (quoted, used); from the drag area at ρ = {veh.air_density:.4g} kg/m³: "
+              f"{out['drag_weight_from_area']:.4g}")
+    else:
+        print(f"load D/W = {p.drag_weight:.4g}")
+    print(f"trail angle θe = {out['theta_e_deg']:.2f}°")
+    src = f" ({out['ballistic_ratio_source']})" if veh is not None else ("" if ballistic_ratio else " (assumed)")
+    print(f"ballistic ratio b = {p.ballistic_ratio:.4g}{src}")
+    if veh is not None:
+        print(f"speed v = {out['speed_kt']:.4g} kt ({veh.speed:.4g} m/s); unit length v²/g = {p.unit_length / FOOT:.5g} ft")
+    rows = [("lateral, Eqs. (13)/(17)", lat, "critical_length"),
+            ("longitudinal" + (", Eq. (13)" if p.ballistic_ratio == 1 else ", b ≠ 1"), lon,
+             "critical_length_longitudinal")]
+    for label, value, key in rows:
+        line = f"critical length ({label}): ℓ̂c = {value:.4g}"
+        if veh is not None:
+            line += f" = {out[key + '_ft']:.5g} ft = {out[key + '_m']:.5g} m"
+        print(line)
+    print(f"governing: {out['governed_by']} (ℓ̂c = {out['critical_length_governing']:.4g})")
+    if veh is not None:
+        print(f"high-speed asymptote (M+m)/K_L, Eq. (18): {out['asymptote_ft']:.5g} ft = {out['asymptote_m']:.5g} m")
+    else:
+        print(f"high-speed asymptote (M+m)/K_L, Eq. (18): ℓ̂ = {out['asymptote']:.4g} in units of v²/g at this speed")
+
+
+def main(argv=None):
+    """Entry point: runs the app and turns every user error into one line."""
+    try:  # typer >= 0.22 vendors its own click
+        from typer._click import exceptions as click_exc
+    except ImportError:  # pragma: no cover
+        from click import exceptions as click_exc
+
+    command = typer.main.get_command(app)
+    try:
+        code = command.main(args=argv, prog_name="slingstab", standalone_mode=False)
+    except InputError as exc:
+        print(f"slingstab: error: {exc}", file=sys.stderr)
+        raise SystemExit(2) from None
+    except click_exc.UsageError as exc:
+        print(f"slingstab: error: {exc.format_message()}", file=sys.stderr)
+        raise SystemExit(2) from None
+    except (click_exc.Abort, KeyboardInterrupt):
+        print("slingstab: interrupted", file=sys.stderr)
+        raise SystemExit(130) from None
+    except click_exc.ClickException as exc:
+        print(f"slingstab: error: {exc.format_message()}", file=sys.stderr)
+        raise SystemExit(exc.exit_code) from None
+    except OSError as exc:
+        print(f"slingstab: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
+        raise SystemExit(2) from None
+    except Exception as exc:  # a bug: say so in one line unless asked for the traceback
+        if os.environ.get("SLINGSTAB_DEBUG"):
+            raise
+        print(f"slingstab: internal error: {type(exc).__name__}: {exc} (set SLINGSTAB_DEBUG=1 for a traceback)",
+              file=sys.stderr)
+        raise SystemExit(3) from None
+    raise SystemExit(code if isinstance(code, int) else 0)
+
+
+if __name__ == "__main__":
+    main()

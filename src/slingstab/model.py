@@ -1,0 +1,352 @@
+"""Equilibrium, nondimensionalization and the linear system matrices.
+
+Cliff & Bailey (1975) scale every quantity with the helicopter mass ``M``,
+the equilibrium airspeed ``v`` and gravity ``g``: unit length ``v**2/g``,
+unit time ``v/g``, unit force ``M g``.  In these units the linearized motion
+depends on four numbers only:
+
+* ``mass_ratio``      m̂ = m/M
+* ``length``          ℓ̂ = ℓ g / v²
+* ``drag_weight``     D/W = tan θe, the load's drag-to-weight ratio (Eq. 3)
+* ``ballistic_ratio`` b = (K_H/M) / (K_L/m)
+
+Every function here broadcasts over arrays of any shape, and nothing here
+knows about units: dimensional inputs are turned into these four numbers by
+:func:`nondimensionalize` (plain SI floats) or :mod:`slingstab.units` (pint).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+STANDARD_GRAVITY = 9.80665  # [m/s^2]
+SEA_LEVEL_DENSITY = 1.225  # [kg/m^3], ISA
+
+
+def _broadcast(mass_ratio, length, drag_weight, ballistic_ratio):
+    return np.broadcast_arrays(
+        np.asarray(mass_ratio, dtype=float),
+        np.asarray(length, dtype=float),
+        np.asarray(drag_weight, dtype=float),
+        np.asarray(ballistic_ratio, dtype=float),
+    )
+
+
+def trail_angle(drag_weight):
+    """Equilibrium polar angle of the tether from the vertical, Eq. (3).
+
+    Parameters
+    ----------
+    drag_weight : array_like
+        Load drag-to-weight ratio D/W [-].
+
+    Returns
+    -------
+    theta_e : ndarray
+        tan θe = D/W, θe in [rad].
+    """
+    return np.arctan(np.asarray(drag_weight, dtype=float))
+
+
+def _trig(drag_weight):
+    """sin θe, cos θe, tan θe computed from D/W without arctan round trips."""
+    t = np.asarray(drag_weight, dtype=float)
+    c = 1.0 / np.sqrt(1.0 + t * t)
+    return t * c, c, t
+
+
+@dataclass(frozen=True)
+class Equilibrium:
+    """Steady level flight, Eqs. (1)-(3), in the paper's units (M g, v, g).
+
+    Attributes
+    ----------
+    theta : float
+        Tether angle from the vertical θe [rad].
+    thrust_tangential : float
+        F_t / (M g) = (K_H + K_L) v² / (M g), Eq. (1) [-].
+    thrust_normal : float
+        F_n / (M g) = 1 + m̂, Eq. (2) [-].
+    tension : float
+        Tether tension / (M g) = m̂ / cos θe [-].
+    load_drag : float
+        K_L v² / (M g) = m̂ D/W [-].
+    helicopter_drag : float
+        K_H v² / (M g) = b D/W [-].
+    """
+
+    theta: float
+    thrust_tangential: float
+    thrust_normal: float
+    tension: float
+    load_drag: float
+    helicopter_drag: float
+
+
+def equilibrium(mass_ratio, drag_weight, ballistic_ratio=1.0) -> Equilibrium:
+    """Steady level-flight equilibrium, Eqs. (1)-(3), nondimensional.
+
+    Parameters
+    ----------
+    mass_ratio : float
+        m̂ = m/M [-].
+    drag_weight : float
+        D/W = tan θe [-].
+    ballistic_ratio : float
+        b = (K_H/M)/(K_L/m) [-].
+    """
+    sin, cos, tan = _trig(drag_weight)
+    kl = mass_ratio * tan
+    kh = ballistic_ratio * tan
+    return Equilibrium(
+        theta=float(np.arctan(tan)),
+        thrust_tangential=float(kh + kl),
+        thrust_normal=float(1.0 + mass_ratio),
+        tension=float(mass_ratio / cos),
+        load_drag=float(kl),
+        helicopter_drag=float(kh),
+    )
+
+
+@dataclass(frozen=True)
+class Nondimensional:
+    """The four parameters of the linear problem plus the scales to undo them.
+
+    Attributes
+    ----------
+    mass_ratio, length, drag_weight, ballistic_ratio : float
+        m̂, ℓ̂, D/W, b [-].
+    unit_length : float
+        v²/g [m].
+    unit_time : float
+        v/g [s].
+    """
+
+    mass_ratio: float
+    length: float
+    drag_weight: float
+    ballistic_ratio: float
+    unit_length: float = 1.0
+    unit_time: float = 1.0
+
+    @property
+    def params(self) -> tuple[float, float, float, float]:
+        return (self.mass_ratio, self.length, self.drag_weight, self.ballistic_ratio)
+
+
+def drag_constant(drag_area, air_density=SEA_LEVEL_DENSITY):
+    """Square-law drag constant K = ½ ρ (C_D S) so that drag = K v².
+
+    Parameters
+    ----------
+    drag_area : float
+        Drag area C_D S [m^2].
+    air_density : float
+        ρ [kg/m^3].
+
+    Returns
+    -------
+    K : float
+        [kg/m].
+    """
+    return 0.5 * air_density * drag_area
+
+
+def nondimensionalize(
+    helicopter_mass,
+    load_mass,
+    speed,
+    tether_length=np.nan,
+    load_drag_constant=None,
+    helicopter_drag_constant=None,
+    drag_weight=None,
+    gravity=STANDARD_GRAVITY,
+) -> Nondimensional:
+    """Turn a dimensional configuration into (m̂, ℓ̂, D/W, b), paper's scaling.
+
+    Parameters
+    ----------
+    helicopter_mass, load_mass : float
+        M, m [kg].
+    speed : float
+        Equilibrium airspeed v [m/s].
+    tether_length : float, optional
+        ℓ [m]; NaN when only critical lengths are wanted.
+    load_drag_constant : float, optional
+        K_L [kg/m]; derived from ``drag_weight`` when not given.
+    helicopter_drag_constant : float, optional
+        K_H [kg/m]; when not given b = 1 (the paper's Case I).
+    drag_weight : float, optional
+        D/W of the load [-]; overrides the value implied by K_L.
+    gravity : float
+        g [m/s^2].
+    """
+    if drag_weight is None:
+        if load_drag_constant is None:
+            raise ValueError("give the load drag (drag area) or its drag-to-weight ratio")
+        drag_weight = load_drag_constant * speed**2 / (load_mass * gravity)
+    k_load = drag_weight * load_mass * gravity / speed**2  # consistent with the D/W used
+    if helicopter_drag_constant is None:
+        b = 1.0
+    else:
+        b = (helicopter_drag_constant / helicopter_mass) / (k_load / load_mass)
+    unit_length = speed**2 / gravity
+    return Nondimensional(
+        mass_ratio=load_mass / helicopter_mass,
+        length=tether_length / unit_length,
+        drag_weight=float(drag_weight),
+        ballistic_ratio=float(b),
+        unit_length=unit_length,
+        unit_time=speed / gravity,
+    )
+
+
+def longitudinal_matrix(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """Longitudinal system matrix A for x = [u, γ, q, δ], ẋ = A x.
+
+    Derived from Eqs. (4), (5), (8), (10) of Cliff & Bailey, read with the
+    errata (K_L in Eq. 4; γ̇ and ℓ(1+cos²θe)q in Eq. 8).  The matrix printed
+    in the paper is garbled and is not used.
+
+    Parameters
+    ----------
+    mass_ratio, length, drag_weight, ballistic_ratio : array_like
+        m̂, ℓ̂, D/W, b [-], broadcast against each other.
+
+    Returns
+    -------
+    A : ndarray, shape (..., 4, 4)
+        In units of g/v (time) with u = Δv/v, angles [rad].
+    """
+    m, l, t, b = _broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
+    s, c, t = _trig(t)
+    A = np.zeros(m.shape + (4, 4))
+    opm = 1.0 + m
+    A[..., 0, 0] = -2.0 * t * (b + m * (s * s + b * c * c)) / opm
+    A[..., 0, 1] = -opm
+    A[..., 0, 2] = l * m * s**3 / opm
+    A[..., 0, 3] = -m
+    A[..., 1, 0] = 2.0 * m * (b - 1.0) * s * s / opm
+    A[..., 1, 1] = m * t
+    A[..., 1, 2] = l * m * s * s * c / opm
+    A[..., 1, 3] = m * t
+    A[..., 2, 0] = 2.0 * (1.0 - b) * s / l
+    A[..., 2, 1] = -opm / (l * c)
+    A[..., 2, 2] = -t * (1.0 + c * c)
+    A[..., 2, 3] = -opm / (l * c)
+    A[..., 3, 2] = 1.0
+    return A
+
+
+def lateral_matrix(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """Lateral/directional system matrix A for x = [φ, r, ε], ẋ = A x.
+
+    From Eqs. (6), (7), (9); independent of the ballistic ratio b, which is
+    accepted only so that both subsystems take the same arguments.
+
+    Returns
+    -------
+    A : ndarray, shape (..., 3, 3)
+    """
+    m, l, t, b = _broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
+    s, c, t = _trig(t)
+    A = np.zeros(m.shape + (3, 3))
+    k = (1.0 + m) / (l * c)
+    A[..., 0, 0] = m * t
+    A[..., 0, 2] = -m * t
+    A[..., 1, 0] = k
+    A[..., 1, 1] = -t
+    A[..., 1, 2] = -k
+    A[..., 2, 1] = 1.0
+    return A
+
+
+def longitudinal_rigid_mode(mass_ratio, drag_weight, ballistic_ratio=1.0):
+    """Null vector of the longitudinal matrix: the structural zero eigenvalue.
+
+    Speeding up by u while descending at γ = -2 D/W (b+m̂)/(1+m̂) u is again a
+    steady flight, with the load trailing at δ = 2 D/W (m̂+cos²θe+b sin²θe)/(1+m̂) u.
+    (The paper prints δ = -2 tan θe for b = 1; that sign does not satisfy
+    its own matrix.)
+
+    Returns
+    -------
+    v0 : ndarray, shape (..., 4)
+        [1, γ/u, 0, δ/u].
+    """
+    m = np.asarray(mass_ratio, dtype=float)
+    b = np.asarray(ballistic_ratio, dtype=float)
+    s, c, t = _trig(drag_weight)
+    m, b, s, c, t = np.broadcast_arrays(m, b, s, c, t)
+    v0 = np.zeros(m.shape + (4,))
+    v0[..., 0] = 1.0
+    v0[..., 1] = -2.0 * t * (b + m) / (1.0 + m)
+    v0[..., 3] = 2.0 * t * (m + c * c + b * s * s) / (1.0 + m)
+    return v0
+
+
+def lateral_rigid_mode(shape=()):
+    """Null vector of the lateral matrix: a rigid heading change [1, 0, 1]."""
+    v0 = np.zeros(tuple(shape) + (3,))
+    v0[..., 0] = 1.0
+    v0[..., 2] = 1.0
+    return v0
+
+
+def deflate(A, v0):
+    """Remove the known zero eigenvalue of A with null vector v0 exactly.
+
+    With T = [v0, e2, …, en] (v0[0] = 1), T⁻¹ A T has a zero first column, so
+    its trailing block carries the other n-1 eigenvalues.  No tolerance is
+    involved: the structural zero is never computed, so round-off cannot turn
+    it into a spurious growth rate.
+
+    Parameters
+    ----------
+    A : ndarray, shape (..., n, n)
+    v0 : ndarray, shape (..., n)
+        Null vector with v0[..., 0] == 1.
+
+    Returns
+    -------
+    B : ndarray, shape (..., n-1, n-1)
+    """
+    return A[..., 1:, 1:] - v0[..., 1:, None] * A[..., None, 0, 1:]
+
+
+def longitudinal_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """Deflated longitudinal characteristic polynomial s³ + a₂ s² + a₁ s + a₀.
+
+    det(sI - A) = s (s³ + a₂ s² + a₁ s + a₀) for every parameter set.  For
+    b = 1 the cubic factors as (s + 2 tan θe)(s² + p s + q), the corrected
+    form of Eq. (11), see :func:`slingstab.analytic.case1_quadratic`.
+
+    Returns
+    -------
+    a2, a1, a0 : ndarray
+        Coefficients [-] (time unit v/g).
+    """
+    m, l, t, b = _broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
+    s, c, t = _trig(t)
+    opm = 1.0 + m
+    s2 = s * s
+    c2 = c * c
+    w2 = opm / (l * c)  # pendulum stiffness (1+m̂)/(ℓ̂ cos θe)
+    a2 = 2.0 * t * (b + m * (s2 + b * c2)) / opm - m * t + t * (1.0 + c2)
+    a1 = w2 + (s2 * (4.0 * b * opm - 2.0 * b * t * t * (m - 1.0) - m * (3.0 - t * t)) - 3.0 * m * m * t * t) / opm
+    a0 = 2.0 * t * ((b + m) * w2 - m * s2 * (1.0 + b * t * t) - m * m * t * t) / opm
+    return a2, a1, a0
+
+
+def lateral_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """Deflated lateral characteristic polynomial s² + c₁ s + c₀, Eq. (15).
+
+    Returns
+    -------
+    c1, c0 : ndarray
+        c₁ = tan θe (1 - m̂),  c₀ = (1+m̂)/(ℓ̂ cos θe) - m̂ tan² θe.
+    """
+    m, l, t, b = _broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
+    s, c, t = _trig(t)
+    return t * (1.0 - m), (1.0 + m) / (l * c) - m * t * t

@@ -1,0 +1,113 @@
+"""Text and JSON renderings of modes and critical lengths (no numerics here)."""
+from __future__ import annotations
+
+import math
+
+
+from .stability import SubsystemModes, verdict_name
+
+STATE_LABELS = {"u": "u", "gamma": "γ", "q": "q", "delta": "δ", "phi": "φ", "r": "r", "epsilon": "ε"}
+
+
+def _num(x):
+    """JSON has no inf or NaN."""
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def _fmt(x, width=10, prec=4):
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "—".rjust(width)
+    if math.isinf(x):
+        return "∞".rjust(width)
+    return f"{x:{width}.{prec}g}"
+
+
+def modes_dict(sub: SubsystemModes, time_scale: float = 1.0) -> dict:
+    """JSON-ready description of one subsystem; rates divided by ``time_scale``."""
+    out = []
+    for mode in sub.modes:
+        lam = mode.eigenvalue / time_scale
+        re, im = float(lam.real), float(lam.imag)
+        w = abs(lam)
+        out.append(
+            {
+                "real": re,
+                "imag": im,
+                "mode": mode.name,
+                "structural": mode.structural,
+                "damping_ratio": _num(-re / w) if w > 0 else None,
+                "natural_frequency": w,
+                "period": _num(2 * math.pi / abs(im)) if im != 0 else None,
+                "time_to_double": _num(math.log(2) / re) if re > 0 and not mode.structural else None,
+                "time_to_half": _num(-math.log(2) / re) if re < 0 else None,
+                "shape": {s: {"real": float(c.real), "imag": float(c.imag)} for s, c in zip(sub.states, mode.shape)},
+            }
+        )
+    return {
+        "states": list(sub.states),
+        "eigenvalues": out,
+        "stable": sub.stable,
+        "instability": sub.instability,
+        "verdict": verdict_name(sub.verdict),
+    }
+
+
+def _shape_text(states, shape):
+    parts = []
+    for s, c in zip(states, shape):
+        mag, ph = abs(c), math.degrees(math.atan2(c.imag, c.real))
+        if mag < 5e-4:
+            parts.append(f"{STATE_LABELS[s]} 0")
+        elif abs(c.imag) < 1e-9 * max(1.0, mag):
+            parts.append(f"{STATE_LABELS[s]} {c.real:+.3f}")
+        else:
+            parts.append(f"{STATE_LABELS[s]} {mag:.3f}∠{ph:+.0f}°")
+    return "  ".join(parts)
+
+
+def modes_table(title: str, d: dict, time_unit: str) -> str:
+    """A damp()-style table of one subsystem from :func:`modes_dict`."""
+    hdr = (
+        f"{'eigenvalue [1/' + time_unit + ']':>24}  {'damping':>8}  {'ωn [rad/' + time_unit + ']':>12}  "
+        f"{'period':>9}  {'t×2':>9}  {'t½':>9}  mode / shape"
+    )
+    lines = [f"{title} ({', '.join(STATE_LABELS[s] for s in d['states'])})", hdr, "─" * len(hdr)]
+    for e in d["eigenvalues"]:
+        re, im = e["real"], e["imag"]
+        eig = f"{re:+.5g}" if im == 0 else f"{re:+.5g} {'+' if im > 0 else '-'} {abs(im):.5g}i"
+        shape = [complex(v["real"], v["imag"]) for v in e["shape"].values()]
+        lines.append(
+            f"{eig:>24}  {_fmt(e['damping_ratio'], 8, 3)}  {_fmt(e['natural_frequency'], 12)}  "
+            f"{_fmt(e['period'], 9)}  {_fmt(e['time_to_double'], 9)}  {_fmt(e['time_to_half'], 9)}  "
+            f"{e['mode']}{' (structural zero, not an instability)' if e['structural'] else ''}"
+        )
+        lines.append(f"{'':>24}  {'':>8}  {'':>12}  {'':>9}  {'':>9}  {'':>9}    {_shape_text(d['states'], shape)}")
+    v = d["verdict"]
+    explain = {
+        "stable": "stable",
+        "marginal": "neutrally stable (an undamped mode on the imaginary axis)",
+        "static": "UNSTABLE: static (divergence)",
+        "dynamic": "UNSTABLE: dynamic (growing oscillation)",
+        "static+dynamic": "UNSTABLE: static and dynamic",
+    }[v]
+    lines.append(f"verdict: {explain}")
+    return "\n".join(lines)
+
+
+def parameters_text(p) -> str:
+    theta = math.degrees(math.atan(p.drag_weight))
+    return (
+        f"m̂ = {p.mass_ratio:.6g}   ℓ̂ = {p.length:.6g}   D/W = {p.drag_weight:.6g} (θe = {theta:.2f}°)   "
+        f"b = {p.ballistic_ratio:.6g}"
+    )
+
+
+def parameters_dict(p) -> dict:
+    return {
+        "mass_ratio": p.mass_ratio,
+        "length": _num(p.length),
+        "drag_weight": p.drag_weight,
+        "ballistic_ratio": p.ballistic_ratio,
+        "theta_e_deg": math.degrees(math.atan(p.drag_weight)),
+    }

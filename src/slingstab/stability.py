@@ -1,0 +1,355 @@
+"""Stability engines, verdicts and modes.
+
+A verdict is a small integer of flags, so that a whole grid classifies into
+one ``uint8`` array:
+
+* ``STATIC``   (1): a real eigenvalue > 0, the system diverges;
+* ``DYNAMIC``  (2): a complex pair with Re > 0, oscillations grow;
+* ``MARGINAL`` (4): nothing grows, but an eigenvalue sits on the imaginary
+  axis within round-off of the data (a point on a stability boundary, or the
+  undamped Case II).  Set only when neither flag above is.
+
+The structural zero eigenvalue of each subsystem (a rigid motion, present
+for every parameter set) is removed exactly before anything is decided:
+the matrices are deflated with their analytic null vectors
+(:func:`slingstab.model.deflate`) and the polynomials are the deflated
+ones (:func:`slingstab.model.longitudinal_coefficients`).  Round-off can
+therefore never turn the rigid mode into a verdict.
+
+Two engines give the same verdicts:
+
+* ``"eig"``: batched eigenvalues of the deflated 3×3 and 2×2 matrices;
+* ``"hurwitz"``: closed-form Routh-Hurwitz and discriminant tests on the
+  deflated characteristic polynomials (fast, and the default).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import model
+
+STABLE, STATIC, DYNAMIC, MARGINAL = 0, 1, 2, 4
+VERDICT_NAMES = {
+    STABLE: "stable",
+    STATIC: "static",
+    DYNAMIC: "dynamic",
+    STATIC | DYNAMIC: "static+dynamic",
+    MARGINAL: "marginal",
+}
+
+# Width of the "on the boundary" band, in units of the round-off of the
+# quantity tested.  Only points within a few ulps of a boundary are marginal.
+_ROUNDOFF = 64.0 * np.finfo(float).eps
+
+
+def verdict_name(code) -> np.ndarray | str:
+    """``'stable'``, ``'static'``, ``'dynamic'``, ``'static+dynamic'`` or ``'marginal'``."""
+    code = np.asarray(code)
+    names = np.array(["stable", "static", "dynamic", "static+dynamic", "marginal"], dtype=object)
+    idx = np.where(code & MARGINAL, 4, code & 3)
+    return str(names[idx]) if idx.ndim == 0 else names[idx]
+
+
+def instability_kinds(code) -> list[str]:
+    """``["static"]``, ``["dynamic"]``, both, or ``[]`` for one verdict."""
+    code = int(code)
+    return [name for flag, name in ((STATIC, "static"), (DYNAMIC, "dynamic")) if code & flag]
+
+
+def combine(longitudinal, lateral):
+    """Verdict of the whole vehicle from its two subsystems."""
+    lon = np.asarray(longitudinal, dtype=np.uint8)
+    lat = np.asarray(lateral, dtype=np.uint8)
+    unstable = (lon | lat) & (STATIC | DYNAMIC)
+    return np.where(unstable != 0, unstable, (lon | lat) & MARGINAL).astype(np.uint8)
+
+
+# --------------------------------------------------------------------------
+# Eigenvalue engine
+# --------------------------------------------------------------------------
+def deflated_matrices(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """Deflated longitudinal (..., 3, 3) and lateral (..., 2, 2) matrices."""
+    A = model.longitudinal_matrix(mass_ratio, length, drag_weight, ballistic_ratio)
+    L = model.lateral_matrix(mass_ratio, length, drag_weight, ballistic_ratio)
+    v_lon = model.longitudinal_rigid_mode(mass_ratio, drag_weight, ballistic_ratio)
+    v_lat = model.lateral_rigid_mode(L.shape[:-2])
+    return model.deflate(A, np.broadcast_to(v_lon, A.shape[:-1])), model.deflate(L, v_lat)
+
+
+def classify_eigenvalues(eigenvalues, scale) -> np.ndarray:
+    """Verdict from the non-structural eigenvalues of one subsystem.
+
+    Parameters
+    ----------
+    eigenvalues : ndarray, shape (..., n), complex
+    scale : ndarray, shape (...)
+        Magnitude of the matrix entries; sets the round-off band.
+    """
+    re = eigenvalues.real
+    tol = _ROUNDOFF * np.asarray(scale)[..., None]
+    growing = re > tol
+    # LAPACK returns real eigenvalues with an exactly zero imaginary part
+    static = np.any(growing & (eigenvalues.imag == 0), axis=-1)
+    dynamic = np.any(growing & (eigenvalues.imag != 0), axis=-1)
+    marginal = np.any(np.abs(re) <= tol, axis=-1) & ~(static | dynamic)
+    return (static * STATIC | dynamic * DYNAMIC | marginal * MARGINAL).astype(np.uint8)
+
+
+def eig_verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """Verdicts by batched ``numpy.linalg.eigvals`` of the deflated matrices.
+
+    Returns
+    -------
+    longitudinal, lateral : ndarray of uint8
+    """
+    B_lon, B_lat = deflated_matrices(mass_ratio, length, drag_weight, ballistic_ratio)
+    lon = classify_eigenvalues(np.linalg.eigvals(B_lon), np.abs(B_lon).max(axis=(-2, -1)))
+    lat = classify_eigenvalues(np.linalg.eigvals(B_lat), np.abs(B_lat).max(axis=(-2, -1)))
+    return lon, lat
+
+
+# --------------------------------------------------------------------------
+# Closed-form (Routh-Hurwitz) engine
+# --------------------------------------------------------------------------
+def _sign(x, tol):
+    """-1, 0 or +1, where 0 means within round-off ``tol`` of zero."""
+    return np.where(x > tol, 1, np.where(x < -tol, -1, 0)).astype(np.int8)
+
+
+def quadratic_verdict(c1, c0, tol1, tol0) -> np.ndarray:
+    """Verdict for the roots of s² + c₁ s + c₀ (real coefficients).
+
+    Complex roots (c₁² < 4c₀) grow iff c₁ < 0; real roots include a positive
+    one iff c₀ < 0 or c₁ < 0.
+    """
+    s1, s0 = _sign(c1, tol1), _sign(c0, tol0)
+    complex_roots = c1 * c1 < 4.0 * c0
+    static = ~complex_roots & ((s0 < 0) | (s1 < 0))
+    dynamic = complex_roots & (s1 < 0)
+    marginal = ~(static | dynamic) & ((s0 == 0) | (complex_roots & (s1 == 0)))
+    return (static * STATIC | dynamic * DYNAMIC | marginal * MARGINAL).astype(np.uint8)
+
+
+def cubic_verdict(a2, a1, a0, tol2, tol1, tol0) -> np.ndarray:
+    """Verdict for the roots of s³ + a₂ s² + a₁ s + a₀ (real coefficients).
+
+    With one real root r and a pair α ± iβ (discriminant < 0):
+    r (α² + β²) = -a₀, so r > 0 iff a₀ < 0; and a₂a₁ - a₀ = -2α |r + α + iβ|²,
+    so α > 0 iff the Hurwitz determinant a₂a₁ - a₀ < 0.  With three real
+    roots, all are negative iff every coefficient is positive.
+    """
+    s0 = _sign(a0, tol0)
+    hurwitz = a2 * a1 - a0
+    sh = _sign(hurwitz, np.abs(a2) * tol1 + np.abs(a1) * tol2 + tol0)
+    disc = 18.0 * a2 * a1 * a0 - 4.0 * a2**3 * a0 + a2 * a2 * a1 * a1 - 4.0 * a1**3 - 27.0 * a0 * a0
+    complex_roots = disc < 0
+    real_positive = ~complex_roots & ((_sign(a2, tol2) < 0) | (_sign(a1, tol1) < 0))
+    static = (s0 < 0) | (real_positive & (s0 != 0))
+    # three real roots with a₀ ≈ 0: the other two solve s² + a₂ s + a₁
+    static |= ~complex_roots & (s0 == 0) & real_positive
+    dynamic = complex_roots & (sh < 0)
+    marginal = ~(static | dynamic) & ((s0 == 0) | (complex_roots & (sh == 0)))
+    return (static * STATIC | dynamic * DYNAMIC | marginal * MARGINAL).astype(np.uint8)
+
+
+def hurwitz_verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """Verdicts from the closed-form deflated characteristic polynomials.
+
+    Returns
+    -------
+    longitudinal, lateral : ndarray of uint8
+    """
+    m, l, t, b = model._broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
+    a2, a1, a0 = model.longitudinal_coefficients(m, l, t, b)
+    c1, c0 = model.lateral_coefficients(m, l, t, b)
+    # round-off bands from the magnitudes of the terms that were summed
+    s, c, t = model._trig(t)
+    opm = 1.0 + m
+    w2 = opm / (l * c)
+    big = np.abs
+    tol2 = _ROUNDOFF * (2.0 * t * (b + m * (s * s + b * c * c)) / opm + m * t + t * (1.0 + c * c))
+    tol1 = _ROUNDOFF * (w2 + (s * s * (4.0 * b * opm + 2.0 * b * t * t * big(m - 1.0) + m * (3.0 + t * t)) + 3.0 * m * m * t * t) / opm)
+    tol0 = _ROUNDOFF * 2.0 * t * ((b + m) * w2 + m * s * s * (1.0 + b * t * t) + m * m * t * t) / opm
+    lon = cubic_verdict(a2, a1, a0, tol2, tol1, tol0)
+    lat = quadratic_verdict(c1, c0, _ROUNDOFF * t * (1.0 + m), _ROUNDOFF * (w2 + m * t * t))
+    return lon, lat
+
+
+ENGINES = {"hurwitz": hurwitz_verdicts, "eig": eig_verdicts}
+
+
+def verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0, engine="hurwitz"):
+    """Longitudinal, lateral and combined verdicts for arrays of parameters.
+
+    Parameters
+    ----------
+    mass_ratio, length, drag_weight, ballistic_ratio : array_like
+        m̂ > 0, ℓ̂ > 0, D/W ≥ 0, b > 0 [-], broadcast together.
+    engine : {"hurwitz", "eig"}
+
+    Returns
+    -------
+    longitudinal, lateral, combined : ndarray of uint8
+    """
+    lon, lat = ENGINES[engine](mass_ratio, length, drag_weight, ballistic_ratio)
+    return lon, lat, combine(lon, lat)
+
+
+def growth_rate(mass_ratio, length, drag_weight, ballistic_ratio=1.0, subsystem="both"):
+    """Largest real part of the non-structural eigenvalues [g/v].
+
+    Parameters
+    ----------
+    subsystem : {"longitudinal", "lateral", "both"}
+    """
+    B_lon, B_lat = deflated_matrices(mass_ratio, length, drag_weight, ballistic_ratio)
+    rates = []
+    if subsystem in ("longitudinal", "both"):
+        rates.append(np.linalg.eigvals(B_lon).real.max(axis=-1))
+    if subsystem in ("lateral", "both"):
+        rates.append(np.linalg.eigvals(B_lat).real.max(axis=-1))
+    return np.maximum.reduce(rates) if len(rates) > 1 else rates[0]
+
+
+# --------------------------------------------------------------------------
+# Modes: a damp()-style description of one parameter point
+# --------------------------------------------------------------------------
+@dataclass
+class Mode:
+    """One eigenvalue with its interpretation (times in the chosen unit).
+
+    Attributes
+    ----------
+    eigenvalue : complex
+        [1/time].
+    name : str
+        Physical interpretation ("speed mode", "pendulum mode", ...).
+    shape : ndarray, complex
+        Eigenvector scaled so its largest component is 1.
+    structural : bool
+        True for the rigid-motion zero eigenvalue.
+    """
+
+    eigenvalue: complex
+    name: str
+    shape: np.ndarray
+    structural: bool = False
+
+    @property
+    def natural_frequency(self) -> float:
+        """|λ| [rad/time]."""
+        return float(abs(self.eigenvalue))
+
+    @property
+    def damping_ratio(self) -> float:
+        """-Re λ / |λ| [-]; NaN for λ = 0."""
+        w = self.natural_frequency
+        return float(-self.eigenvalue.real / w) if w > 0 else float("nan")
+
+    @property
+    def period(self) -> float:
+        """2π / |Im λ| [time]; inf for a real eigenvalue."""
+        im = abs(self.eigenvalue.imag)
+        return float(2 * np.pi / im) if im > 0 else float("inf")
+
+    @property
+    def time_to_double(self) -> float:
+        """ln 2 / Re λ for Re λ > 0 [time], else NaN."""
+        re = self.eigenvalue.real
+        return float(np.log(2) / re) if re > 0 else float("nan")
+
+    @property
+    def time_to_half(self) -> float:
+        """ln 2 / -Re λ for Re λ < 0 [time], else NaN."""
+        re = self.eigenvalue.real
+        return float(-np.log(2) / re) if re < 0 else float("nan")
+
+
+@dataclass
+class SubsystemModes:
+    """All modes of one subsystem, its state names and its verdict."""
+
+    states: tuple[str, ...]
+    modes: list[Mode]
+    verdict: int
+    matrix: np.ndarray = field(repr=False)
+
+    @property
+    def stable(self) -> bool:
+        return self.verdict == STABLE
+
+    @property
+    def instability(self) -> list[str]:
+        return instability_kinds(self.verdict)
+
+
+def _normalize(vec):
+    k = np.argmax(np.abs(vec))
+    return vec / vec[k]
+
+
+def _eigenvector(A, lam):
+    """Null vector of (A - λI) by SVD: robust for one eigenvalue at a time."""
+    n = A.shape[0]
+    _, _, vh = np.linalg.svd(A - lam * np.eye(n))
+    return _normalize(vh[-1].conj())
+
+
+def _name_modes(eigs, shapes, kind):
+    """Name the non-structural modes of a subsystem.
+
+    A complex pair is the pendulum swing.  In the longitudinal set, the real
+    mode that moves speed the most is the speed mode (exactly -2 tan θe with
+    shape [1, 0, 0, 0] when b = 1); the other real roots are the pendulum
+    split into a divergence and/or a subsidence.
+    """
+    prefix = "pendulum" if kind == "longitudinal" else "lateral pendulum"
+    real = [i for i, lam in enumerate(eigs) if lam.imag == 0]
+    speed = None
+    if kind == "longitudinal" and real:
+        speed = max(real, key=lambda i: abs(shapes[i][0]) / np.linalg.norm(shapes[i]))
+    names = []
+    for i, lam in enumerate(eigs):
+        if i == speed:
+            names.append("speed mode")
+        elif lam.imag != 0:
+            names.append(f"{prefix} oscillation")
+        else:
+            names.append(f"{prefix} {'divergence' if lam.real > 0 else 'subsidence'}")
+    return names
+
+
+def _subsystem_modes(A, B, v0, verdict, states, kind, rigid_name):
+    eigs = np.linalg.eigvals(B)
+    eigs = eigs[np.lexsort((-eigs.imag, -eigs.real))]
+    shapes = [_eigenvector(A, lam) for lam in eigs]
+    names = _name_modes(eigs, shapes, kind)
+    modes = [Mode(0j, rigid_name, _normalize(v0.astype(complex)), structural=True)]
+    modes += [Mode(complex(lam), name, shape) for lam, name, shape in zip(eigs, names, shapes)]
+    return SubsystemModes(states=states, modes=modes, verdict=int(verdict), matrix=A)
+
+
+def modes(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """Modes of both subsystems at one parameter point (paper's time unit v/g).
+
+    Returns
+    -------
+    longitudinal, lateral : SubsystemModes
+    """
+    p = (float(mass_ratio), float(length), float(drag_weight), float(ballistic_ratio))
+    A = model.longitudinal_matrix(*p)
+    L = model.lateral_matrix(*p)
+    v_lon = model.longitudinal_rigid_mode(p[0], p[2], p[3])
+    v_lat = model.lateral_rigid_mode()
+    lon_v, lat_v = hurwitz_verdicts(*p)
+    lon = _subsystem_modes(
+        A, model.deflate(A, v_lon), v_lon, lon_v, ("u", "gamma", "q", "delta"), "longitudinal",
+        "rigid speed/descent mode",
+    )
+    lat = _subsystem_modes(
+        L, model.deflate(L, v_lat), v_lat, lat_v, ("phi", "r", "epsilon"), "lateral",
+        "heading (rigid rotation)",
+    )
+    return lon, lat

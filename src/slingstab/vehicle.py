@@ -1,0 +1,133 @@
+"""Dimensional configurations (plain SI floats) and the CH-54 example.
+
+Units enter only at the edges: :mod:`slingstab.units` parses what people type
+into SI floats, this module turns SI floats into the four nondimensional
+parameters of :mod:`slingstab.model`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from . import model
+from .errors import InputError
+
+# exact definitions, so that the CH-54 preset needs no unit library
+SLUG = 14.593902937206364  # [kg]
+FOOT = 0.3048  # [m]
+KNOT = 1852.0 / 3600.0  # [m/s]
+POUND_FORCE = 4.4482216152605  # [N]
+
+
+@dataclass(frozen=True)
+class Vehicle:
+    """A helicopter and its slung load in SI units.
+
+    Attributes
+    ----------
+    helicopter_mass, load_mass : float
+        M, m [kg].
+    speed : float
+        Airspeed v [m/s].
+    tether_length : float
+        ℓ [m]; NaN when not given.
+    load_drag_area : float
+        C_D S of the load [m²]; NaN when the drag-to-weight ratio is given.
+    helicopter_drag_area : float
+        Equivalent flat-plate area f of the helicopter [m²]; NaN for b = 1.
+    drag_weight : float
+        Load D/W [-] when quoted directly (overrides ``load_drag_area``).
+    air_density : float
+        ρ [kg/m³].
+    gravity : float
+        g [m/s²].
+    """
+
+    helicopter_mass: float
+    load_mass: float
+    speed: float
+    tether_length: float = math.nan
+    load_drag_area: float = math.nan
+    helicopter_drag_area: float = math.nan
+    drag_weight: float = math.nan
+    air_density: float = model.SEA_LEVEL_DENSITY
+    gravity: float = model.STANDARD_GRAVITY
+
+    def __post_init__(self):
+        for name in ("helicopter_mass", "load_mass", "speed", "air_density", "gravity"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise InputError(f"{name.replace('_', '-')} must be a finite number > 0 (got {value:g})")
+        for name in ("tether_length", "load_drag_area", "helicopter_drag_area"):
+            value = getattr(self, name)
+            if not math.isnan(value) and not (math.isfinite(value) and value > 0):
+                raise InputError(f"{name.replace('_', '-')} must be a finite number > 0 (got {value:g})")
+        if not math.isnan(self.drag_weight) and not (math.isfinite(self.drag_weight) and self.drag_weight >= 0):
+            raise InputError(f"drag-weight must be a finite number >= 0 (got {self.drag_weight:g})")
+        if math.isnan(self.drag_weight) and math.isnan(self.load_drag_area):
+            raise InputError("give the load's drag area or its drag-to-weight ratio (--load-drag-area or --drag-weight)")
+
+    @property
+    def load_weight(self) -> float:
+        """W = m g [N]."""
+        return self.load_mass * self.gravity
+
+    @property
+    def drag_weight_from_area(self) -> float:
+        """D/W = ½ ρ v² C_D S / (m g) from the load's drag area [-]."""
+        return model.drag_constant(self.load_drag_area, self.air_density) * self.speed**2 / self.load_weight
+
+    @property
+    def drag_weight_used(self) -> float:
+        """The quoted D/W when given, else the one from the drag area [-]."""
+        return self.drag_weight if not math.isnan(self.drag_weight) else self.drag_weight_from_area
+
+    @property
+    def load_drag_constant(self) -> float:
+        """K_L [kg/m], consistent with :attr:`drag_weight_used`."""
+        return self.drag_weight_used * self.load_weight / self.speed**2
+
+    @property
+    def helicopter_drag_constant(self) -> float | None:
+        """K_H = ½ ρ f [kg/m], or None when no helicopter drag area was given."""
+        if math.isnan(self.helicopter_drag_area):
+            return None
+        return model.drag_constant(self.helicopter_drag_area, self.air_density)
+
+    def nondimensional(self) -> model.Nondimensional:
+        """(m̂, ℓ̂, D/W, b) with the paper's scaling; b = 1 without a helicopter drag area."""
+        return model.nondimensionalize(
+            self.helicopter_mass,
+            self.load_mass,
+            self.speed,
+            tether_length=self.tether_length,
+            helicopter_drag_constant=self.helicopter_drag_constant,
+            drag_weight=self.drag_weight_used,
+            gravity=self.gravity,
+        )
+
+    def at_speed(self, speed: float) -> Vehicle:
+        """Same vehicle at another airspeed; a quoted D/W is rescaled by v²."""
+        dw = self.drag_weight
+        if not math.isnan(dw):
+            dw = dw * (speed / self.speed) ** 2
+        return replace(self, speed=speed, drag_weight=dw)
+
+
+def ch54(tether_length=math.nan, helicopter_drag_area=math.nan) -> Vehicle:
+    """The paper's example: CH-54 (620 slug) with an empty 8×8×20 ft conex box.
+
+    46.6 slug, C_D = 1 on the 8×8 ft end, 100 kt.  The paper quotes
+    D/W = 1.54; the box's drag area at sea-level ISA density gives about
+    1.45.  The preset uses the paper's value so as to reproduce its
+    ℓ̂c ≈ 11.1; :attr:`Vehicle.drag_weight_from_area` reports the other.
+    """
+    return Vehicle(
+        helicopter_mass=620.0 * SLUG,
+        load_mass=46.6 * SLUG,
+        speed=100.0 * KNOT,
+        tether_length=tether_length,
+        load_drag_area=1.0 * 8.0 * 8.0 * FOOT**2,
+        helicopter_drag_area=helicopter_drag_area,
+        drag_weight=1.54,
+    )
