@@ -33,7 +33,7 @@ def case1_characteristic(mass_ratio, length, drag_weight):
     p, q = case1_quadratic(mass_ratio, length, drag_weight)
     t = np.asarray(drag_weight, dtype=float)
     # s (s + 2t)(s² + p s + q)
-    return np.array([1.0, p + 2 * t, q + 2 * t * p, 2 * t * q, 0.0 * t])
+    return np.array([1.0 + 0.0 * t, p + 2 * t, q + 2 * t * p, 2 * t * q, 0.0 * t])
 
 
 def speed_mode_eigenvalue(drag_weight):
