@@ -8,19 +8,35 @@ vectorized::
     >>> A = slingstab.longitudinal_matrix(0.5, 5.0, 1.0, 1.0)   # x = [u, γ, q, δ]
     >>> lon, lat, both = slingstab.verdicts(0.5, 5.0, 1.0, 1.0)
 """
-from .model import (
-    equilibrium,
-    lateral_coefficients,
-    lateral_matrix,
-    longitudinal_coefficients,
-    longitudinal_matrix,
-    nondimensionalize,
-)
-from .stability import DYNAMIC, MARGINAL, STABLE, STATIC, verdict_name, verdicts
-
 __version__ = "0.1.0"
 
-__all__ = [
-    "DYNAMIC", "MARGINAL", "STABLE", "STATIC", "equilibrium", "lateral_coefficients", "lateral_matrix",
-    "longitudinal_coefficients", "longitudinal_matrix", "nondimensionalize", "verdict_name", "verdicts",
-]
+# Exports resolve on first use (PEP 562) so that the command line starts
+# without importing numpy.
+_EXPORTS = {
+    "equilibrium": "model",
+    "lateral_coefficients": "model",
+    "lateral_matrix": "model",
+    "longitudinal_coefficients": "model",
+    "longitudinal_matrix": "model",
+    "nondimensionalize": "model",
+    "DYNAMIC": "stability",
+    "MARGINAL": "stability",
+    "STABLE": "stability",
+    "STATIC": "stability",
+    "verdict_name": "stability",
+    "verdicts": "stability",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        import importlib
+
+        return getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+    raise AttributeError(f"module 'slingstab' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + __all__)
