@@ -1,0 +1,167 @@
+"""Sweep-engine benchmark: points per second per engine, 4-D sweep, CLI start-up.
+
+    python benchmarks/bench_sweep.py           # a table
+    python benchmarks/bench_sweep.py --json    # one JSON object
+
+All engines classify the same grid of points (both subsystems, with the kind
+of instability).  The compiled reference is a plain C loop
+(benchmarks/reference.c) built here with the machine's C compiler.  Ratios,
+not absolute times, are the claim: they are what carries over to another
+machine.
+"""
+from __future__ import annotations
+
+import argparse
+import ctypes
+import json
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT / "src"))
+
+from slingstab import kernels, stability  # noqa: E402
+
+
+def best_of(fn, repeat):
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def grid_axes(n_m, n_l, n_t, n_b):
+    return [np.geomspace(0.02, 5, n_m), np.geomspace(0.05, 100, n_l), np.geomspace(0.01, 5, n_t),
+            np.geomspace(0.05, 20, n_b)]
+
+
+def build_reference():
+    cc = shutil.which(os.environ.get("CC", "gcc")) or shutil.which("cc")
+    if cc is None:
+        return None
+    out = Path(tempfile.mkdtemp()) / "reference.so"
+    subprocess.run([cc, "-O2", "-shared", "-fPIC", "-o", str(out), str(HERE / "reference.c"), "-lm"], check=True)
+    lib = ctypes.CDLL(str(out))
+    lib.classify_grid.restype = None
+    return lib
+
+
+def reference_classify(lib, axes, lon, lat):
+    ptr = lambda a: a.ctypes.data_as(ctypes.c_void_p)  # noqa: E731
+    args = []
+    for a in axes:
+        args += [ptr(a), ctypes.c_long(a.size)]
+    lib.classify_grid(*args, ptr(lon), ptr(lat))
+
+
+def cli_seconds(args, repeat=5):
+    exe = shutil.which("slingstab")
+    cmd = [exe] if exe else [sys.executable, "-m", "slingstab.cli"]
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    return best_of(lambda: subprocess.run(cmd + args, check=True, capture_output=True, env=env), repeat)
+
+
+SWEEP_4D = """
+import resource, sys, time
+from slingstab.sweep import sweep_response
+import numpy as np
+ax = [np.geomspace(0.02, 5, {n}), np.geomspace(0.05, 100, {n}), np.geomspace(0.01, 5, {n}), np.geomspace(0.05, 20, {n})]
+t0 = time.perf_counter()
+r = sweep_response(*ax, engine="compiled", progress=(lambda done, total: None))
+dt = time.perf_counter() - t0
+assert r.size == {n} ** 4
+print(dt, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
+"""
+
+
+def sweep_4d(n=100):
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    code = SWEEP_4D.format(n=n)
+    subprocess.run([sys.executable, "-c", code.replace(f"{n}", "5")], check=True, env=env)  # warm the JIT cache
+    best = None
+    for _ in range(2):
+        out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True, env=env)
+        seconds, peak = map(float, out.stdout.split())
+        best = (seconds, peak) if best is None or seconds < best[0] else best
+    return best
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("--quick", action="store_true", help="smaller grids, fewer repeats")
+    args = ap.parse_args()
+    rep = 2 if args.quick else 5
+
+    axes = grid_axes(60, 50, 20, 4) if not args.quick else grid_axes(30, 25, 10, 4)
+    n = int(np.prod([a.size for a in axes]))
+    mesh = np.meshgrid(*axes, indexing="ij")
+    lon = np.empty((axes[2].size, axes[3].size, axes[0].size, axes[1].size), np.uint8)
+    lat = np.empty_like(lon)
+
+    t_eig = best_of(lambda: stability.eig_verdicts(*mesh), max(1, rep // 2))
+    t_np = best_of(lambda: stability.hurwitz_verdicts(*mesh), rep)
+    kernels.classify_grid(*axes, out=(lon, lat))  # compile or load from cache
+    t_fast = best_of(lambda: kernels.classify_grid(*axes, out=(lon, lat)), rep * 4)
+    lib = build_reference()
+    ref_lon, ref_lat = np.empty_like(lon), np.empty_like(lat)
+    t_c = best_of(lambda: reference_classify(lib, axes, ref_lon, ref_lat), rep * 4) if lib else float("nan")
+    if lib:  # same test, same answers
+        assert np.array_equal(ref_lon, lon) and np.array_equal(ref_lat, lat)
+
+    s4, peak = sweep_4d(30 if args.quick else 100)
+    res = {
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
+                   f"numpy {np.__version__}",
+        "points": n,
+        "eig_points_per_s": n / t_eig,
+        "numpy_closed_form_points_per_s": n / t_np,
+        "fast_points_per_s": n / t_fast,
+        "compiled_points_per_s": n / t_c,
+        "fast_over_eig": t_eig / t_fast,
+        "compiled_over_fast": t_fast / t_c,
+        "fast_ns_per_point": 1e9 * t_fast / n,
+        "compiled_ns_per_point": 1e9 * t_c / n,
+        "sweep_4d_points": (30 if args.quick else 100) ** 4,
+        "sweep_4d_seconds": s4,
+        "sweep_4d_peak_mib": peak,
+        "help_seconds": cli_seconds(["--help"], rep),
+        "ch54_seconds": cli_seconds(["critical-length", "--ch54"], rep),
+    }
+    if (ROOT / "configs" / "paper.yaml").exists():
+        with tempfile.TemporaryDirectory() as tmp:
+            res["chart_paper_seconds"] = cli_seconds(["chart", str(ROOT / "configs" / "paper.yaml"), "--out", tmp],
+                                                     max(1, rep // 2))
+    if args.json:
+        print(json.dumps(res, indent=2))
+        return
+    print(f"machine: {res['machine']}")
+    print(f"grid of {n} points, both subsystems with the kind of instability")
+    rows = [
+        ("numpy.linalg.eigvals (batched, deflated)", res["eig_points_per_s"]),
+        ("numpy closed form (Routh-Hurwitz)", res["numpy_closed_form_points_per_s"]),
+        ("slingstab compiled grid kernel", res["fast_points_per_s"]),
+        ("C scalar loop, gcc -O2 (reference)", res["compiled_points_per_s"]),
+    ]
+    for name, pps in rows:
+        print(f"  {name:<44} {pps:12.3e} points/s  {1e9 / pps:9.2f} ns/point")
+    print(f"fast / eig: {res['fast_over_eig']:.0f}x   fast time / compiled time: {res['compiled_over_fast']:.2f}")
+    print(f"4-D sweep of {res['sweep_4d_points']:.0e} points: {s4:.2f} s, peak {peak:.0f} MiB")
+    print(f"slingstab --help: {res['help_seconds']:.3f} s   critical-length --ch54: {res['ch54_seconds']:.3f} s")
+    if "chart_paper_seconds" in res:
+        print(f"slingstab chart configs/paper.yaml: {res['chart_paper_seconds']:.2f} s")
+
+
+if __name__ == "__main__":
+    main()
