@@ -13,12 +13,12 @@ from .errors import InputError
 def ensure_directory(directory) -> Path:
     """Create ``directory`` if needed and check that it is writable."""
     d = Path(directory)
+    if d.exists() and not d.is_dir():
+        raise InputError(f"output path {str(d)!r} is not a directory")
     try:
         d.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise InputError(f"cannot create output directory {str(d)!r}: {exc.strerror}") from None
-    if not d.is_dir():
-        raise InputError(f"output path {str(d)!r} is not a directory")
     if not os.access(d, os.W_OK | os.X_OK):
         raise InputError(f"output directory {str(d)!r} is not writable")
     return d
