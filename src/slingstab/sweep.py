@@ -1,0 +1,357 @@
+"""Parameter sweeps: verdicts and boundary fields on grids, critical-length curves.
+
+Pure numerics (numpy only).  A sweep is the Cartesian product of one 1-D
+array per parameter (a fixed value is an array of length 1), evaluated in
+chunks of at most ``chunk_size`` points so that memory stays bounded for
+any grid size.  Verdicts come from :func:`slingstab.stability.verdicts`;
+the continuous fields that the charts contour come from
+:mod:`slingstab.model` and :mod:`slingstab.analytic`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, Optional
+
+import numpy as np
+
+from . import analytic, model, stability
+
+PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio")
+CHUNK_SIZE = 2_000_000
+
+#: Continuous fields a sweep can return (all zero on a boundary):
+#:
+#: * ``a0``: constant term of the deflated longitudinal cubic (static boundary);
+#: * ``hurwitz``: a₂a₁ − a₀ of that cubic, NaN where it has no complex pair
+#:   (dynamic boundary: the pair's real part changes sign with it);
+#: * ``c0``, ``c1``: the lateral quadratic s² + c₁s + c₀ (static, dynamic);
+#: * ``eq13``: ℓ̂/ℓ̂c − 1 with ℓ̂c of Eq. (13) (lateral; longitudinal for b = 1);
+#: * ``lon_static``: ℓ̂/ℓ̂c,lon − 1, the b ≠ 1 longitudinal static boundary;
+#: * ``eq12``: m̂ − (1 + cos²θe), Eq. (12) (longitudinal, b = 1);
+#: * ``eq16``: m̂ − 1, Eq. (16) (lateral);
+#: * ``growth_rate``, ``growth_rate_longitudinal``, ``growth_rate_lateral``:
+#:   largest real part of the non-structural eigenvalues [g/v].
+FIELDS = ("a0", "hurwitz", "c0", "c1", "eq13", "lon_static", "eq12", "eq16", "growth_rate",
+          "growth_rate_longitudinal", "growth_rate_lateral")
+
+
+@dataclass
+class SweepResult:
+    """Verdicts (and optional fields) on the grid ``axes[0] × … × axes[3]``.
+
+    Attributes
+    ----------
+    axes : dict[str, ndarray]
+        1-D values of m̂, ℓ̂, D/W, b (in :data:`PARAMETERS` order).
+    longitudinal, lateral, combined : ndarray of uint8, shape (n_m, n_ℓ, n_D/W, n_b)
+        Verdict codes (:mod:`slingstab.stability` flags).
+    fields : dict[str, ndarray]
+        Requested continuous fields, same shape as the verdicts.
+    """
+
+    axes: dict
+    longitudinal: np.ndarray
+    lateral: np.ndarray
+    combined: np.ndarray
+    fields: dict = field(default_factory=dict)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return tuple(len(self.axes[p]) for p in PARAMETERS)
+
+    @property
+    def size(self) -> int:
+        return int(np.prod(self.shape))
+
+    def verdict(self, subsystem: str) -> np.ndarray:
+        """Verdict array of ``"longitudinal"``, ``"lateral"`` or ``"combined"``."""
+        return {"longitudinal": self.longitudinal, "lateral": self.lateral, "combined": self.combined}[subsystem]
+
+
+def _axis(values, name) -> np.ndarray:
+    a = np.atleast_1d(np.asarray(values, dtype=float))
+    if a.ndim != 1 or a.size == 0:
+        raise ValueError(f"{name}: give a number or a 1-D array")
+    return a
+
+
+def _fields(names, m, l, t, b):
+    """Continuous fields at flat parameter arrays."""
+    out = {}
+    need_lon = {"a0", "hurwitz"} & set(names)
+    if need_lon:
+        a2, a1, a0 = model.longitudinal_coefficients(m, l, t, b)
+        if "a0" in names:
+            out["a0"] = a0
+        if "hurwitz" in names:
+            disc = 18.0 * a2 * a1 * a0 - 4.0 * a2**3 * a0 + a2 * a2 * a1 * a1 - 4.0 * a1**3 - 27.0 * a0 * a0
+            out["hurwitz"] = np.where(disc < 0, a2 * a1 - a0, np.nan)
+    if {"c0", "c1"} & set(names):
+        c1, c0 = model.lateral_coefficients(m, l, t, b)
+        out["c0"], out["c1"] = c0, c1
+    with np.errstate(divide="ignore", invalid="ignore"):
+        if "eq13" in names:
+            out["eq13"] = l / analytic.critical_length(m, t) - 1.0
+        if "lon_static" in names:
+            out["lon_static"] = l / analytic.critical_length_longitudinal(m, t, b) - 1.0
+    if "eq12" in names:
+        out["eq12"] = m - analytic.critical_mass_ratio_longitudinal(t)
+    if "eq16" in names:
+        out["eq16"] = m - analytic.CRITICAL_MASS_RATIO_LATERAL
+    rates = {}
+    for sub in ("longitudinal", "lateral"):
+        if f"growth_rate_{sub}" in names or "growth_rate" in names:
+            rates[sub] = stability.growth_rate(m, l, t, b, subsystem=sub)
+    if "growth_rate" in names:
+        out["growth_rate"] = np.maximum(rates["longitudinal"], rates["lateral"])
+    for sub, r in rates.items():
+        if f"growth_rate_{sub}" in names:
+            out[f"growth_rate_{sub}"] = r
+    return {k: out[k] for k in names}
+
+
+def sweep_response(
+    mass_ratio,
+    length,
+    drag_weight,
+    ballistic_ratio=1.0,
+    *,
+    fields: tuple[str, ...] = (),
+    engine: str = "hurwitz",
+    chunk_size: int = CHUNK_SIZE,
+    progress: Optional[Callable[[int, int], None]] = None,
+) -> SweepResult:
+    """Verdicts on the Cartesian product of the four parameter arrays.
+
+    Parameters
+    ----------
+    mass_ratio, length, drag_weight, ballistic_ratio : float or 1-D array_like
+        m̂ > 0, ℓ̂ > 0, D/W ≥ 0, b > 0 [-]; a number is a fixed value.
+    fields : tuple of str
+        Continuous fields to return too, see :data:`FIELDS`.
+    engine : {"hurwitz", "eig"}
+        Verdict engine of :func:`slingstab.stability.verdicts`.
+    chunk_size : int
+        Points evaluated at once (bounds the memory of the batched linear
+        algebra, not of the result).
+    progress : callable(done, total), optional
+        Called after each chunk.
+
+    Returns
+    -------
+    SweepResult
+    """
+    unknown = set(fields) - set(FIELDS)
+    if unknown:
+        raise ValueError(f"unknown sweep fields: {sorted(unknown)}")
+    axes = {p: _axis(v, p) for p, v in zip(PARAMETERS, (mass_ratio, length, drag_weight, ballistic_ratio))}
+    shape = tuple(len(a) for a in axes.values())
+    total = int(np.prod(shape))
+    lon = np.empty(total, dtype=np.uint8)
+    lat = np.empty(total, dtype=np.uint8)
+    out_fields = {f: np.empty(total) for f in fields}
+    chunk = max(1, int(chunk_size))
+    for start in range(0, total, chunk):
+        stop = min(total, start + chunk)
+        idx = np.unravel_index(np.arange(start, stop), shape)
+        m, l, t, b = (axes[p][i] for p, i in zip(PARAMETERS, idx))
+        lo, la, _ = stability.verdicts(m, l, t, b, engine=engine)
+        lon[start:stop], lat[start:stop] = lo, la
+        for name, value in _fields(fields, m, l, t, b).items():
+            out_fields[name][start:stop] = value
+        if progress is not None:
+            progress(stop, total)
+    lon, lat = lon.reshape(shape), lat.reshape(shape)
+    return SweepResult(
+        axes=axes,
+        longitudinal=lon,
+        lateral=lat,
+        combined=stability.combine(lon, lat),
+        fields={k: v.reshape(shape) for k, v in out_fields.items()},
+    )
+
+
+# --------------------------------------------------------------------------
+# Critical-length curves
+# --------------------------------------------------------------------------
+@dataclass
+class CriticalLengthCurves:
+    """ℓ̂c against D/W, one curve per (m̂, b) pair.
+
+    Attributes
+    ----------
+    drag_weight : ndarray, shape (n,)
+    mass_ratio, ballistic_ratio : ndarray, shape (k,)
+        Parameters of each curve.
+    lateral : ndarray, shape (k, n)
+        Eq. (13)/(17): the lateral static boundary (and longitudinal for b = 1).
+    longitudinal : ndarray, shape (k, n)
+        The longitudinal static boundary for any b.
+    """
+
+    drag_weight: np.ndarray
+    mass_ratio: np.ndarray
+    ballistic_ratio: np.ndarray
+    lateral: np.ndarray
+    longitudinal: np.ndarray
+
+
+def critical_length_curves(drag_weight, mass_ratio=0.5, ballistic_ratio=1.0) -> CriticalLengthCurves:
+    """ℓ̂c(D/W) for every combination of the given m̂ and b values (Fig. 3).
+
+    Parameters
+    ----------
+    drag_weight : 1-D array_like
+        D/W > 0 [-].
+    mass_ratio, ballistic_ratio : float or 1-D array_like
+        One curve per (m̂, b) pair of the Cartesian product.
+    """
+    t = _axis(drag_weight, "drag_weight")
+    mm, bb = np.meshgrid(_axis(mass_ratio, "mass_ratio"), _axis(ballistic_ratio, "ballistic_ratio"), indexing="ij")
+    mm, bb = mm.ravel(), bb.ravel()
+    lat = analytic.critical_length(mm[:, None], t[None, :])
+    lon = analytic.critical_length_longitudinal(mm[:, None], t[None, :], bb[:, None])
+    return CriticalLengthCurves(t, mm, bb, np.asarray(lat, dtype=float), np.asarray(lon, dtype=float))
+
+
+@dataclass
+class SpeedCurves:
+    """Dimensional critical lengths against airspeed for one vehicle (SI).
+
+    Attributes
+    ----------
+    speed : ndarray
+        v [m/s].
+    drag_weight : ndarray
+        Load D/W at each speed [-].
+    lateral : ndarray
+        Eq. (18) ℓc [m] (lateral; longitudinal too when b = 1).
+    longitudinal : ndarray
+        Longitudinal static boundary [m] (b from the helicopter drag area, else b = 1).
+    asymptote : float
+        (M+m)/K_L [m], the high-speed limit of Eq. (18).
+    ballistic_ratio : float
+        b (independent of speed).
+    reference_speed, reference_lateral, reference_longitudinal : float
+        The vehicle's own speed [m/s] and its critical lengths there [m].
+    """
+
+    speed: np.ndarray
+    drag_weight: np.ndarray
+    lateral: np.ndarray
+    longitudinal: np.ndarray
+    asymptote: float
+    ballistic_ratio: float
+    reference_speed: float
+    reference_lateral: float
+    reference_longitudinal: float
+
+
+def critical_length_vs_speed(veh, speeds) -> SpeedCurves:
+    """ℓc(v) of Eq. (18) for a :class:`~slingstab.vehicle.Vehicle`, K_L held fixed.
+
+    With a helicopter drag area, b = (K_H/M)/(K_L/m) is fixed too and the
+    longitudinal curve is ℓ̂c,lon(m̂, D/W(v), b) v²/g.
+    """
+    v = _axis(speeds, "speed")
+    M, m, g, kl = veh.helicopter_mass, veh.load_mass, veh.gravity, veh.load_drag_constant
+    kh = veh.helicopter_drag_constant
+    b = 1.0 if kh is None else (kh / M) / (kl / m)
+
+    def curves(speed):
+        dw = kl * speed**2 / (m * g)
+        lat = analytic.critical_length_dimensional(M, m, kl, speed, g)
+        lon = analytic.critical_length_longitudinal(m / M, dw, b) * speed**2 / g
+        return dw, np.asarray(lat, dtype=float), np.asarray(lon, dtype=float)
+
+    dw, lat, lon = curves(v)
+    _, rlat, rlon = curves(np.array([veh.speed]))
+    return SpeedCurves(
+        speed=v, drag_weight=dw, lateral=lat, longitudinal=lon,
+        asymptote=float(analytic.critical_length_asymptote(M, m, kl)), ballistic_ratio=float(b),
+        reference_speed=float(veh.speed), reference_lateral=float(rlat[0]), reference_longitudinal=float(rlon[0]),
+    )
+
+
+# --------------------------------------------------------------------------
+# CSV export (streamed in chunks; the caller supplies an open text file)
+# --------------------------------------------------------------------------
+GRID_COLUMNS = PARAMETERS + ("longitudinal", "lateral", "combined")
+
+
+def _fmt(values) -> np.ndarray:
+    return np.array([f"{x:.10g}" for x in np.asarray(values, dtype=float)], dtype=object)
+
+
+def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_rows: int = 200_000) -> int:
+    """One row per grid point: the four parameters, three verdicts, then ``fields``.
+
+    Returns
+    -------
+    rows : int
+    """
+    fh.write(",".join(GRID_COLUMNS + tuple(fields)) + "\n")
+    axis_text = [_fmt(result.axes[p]) for p in PARAMETERS]
+    flat = [result.longitudinal.ravel(), result.lateral.ravel(), result.combined.ravel()]
+    extra = [result.fields[f].ravel() for f in fields]
+    total = result.size
+    for start in range(0, total, chunk_rows):
+        stop = min(total, start + chunk_rows)
+        idx = np.unravel_index(np.arange(start, stop), result.shape)
+        cols = [text[i] for text, i in zip(axis_text, idx)]
+        cols += [stability.verdict_name(v[start:stop]) for v in flat]
+        cols += [_fmt(e[start:stop]) for e in extra]
+        fh.write("".join(",".join(row) + "\n" for row in zip(*cols)))
+    return total
+
+
+def write_rows_csv(fh, columns: dict) -> int:
+    """Columns of equal length (numbers or strings) as CSV; returns the row count."""
+    names = list(columns)
+    cols = [c if np.asarray(c).dtype.kind in "OUS" else _fmt(c) for c in columns.values()]
+    fh.write(",".join(names) + "\n")
+    n = 0
+    for row in zip(*cols):
+        fh.write(",".join(str(x) for x in row) + "\n")
+        n += 1
+    return n
+
+
+def parse_range(text: str, name: str):
+    """``"start:stop:num"`` (linear), ``"start:stop:num:log"`` or a single number.
+
+    Returns
+    -------
+    values : float or ndarray
+
+    Raises
+    ------
+    ValueError
+        With a one-line explanation.
+    """
+    parts = str(text).strip().split(":")
+    try:
+        if len(parts) == 1:
+            value = float(parts[0])
+            if not math.isfinite(value):
+                raise ValueError
+            return value
+        if len(parts) not in (3, 4):
+            raise ValueError
+        start, stop, num = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise ValueError(f"--{name}: cannot read {text!r}; give a number or start:stop:num[:log], "
+                         f"e.g. 0.05:3:60") from None
+    spacing = parts[3] if len(parts) == 4 else "linear"
+    if spacing not in ("linear", "log"):
+        raise ValueError(f"--{name}: spacing must be 'linear' or 'log' (got {spacing!r})")
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise ValueError(f"--{name}: start and stop must be finite")
+    if num < 1:
+        raise ValueError(f"--{name}: num must be >= 1 (got {num})")
+    if spacing == "log":
+        if start <= 0 or stop <= 0:
+            raise ValueError(f"--{name}: log spacing needs start > 0 and stop > 0")
+        return np.geomspace(start, stop, num)
+    return np.linspace(start, stop, num)
