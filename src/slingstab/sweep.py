@@ -26,13 +26,16 @@ CHUNK_SIZE = 2_000_000
 #: * ``hurwitz``: a₂a₁ − a₀ of that cubic, NaN where it has no complex pair
 #:   (dynamic boundary: the pair's real part changes sign with it);
 #: * ``c0``, ``c1``: the lateral quadratic s² + c₁s + c₀ (static, dynamic);
+#: * ``lon_split``, ``lat_split``: discriminant of the cubic / quadratic where it
+#:   divides a dynamic from a static instability (two real positive roots
+#:   meeting as a growing complex pair), NaN elsewhere;
 #: * ``eq13``: ℓ̂/ℓ̂c − 1 with ℓ̂c of Eq. (13) (lateral; longitudinal for b = 1);
 #: * ``lon_static``: ℓ̂/ℓ̂c,lon − 1, the b ≠ 1 longitudinal static boundary;
 #: * ``eq12``: m̂ − (1 + cos²θe), Eq. (12) (longitudinal, b = 1);
 #: * ``eq16``: m̂ − 1, Eq. (16) (lateral);
 #: * ``growth_rate``, ``growth_rate_longitudinal``, ``growth_rate_lateral``:
 #:   largest real part of the non-structural eigenvalues [g/v].
-FIELDS = ("a0", "hurwitz", "c0", "c1", "eq13", "lon_static", "eq12", "eq16", "growth_rate",
+FIELDS = ("a0", "hurwitz", "c0", "c1", "lon_split", "lat_split", "eq13", "lon_static", "eq12", "eq16", "growth_rate",
           "growth_rate_longitudinal", "growth_rate_lateral")
 
 
@@ -76,10 +79,10 @@ def _axis(values, name) -> np.ndarray:
     return a
 
 
-def _fields(names, m, l, t, b):
-    """Continuous fields at flat parameter arrays."""
+def _fields(names, m, l, t, b, lon, lat):
+    """Continuous fields at flat parameter arrays (``lon``, ``lat``: verdicts there)."""
     out = {}
-    need_lon = {"a0", "hurwitz"} & set(names)
+    need_lon = {"a0", "hurwitz", "lon_split"} & set(names)
     if need_lon:
         a2, a1, a0 = model.longitudinal_coefficients(m, l, t, b)
         if "a0" in names:
@@ -87,9 +90,14 @@ def _fields(names, m, l, t, b):
         if "hurwitz" in names:
             disc = 18.0 * a2 * a1 * a0 - 4.0 * a2**3 * a0 + a2 * a2 * a1 * a1 - 4.0 * a1**3 - 27.0 * a0 * a0
             out["hurwitz"] = np.where(disc < 0, a2 * a1 - a0, np.nan)
-    if {"c0", "c1"} & set(names):
+        if "lon_split" in names:
+            keep = (lon == stability.DYNAMIC) | ((lon == stability.STATIC) & (a0 > 0))
+            out["lon_split"] = np.where(keep, disc, np.nan)
+    if {"c0", "c1", "lat_split"} & set(names):
         c1, c0 = model.lateral_coefficients(m, l, t, b)
         out["c0"], out["c1"] = c0, c1
+        keep = (lat == stability.DYNAMIC) | ((lat == stability.STATIC) & (c0 > 0))
+        out["lat_split"] = np.where(keep, 4.0 * c0 - c1 * c1, np.nan)
     with np.errstate(divide="ignore", invalid="ignore"):
         if "eq13" in names:
             out["eq13"] = l / analytic.critical_length(m, t) - 1.0
@@ -158,7 +166,7 @@ def sweep_response(
         m, l, t, b = (axes[p][i] for p, i in zip(PARAMETERS, idx))
         lo, la, _ = stability.verdicts(m, l, t, b, engine=engine)
         lon[start:stop], lat[start:stop] = lo, la
-        for name, value in _fields(fields, m, l, t, b).items():
+        for name, value in _fields(fields, m, l, t, b, lo, la).items():
             out_fields[name][start:stop] = value
         if progress is not None:
             progress(stop, total)

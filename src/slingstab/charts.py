@@ -1,0 +1,320 @@
+"""Figures (matplotlib object API, Agg; no pyplot global state, no physics).
+
+Every function takes data computed by :mod:`slingstab.sweep` and returns a
+:class:`matplotlib.figure.Figure`; :func:`save` writes it with metadata
+stripped so that the same input gives byte-identical PNG and SVG.
+"""
+from __future__ import annotations
+
+import contextlib
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # noqa: E402  (harmless if already Agg; never opens a window)
+
+import numpy as np  # noqa: E402
+from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
+
+from . import outputs  # noqa: E402
+from .sweep import PARAMETERS, CriticalLengthCurves, SpeedCurves, SweepResult  # noqa: E402
+
+STYLE = Path(__file__).with_name("slingstab.mplstyle")
+
+SYMBOLS = {
+    "mass_ratio": r"$\hat{m}$",
+    "length": r"$\hat{\ell}$",
+    "drag_weight": "D/W",
+    "ballistic_ratio": "b",
+}
+LABELS = {
+    "mass_ratio": r"mass ratio $\hat{m} = m/M$",
+    "length": r"tether length $\hat{\ell} = \ell g/v^2$",
+    "drag_weight": r"load drag/weight D/W = tan $\theta_e$",
+    "ballistic_ratio": r"ballistic ratio b = $(K_H/M)/(K_L/m)$",
+}
+# region fills: index = verdict code (0 stable, 1 static, 2 dynamic, 3 both, 4 marginal)
+REGION_NAMES = ("stable", "static", "dynamic", "static+dynamic", "marginal")
+REGION_COLORS = ("#d9f0d3", "#fdd49e", "#c6dbef", "#d4b9da", "#bdbdbd")
+STATIC_COLOR = "#000000"
+DYNAMIC_COLOR = "#08519c"
+ANALYTIC_COLOR = "#d62728"
+SPLIT_COLOR = "#636363"
+
+# boundary fields per subsystem: (field, kind)
+BOUNDARIES = {
+    "longitudinal": (("a0", "static"), ("hurwitz", "dynamic"), ("lon_split", "split")),
+    "lateral": (("c0", "static"), ("c1", "dynamic"), ("lat_split", "split")),
+}
+BOUNDARIES["combined"] = BOUNDARIES["longitudinal"] + BOUNDARIES["lateral"]
+
+
+def style():
+    """Context manager applying the slingstab style file."""
+    return matplotlib.rc_context(fname=str(STYLE))
+
+
+def _metadata(fmt):
+    return {
+        "png": {"Software": None},
+        "svg": {"Date": None, "Creator": None},
+        "pdf": {"Creator": None, "Producer": None, "CreationDate": None},
+    }[fmt]
+
+
+def save(fig: Figure, path) -> Path:
+    """Atomically save ``fig`` (format from the suffix) with volatile metadata removed."""
+    path = Path(path)
+    fmt = path.suffix.lstrip(".").lower()
+    with style():
+        return outputs.save_figure(fig, path, metadata=_metadata(fmt))
+
+
+def _fmt(x) -> str:
+    return f"{x:.4g}"
+
+
+def region_codes(verdict) -> np.ndarray:
+    """Verdict flags → fill index 0..4 (marginal wins only when nothing grows)."""
+    v = np.asarray(verdict)
+    return np.where(v & 4, 4, v & 3)
+
+
+def _panels(result: SweepResult, x: str, y: str):
+    """[(title, index tuple)] for every combination of the non-axis parameters."""
+    others = [p for p in PARAMETERS if p not in (x, y)]
+    lists = [p for p in others if len(result.axes[p]) > 1]
+    rows = len(result.axes[lists[0]]) if lists else 1
+    cols = len(result.axes[lists[1]]) if len(lists) > 1 else 1
+    if len(lists) == 1:
+        rows, cols = 1, rows
+    panels = []
+    for r in range(rows):
+        for c in range(cols):
+            k = {lists[0]: (c if len(lists) == 1 else r)} if lists else {}
+            if len(lists) > 1:
+                k[lists[1]] = c
+            idx = tuple(slice(None) if p in (x, y) else k.get(p, 0) for p in PARAMETERS)
+            title = ", ".join(f"{SYMBOLS[p]} = {_fmt(result.axes[p][k[p]])}" for p in lists)
+            panels.append((title, idx))
+    fixed = ", ".join(f"{SYMBOLS[p]} = {_fmt(result.axes[p][0])}" for p in others if p not in lists)
+    return panels, rows, cols, fixed
+
+
+def _grid2d(arr, idx, x, y):
+    """Slice ``arr`` at ``idx`` and order it [y, x]."""
+    a = arr[idx]
+    return a if PARAMETERS.index(y) < PARAMETERS.index(x) else a.T
+
+
+def _new_figure(rows, cols, panel=(4.4, 3.6), extra_height=0.9):
+    fig = Figure(figsize=(max(6.4, panel[0] * cols), panel[1] * rows + extra_height))
+    axes = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True)
+    return fig, axes.ravel()
+
+
+def _zero_contour(ax, X, Y, Z, **kw):
+    """Contour Z = 0 when Z changes sign on the panel (smooth, interpolated)."""
+    Z = np.asarray(Z, dtype=float)
+    finite = np.isfinite(Z)
+    if not finite.any() or Z[finite].min() >= 0 or Z[finite].max() <= 0:
+        return False
+    ax.contour(X, Y, np.ma.masked_invalid(Z), levels=[0.0], **kw)
+    return True
+
+
+def _analytic_fields(subsystem, b):
+    """Analytic boundary fields (sweep field names) and their labels."""
+    lon = [("eq13", r"Eq. (13) $\hat{\ell}_c$"), ("eq12", r"Eq. (12) $\hat{m} = 1+\cos^2\theta_e$")] if b == 1 \
+        else [("lon_static", r"$\hat{\ell}_{c,lon}$ (b ≠ 1)")]
+    lat = [("eq13", r"Eq. (13)/(17) $\hat{\ell}_c$"), ("eq16", r"Eq. (16) $\hat{m} = 1$")]
+    if subsystem == "longitudinal":
+        return lon
+    if subsystem == "lateral":
+        return lat
+    seen, out = set(), []
+    for name, label in lon + lat:
+        if name not in seen:
+            seen.add(name)
+            out.append((name, label))
+    return out
+
+
+def _set_scales(ax, xscale, yscale):
+    ax.set_xscale(xscale)
+    ax.set_yscale(yscale)
+
+
+def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = "combined", *,
+                          overlay_analytic: bool = True, title: str | None = None,
+                          xscale: str = "linear", yscale: str = "linear") -> Figure:
+    """Stable / static / dynamic / static+dynamic regions on the (x, y) plane.
+
+    The fill comes from the verdicts; the boundaries are zero contours of
+    continuous fields of ``result`` (``a0``, ``hurwitz``, ``c0``, ``c1``, and
+    the analytic ``eq13``, ``eq12``, ``eq16``, ``lon_static`` when
+    ``overlay_analytic``), so they are smooth curves, not pixel edges.
+    """
+    with style():
+        panels, rows, cols, fixed = _panels(result, x, y)
+        fig, axes = _new_figure(rows, cols)
+        X, Y = np.meshgrid(result.axes[x], result.axes[y])
+        cmap = ListedColormap(REGION_COLORS)
+        norm = BoundaryNorm(np.arange(-0.5, 5.5), cmap.N)
+        present = set()
+        handles_lines = {}
+        for ax, (ptitle, idx) in zip(axes, panels):
+            codes = _grid2d(region_codes(result.verdict(subsystem)), idx, x, y)
+            present |= set(np.unique(codes).tolist())
+            ax.pcolormesh(X, Y, codes, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+            for name, kind in BOUNDARIES[subsystem]:
+                color, lw, label = {"static": (STATIC_COLOR, 1.5, "static boundary (computed)"),
+                                    "dynamic": (DYNAMIC_COLOR, 1.5, "dynamic boundary (computed)"),
+                                    "split": (SPLIT_COLOR, 0.8, "divergence / oscillation divide")}[kind]
+                if name in result.fields and _zero_contour(ax, X, Y, _grid2d(result.fields[name], idx, x, y),
+                                                           colors=color, linewidths=lw):
+                    handles_lines.setdefault(kind, Line2D([], [], color=color, lw=lw, label=label))
+            if overlay_analytic:
+                b = float(result.axes["ballistic_ratio"][idx[3]]) if not isinstance(idx[3], slice) else None
+                for name, label in _analytic_fields(subsystem, b):
+                    if name in result.fields and _zero_contour(
+                            ax, X, Y, _grid2d(result.fields[name], idx, x, y),
+                            colors=ANALYTIC_COLOR, linewidths=1.2, linestyles=[(0, (4, 3))]):
+                        handles_lines.setdefault("analytic", Line2D([], [], color=ANALYTIC_COLOR, lw=1.2,
+                                                                    ls=(0, (4, 3)), label="paper (analytic)"))
+            _set_scales(ax, xscale, yscale)
+            ax.set_xlim(result.axes[x].min(), result.axes[x].max())
+            ax.set_ylim(result.axes[y].min(), result.axes[y].max())
+            if ptitle:
+                ax.set_title(ptitle)
+        for ax in axes.reshape(rows, cols)[-1]:
+            ax.set_xlabel(LABELS[x])
+        for ax in axes.reshape(rows, cols)[:, 0]:
+            ax.set_ylabel(LABELS[y])
+        handles = [Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
+                   for i in range(5) if i < 4 or i in present]
+        handles += [handles_lines[k] for k in ("static", "dynamic", "split", "analytic") if k in handles_lines]
+        fig.legend(handles=handles, loc="outside lower center", ncol=3, frameon=False)
+        fig.suptitle(title or f"{subsystem.capitalize()} stability" + (f", {fixed}" if fixed else ""))
+    return fig
+
+
+def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "combined", *,
+                     title: str | None = None, xscale: str = "linear", yscale: str = "linear") -> Figure:
+    """Largest real part of the non-structural eigenvalues, diverging colours centred at 0."""
+    name = {"combined": "growth_rate", "longitudinal": "growth_rate_longitudinal",
+            "lateral": "growth_rate_lateral"}[subsystem]
+    field = result.fields[name]
+    with style():
+        panels, rows, cols, fixed = _panels(result, x, y)
+        fig, axes = _new_figure(rows, cols, panel=(4.6, 3.6))
+        X, Y = np.meshgrid(result.axes[x], result.axes[y])
+        finite = np.abs(field[np.isfinite(field)])
+        vmax = float(np.percentile(finite, 99)) if finite.size else 1.0
+        norm = Normalize(-max(vmax, 1e-12), max(vmax, 1e-12))
+        mesh = None
+        for ax, (ptitle, idx) in zip(axes, panels):
+            Z = _grid2d(field, idx, x, y)
+            mesh = ax.pcolormesh(X, Y, Z, cmap="RdBu_r", norm=norm, shading="nearest", rasterized=True)
+            _zero_contour(ax, X, Y, Z, colors="k", linewidths=1.2)
+            _set_scales(ax, xscale, yscale)
+            ax.set_xlim(result.axes[x].min(), result.axes[x].max())
+            ax.set_ylim(result.axes[y].min(), result.axes[y].max())
+            if ptitle:
+                ax.set_title(ptitle)
+        for ax in axes.reshape(rows, cols)[-1]:
+            ax.set_xlabel(LABELS[x])
+        for ax in axes.reshape(rows, cols)[:, 0]:
+            ax.set_ylabel(LABELS[y])
+        cb = fig.colorbar(mesh, ax=list(axes), extend="both", shrink=0.9)
+        cb.set_label(r"largest Re $\lambda$ [g/v]  (black: 0)")
+        fig.suptitle(title or f"{subsystem.capitalize()} growth rate" + (f", {fixed}" if fixed else ""))
+    return fig
+
+
+def critical_length_plot(curves: CriticalLengthCurves, subsystem: str = "combined", *,
+                         title: str | None = None) -> Figure:
+    """ℓ̂c against D/W on log axes (Fig. 3); lateral solid, longitudinal dashed when b ≠ 1."""
+    with style():
+        fig = Figure(figsize=(6.0, 4.6))
+        ax = fig.subplots()
+        colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
+        for k, (m, b) in enumerate(zip(curves.mass_ratio, curves.ballistic_ratio)):
+            c = colors[k % len(colors)]
+            tag = rf"$\hat{{m}}$ = {_fmt(m)}" + (f", b = {_fmt(b)}" if len(set(curves.ballistic_ratio)) > 1 or b != 1
+                                                  else "")
+            if b == 1 or subsystem == "lateral":
+                what = "lateral = longitudinal (b = 1)" if b == 1 and subsystem != "lateral" else "lateral"
+                ax.plot(curves.drag_weight, curves.lateral[k], color=c, label=f"{tag}: {what}, Eq. (13)")
+            else:
+                if subsystem in ("lateral", "combined"):
+                    ax.plot(curves.drag_weight, curves.lateral[k], color=c, label=f"{tag}: lateral, Eq. (13)/(17)")
+                if subsystem in ("longitudinal", "combined"):
+                    ax.plot(curves.drag_weight, curves.longitudinal[k], color=c, ls=(0, (5, 3)),
+                            label=f"{tag}: longitudinal")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlim(curves.drag_weight.min(), curves.drag_weight.max())
+        ax.set_xlabel(LABELS["drag_weight"])
+        ax.set_ylabel(r"critical length $\hat{\ell}_c = \ell_c g/v^2$")
+        ax.grid(True, which="both", lw=0.3, color="0.85")
+        ax.text(0.97, 0.95, "statically unstable above", transform=ax.transAxes, ha="right", va="top")
+        ax.text(0.03, 0.05, "stable below", transform=ax.transAxes, ha="left", va="bottom")
+        ax.legend(loc="lower left", bbox_to_anchor=(0.0, 0.1), frameon=False)
+        ms = sorted(set(curves.mass_ratio.tolist()))
+        fig.suptitle(title or "Critical length vs drag-to-weight ratio" +
+                     (rf", $\hat{{m}}$ = {_fmt(ms[0])}" if len(ms) == 1 else ""))
+    return fig
+
+
+FT = 0.3048
+KT = 1852.0 / 3600.0
+
+
+def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", subsystem: str = "combined",
+                               overlay_analytic: bool = True, title: str | None = None) -> Figure:
+    """Dimensional ℓc [ft] against airspeed [kt], Eq. (18), with its asymptote and the vehicle's point."""
+    with style():
+        fig = Figure(figsize=(6.0, 4.6))
+        ax = fig.subplots()
+        v = curves.speed / KT
+        b1 = curves.ballistic_ratio == 1.0
+        if subsystem in ("lateral", "combined") or b1:
+            ax.plot(v, curves.lateral / FT, color="C0",
+                    label="Eq. (18): lateral" + (" = longitudinal (b = 1)" if b1 and subsystem != "lateral" else ""))
+        if not b1 and subsystem in ("longitudinal", "combined"):
+            ax.plot(v, curves.longitudinal / FT, color="C1", ls=(0, (5, 3)),
+                    label=f"longitudinal, b = {_fmt(curves.ballistic_ratio)}")
+        if overlay_analytic:
+            ax.axhline(curves.asymptote / FT, color="0.35", ls=(0, (4, 3)), lw=1.0,
+                       label=f"asymptote (M+m)/$K_L$ = {curves.asymptote / FT:.0f} ft")
+        ref_v = curves.reference_speed / KT
+        points = [(curves.reference_lateral, "C0")]
+        if not b1 and subsystem in ("longitudinal", "combined"):
+            points.append((curves.reference_longitudinal, "C1"))
+        if subsystem == "longitudinal" and not b1:
+            points = points[1:]
+        for value, color in points:
+            ax.plot([ref_v], [value / FT], "o", color=color, ms=6, mec="k", mew=0.6)
+            ax.annotate(f"{label}, {ref_v:.0f} kt: {value / FT:.0f} ft", (ref_v, value / FT), xytext=(8, 6),
+                        textcoords="offset points", fontsize=8)
+        ax.set_yscale("log")
+        ax.set_xlim(v.min(), v.max())
+        ax.set_xlabel("airspeed v [kt]")
+        ax.set_ylabel(r"critical tether length $\ell_c$ [ft]")
+        ax.grid(True, which="both", lw=0.3, color="0.85")
+        ax.legend(loc="upper right", frameon=False)
+        fig.suptitle(title or f"Critical length vs airspeed, {label}")
+    return fig
+
+
+@contextlib.contextmanager
+def closing(fig):
+    """Release a figure's memory after use (no pyplot registry to clear)."""
+    try:
+        yield fig
+    finally:
+        fig.clear()
