@@ -231,6 +231,134 @@ def critical_length(
         print(f"high-speed asymptote (M+m)/K_L, Eq. (18): ℓ̂ = {out['asymptote']:.4g} in units of v²/g at this speed")
 
 
+# --------------------------------------------------------------------------
+# Config-driven commands: validate, chart, sweep
+# --------------------------------------------------------------------------
+PROGRESS_MIN_POINTS = 1_000_000
+
+
+def _progress_bar(total_points):
+    """A rich progress callback when stderr is a TTY and the grid is large, else None."""
+    import contextlib
+
+    if total_points < PROGRESS_MIN_POINTS or not sys.stderr.isatty():
+        return contextlib.nullcontext(None)
+    from rich.progress import Progress
+
+    @contextlib.contextmanager
+    def bar():
+        from rich.console import Console
+
+        with Progress(console=Console(stderr=True), transient=True) as prog:
+            task = prog.add_task("sweeping", total=total_points)
+            yield lambda completed: prog.update(task, completed=completed)
+
+    return bar()
+
+
+@app.command()
+def validate(config: str = typer.Argument(..., help="YAML config file.")):
+    """Check a chart config (schema, values, units) without running it."""
+    from . import config as cfg
+
+    conf, _ = cfg.load(config)
+    kinds = ", ".join(f"{c.name} ({c.kind})" for c in conf.charts)
+    print(f"{config}: OK, {len(conf.charts)} chart(s): {kinds}")
+
+
+@app.command()
+def chart(
+    config: str = typer.Argument(..., help="YAML config file, e.g. configs/paper.yaml."),
+    out: str = typer.Option("outputs", "--out", "-o", help="Output directory."),
+    quiet: bool = typer.Option(False, "--quiet", "-q", help="Do not list the files written."),
+):
+    """Draw every chart of a config: figures, a CSV of the plotted data and a config copy each."""
+    from . import config as cfg
+    from . import pipeline
+
+    conf, raw = cfg.load(config)  # validates every chart before anything is computed or written
+    total = sum(pipeline.grid_size(c) for c in conf.charts)
+    with _progress_bar(total) as update:
+        progress = None
+        if update is not None:
+            base = [0]
+            for c in conf.charts:
+                base.append(base[-1] + pipeline.grid_size(c))
+            progress = lambda i, done, n: update(base[i] + done)  # noqa: E731
+        pipeline.run(conf, raw, out, progress=progress, log=None if quiet else print)
+
+
+RangeOpt = "a number (fixed) or start:stop:num[:log]"
+
+
+@app.command()
+def sweep(
+    config: Optional[str] = typer.Argument(None, help="YAML config with one grid chart (or use the flags)."),
+    mass_ratio: Optional[str] = typer.Option(None, "--mass-ratio", help=f"m̂: {RangeOpt}."),
+    length: Optional[str] = typer.Option(None, "--length", help=f"ℓ̂: {RangeOpt}."),
+    drag_weight: Optional[str] = typer.Option(None, "--drag-weight", help=f"D/W: {RangeOpt}."),
+    ballistic_ratio: Optional[str] = typer.Option(None, "--ballistic-ratio", "-b", help=f"b: {RangeOpt}; default 1."),
+    chart_name: Optional[str] = typer.Option(None, "--chart", help="Which chart of the config (default: the only one)."),
+    out: str = typer.Option("sweep.csv", "--out", "-o", help="CSV file to write ('-' for stdout)."),
+    growth: bool = typer.Option(False, "--growth-rate", help="Add a growth_rate column (eigenvalues; slower)."),
+):
+    """Verdicts on a grid as CSV, without a figure."""
+    import numpy as np
+
+    from . import outputs
+    from . import sweep as sw
+
+    flags = {"mass_ratio": mass_ratio, "length": length, "drag_weight": drag_weight,
+             "ballistic_ratio": ballistic_ratio}
+    if config is not None:
+        if any(v is not None for v in flags.values()):
+            raise InputError("give a config or the parameter flags, not both")
+        from . import config as cfg
+        from . import pipeline
+
+        conf, _ = cfg.load(config)
+        grids = [c for c in conf.charts if isinstance(c, cfg.GridChart)]
+        if chart_name is not None:
+            grids = [c for c in grids if c.name == chart_name]
+            if not grids:
+                raise InputError(f"{config}: no grid chart named {chart_name!r}")
+        elif len(grids) != 1:
+            raise InputError(f"{config}: has {len(grids)} grid charts; choose one with --chart NAME")
+        values = [pipeline.axis_values(getattr(grids[0].grid, p)) for p in cfg.PARAMETERS]
+    else:
+        values = []
+        for name, text in flags.items():
+            if text is None:
+                if name == "ballistic_ratio":
+                    values.append(np.array([1.0]))
+                    continue
+                raise InputError(f"--{name.replace('_', '-')} is needed (a number or start:stop:num)")
+            try:
+                v = np.atleast_1d(sw.parse_range(text, name.replace("_", "-")))
+            except ValueError as exc:
+                raise InputError(str(exc)) from None
+            lo_ok = (v >= 0) if name == "drag_weight" else (v > 0)
+            if not lo_ok.all():
+                raise InputError(f"--{name.replace('_', '-')} must be {'>= 0' if name == 'drag_weight' else '> 0'} "
+                                 f"(got {v.min():g})")
+            values.append(v)
+    total = int(np.prod([len(v) for v in values]))
+    fields = ("growth_rate",) if growth else ()
+    with _progress_bar(total) as update:
+        progress = None if update is None else (lambda done, n: update(done))
+        result = sw.sweep_response(*values, fields=fields, progress=progress)
+    if out == "-":
+        sw.write_grid_csv(sys.stdout, result, fields=fields)
+        return
+    from pathlib import Path
+
+    path = Path(out)
+    outputs.ensure_directory(path.parent if str(path.parent) else ".")
+    with outputs.atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
+        rows = sw.write_grid_csv(fh, result, fields=fields)
+    print(f"{out}: {rows} rows", file=sys.stderr)
+
+
 def main(argv=None):
     """Entry point: runs the app and turns every user error into one line."""
     try:  # typer >= 0.22 vendors its own click

@@ -1,0 +1,22 @@
+version: 1
+charts:
+- name: fig2b
+  kind: stability-region
+  subsystem: longitudinal
+  title: Fig. 2b  Longitudinal stability, b = 1, D/W = 1.0
+  grid:
+    mass_ratio:
+      start: 0.02
+      stop: 3
+      num: 161
+    length:
+      start: 0.1
+      stop: 20
+      num: 161
+    drag_weight: 1.0
+    ballistic_ratio: 1
+  x: length
+  y: mass_ratio
+  overlay_analytic: true
+  formats:
+  - png

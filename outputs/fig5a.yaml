@@ -1,0 +1,21 @@
+version: 1
+charts:
+- name: fig5a
+  kind: stability-region
+  subsystem: lateral
+  title: Fig. 5a  Lateral stability, D/W = 0.1
+  grid:
+    mass_ratio:
+      start: 0.02
+      stop: 3
+      num: 161
+    length:
+      start: 1
+      stop: 800
+      num: 161
+    drag_weight: 0.1
+  x: length
+  y: mass_ratio
+  overlay_analytic: true
+  formats:
+  - png
