@@ -255,7 +255,7 @@ class GridChart(ChartBase):
         for axis in ("x", "y"):
             name = getattr(self, axis)
             if name is not None and name not in ranges:
-                raise PydanticCustomError("located", "{name!r} is not a range in grid (ranges: {r})",
+                raise PydanticCustomError("located", "'{name}' is not a range in grid (ranges: {r})",
                                           {"loc": (axis,), "name": name, "r": ", ".join(ranges)})
         npanels = 1
         for p in self.grid.lists():
@@ -454,7 +454,7 @@ class Config(Strict):
         seen = set()
         for i, chart in enumerate(self.charts):
             if chart.name in seen:
-                raise PydanticCustomError("located", "duplicate chart name {name!r}",
+                raise PydanticCustomError("located", "duplicate chart name '{name}'",
                                           {"loc": ("charts", i, "name"), "name": chart.name})
             seen.add(chart.name)
         return self
