@@ -57,12 +57,12 @@ def build_reference():
     return lib
 
 
-def reference_classify(lib, axes, lon, lat):
+def reference_classify(lib, axes, lon, lat, both):
     ptr = lambda a: a.ctypes.data_as(ctypes.c_void_p)  # noqa: E731
     args = []
     for a in axes:
         args += [ptr(a), ctypes.c_long(a.size)]
-    lib.classify_grid(*args, ptr(lon), ptr(lat))
+    lib.classify_grid(*args, ptr(lon), ptr(lat), ptr(both))
 
 
 def cli_seconds(args, repeat=5):
@@ -108,17 +108,17 @@ def main():
     n = int(np.prod([a.size for a in axes]))
     mesh = np.meshgrid(*axes, indexing="ij")
     lon = np.empty((axes[2].size, axes[3].size, axes[0].size, axes[1].size), np.uint8)
-    lat = np.empty_like(lon)
+    lat, both = np.empty_like(lon), np.empty_like(lon)
 
     t_eig = best_of(lambda: stability.eig_verdicts(*mesh), max(1, rep // 2))
     t_np = best_of(lambda: stability.hurwitz_verdicts(*mesh), rep)
-    kernels.classify_grid(*axes, out=(lon, lat))  # compile or load from cache
-    t_fast = best_of(lambda: kernels.classify_grid(*axes, out=(lon, lat)), rep * 4)
+    kernels.classify_grid(*axes, out=(lon, lat, both))  # compile or load from cache
+    t_fast = best_of(lambda: kernels.classify_grid(*axes, out=(lon, lat, both)), rep * 4)
     lib = build_reference()
-    ref_lon, ref_lat = np.empty_like(lon), np.empty_like(lat)
-    t_c = best_of(lambda: reference_classify(lib, axes, ref_lon, ref_lat), rep * 4) if lib else float("nan")
+    ref = [np.empty_like(lon) for _ in range(3)]
+    t_c = best_of(lambda: reference_classify(lib, axes, *ref), rep * 4) if lib else float("nan")
     if lib:  # same test, same answers
-        assert np.array_equal(ref_lon, lon) and np.array_equal(ref_lat, lat)
+        assert all(np.array_equal(r, a) for r, a in zip(ref, (lon, lat, both)))
 
     s4, peak = sweep_4d(30 if args.quick else 100)
     res = {

@@ -32,9 +32,14 @@ static inline uint8_t cubic(double a2, double a1, double a0, double tol2, double
     return code;
 }
 
-/* lon, lat: [nt][nb][nm][nl] */
+static inline uint8_t combine(uint8_t lon, uint8_t lat) {
+    uint8_t unstable = (lon | lat) & 3;
+    return unstable ? unstable : (lon | lat) & 4;
+}
+
+/* lon, lat, both: [nt][nb][nm][nl] */
 void classify_grid(const double *m_ax, long nm, const double *l_ax, long nl, const double *t_ax, long nt,
-                   const double *b_ax, long nb, uint8_t *lon, uint8_t *lat) {
+                   const double *b_ax, long nb, uint8_t *lon, uint8_t *lat, uint8_t *both) {
     long idx = 0;
     for (long it = 0; it < nt; ++it)
         for (long ib = 0; ib < nb; ++ib)
@@ -51,8 +56,11 @@ void classify_grid(const double *m_ax, long nm, const double *l_ax, long nl, con
                 for (long il = 0; il < nl; ++il, ++idx) {
                     double w2 = k / l_ax[il];
                     double a1 = w2 + k1, a0 = g0 * ((b + m) * w2 - k0);
-                    lon[idx] = cubic(a2, a1, a0, tol2, R * (w2 + t1), R * g0 * ((b + m) * w2 + k0));
-                    lat[idx] = quadratic(c1, w2 - mt2, tolc1, R * (w2 + mt2));
+                    uint8_t vlon = cubic(a2, a1, a0, tol2, R * (w2 + t1), R * g0 * ((b + m) * w2 + k0));
+                    uint8_t vlat = quadratic(c1, w2 - mt2, tolc1, R * (w2 + mt2));
+                    lon[idx] = vlon;
+                    lat[idx] = vlat;
+                    both[idx] = combine(vlon, vlat);
                 }
             }
 }

@@ -15,10 +15,11 @@ def test_grid_kernel_agrees_with_eigenvalues_on_random_grids(rng):
     for _ in range(3):
         ax = [np.sort(np.exp(rng.uniform(np.log(lo), np.log(hi), n))) for lo, hi, n in
               ((0.02, 5, 17), (0.05, 100, 23), (0.01, 5, 11), (0.05, 20, 7))]
-        lon, lat = kernels.classify_grid(*ax)
+        lon, lat, both = kernels.classify_grid(*ax)
         e_lon, e_lat = stability.eig_verdicts(*_grid(ax))
         np.testing.assert_array_equal(lon, e_lon)
         np.testing.assert_array_equal(lat, e_lat)
+        np.testing.assert_array_equal(both, stability.combine(e_lon, e_lat))
         assert len(np.unique(lon)) >= 3
 
 
@@ -33,7 +34,7 @@ def test_grid_kernel_agrees_near_static_boundaries(rng):
                 lengths = np.sort(np.concatenate([lc * (1 + np.array([-1e-9, -1e-12, 1e-12, 1e-9])),
                                                   lcl * (1 + np.array([-1e-9, 1e-9]))]))
                 ax = [np.array([mi]), lengths, np.array([ti]), np.array([b])]
-                lon, lat = kernels.classify_grid(*ax)
+                lon, lat, both = kernels.classify_grid(*ax)
                 e_lon, e_lat = stability.eig_verdicts(*_grid(ax))
                 far = np.abs(lengths / lc - 1) > 1e-10
                 np.testing.assert_array_equal(lon.ravel()[far], e_lon.ravel()[far])
@@ -48,7 +49,7 @@ def test_grid_kernel_agrees_near_dynamic_boundaries():
         m = np.sort(np.concatenate([mc * (1 + np.array([-1e-9, 1e-9])), 1 + np.array([-1e-9, 1e-9])]))
         lengths = 0.5 * analytic.critical_length(m.max(), t) * np.array([0.1, 0.5, 0.9])
         ax = [m, lengths, np.array([t]), np.array([1.0])]
-        lon, lat = kernels.classify_grid(*ax)
+        lon, lat, both = kernels.classify_grid(*ax)
         e_lon, e_lat = stability.eig_verdicts(*_grid(ax))
         np.testing.assert_array_equal(lon, e_lon)
         np.testing.assert_array_equal(lat, e_lat)
@@ -58,7 +59,7 @@ def test_grid_kernel_agrees_near_dynamic_boundaries():
 def test_kernels_reproduce_the_numpy_closed_form_bit_for_bit(rng):
     ax = [np.geomspace(0.02, 5, 31), np.geomspace(0.05, 100, 37), np.geomspace(0.01, 5, 13),
           np.geomspace(0.05, 20, 5)]
-    lon, lat = kernels.classify_grid(*ax)
+    lon, lat, both = kernels.classify_grid(*ax)
     h_lon, h_lat = stability.hurwitz_verdicts(*_grid(ax))
     np.testing.assert_array_equal(lon, h_lon)
     np.testing.assert_array_equal(lat, h_lat)
@@ -72,6 +73,6 @@ def test_kernels_reproduce_the_numpy_closed_form_bit_for_bit(rng):
 
 def test_exact_special_points():
     # Case II (D/W = 0) is marginal in both; m̂ = 1 exactly is the lateral dynamic boundary
-    lon, lat = kernels.classify_grid([0.5, 1.0], [2.0], [0.0, 0.5], [1.0])
+    lon, lat, both = kernels.classify_grid([0.5, 1.0], [2.0], [0.0, 0.5], [1.0])
     assert lon[0, 0, 0, 0] == stability.MARGINAL and lat[0, 0, 0, 0] == stability.MARGINAL
     assert lat[1, 0, 1, 0] == stability.MARGINAL

@@ -302,6 +302,7 @@ def sweep(
     chart_name: Optional[str] = typer.Option(None, "--chart", help="Which chart of the config (default: the only one)."),
     out: str = typer.Option("sweep.csv", "--out", "-o", help="CSV file to write ('-' for stdout)."),
     growth: bool = typer.Option(False, "--growth-rate", help="Add a growth_rate column (eigenvalues; slower)."),
+    engine: str = typer.Option("auto", "--engine", help="auto, compiled, hurwitz or eig (all give the same verdicts)."),
 ):
     """Verdicts on a grid as CSV, without a figure."""
     import numpy as np
@@ -338,16 +339,18 @@ def sweep(
                 v = np.atleast_1d(sw.parse_range(text, name.replace("_", "-")))
             except ValueError as exc:
                 raise InputError(str(exc)) from None
-            lo_ok = (v >= 0) if name == "drag_weight" else (v > 0)
+            lo_ok = np.isfinite(v) & ((v >= 0) if name == "drag_weight" else (v > 0))
             if not lo_ok.all():
                 raise InputError(f"--{name.replace('_', '-')} must be {'>= 0' if name == 'drag_weight' else '> 0'} "
-                                 f"(got {v.min():g})")
+                                 f"and finite (got {v[~lo_ok][0]:g})")
             values.append(v)
+    if engine not in ("auto", "compiled", "hurwitz", "eig"):
+        raise InputError(f"--engine must be auto, compiled, hurwitz or eig (got {engine!r})")
     total = int(np.prod([len(v) for v in values]))
     fields = ("growth_rate",) if growth else ()
     with _progress_bar(total) as update:
         progress = None if update is None else (lambda done, n: update(done))
-        result = sw.sweep_response(*values, fields=fields, progress=progress)
+        result = sw.sweep_response(*values, fields=fields, progress=progress, engine=engine)
     if out == "-":
         sw.write_grid_csv(sys.stdout, result, fields=fields)
         return

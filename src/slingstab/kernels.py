@@ -70,8 +70,14 @@ def _cubic(a2, a1, a0, tol2, tol1, tol0):
     return code
 
 
-def _grid_body(m_ax, l_ax, t_ax, b_ax, lon, lat):
-    """lon, lat: (nt, nb, nm, nl) uint8, filled in place."""
+@_njit(inline="always")
+def _combine(lon, lat):
+    unstable = (lon | lat) & (STATIC | DYNAMIC)
+    return unstable if unstable != 0 else (lon | lat) & MARGINAL
+
+
+def _grid_body(m_ax, l_ax, t_ax, b_ax, lon, lat, both):
+    """lon, lat, both: (nt, nb, nm, nl) uint8, filled in place."""
     nt, nb, nm, nl = t_ax.size, b_ax.size, m_ax.size, l_ax.size
     R = _ROUNDOFF
     inv_l = 1.0 / l_ax
@@ -98,8 +104,11 @@ def _grid_body(m_ax, l_ax, t_ax, b_ax, lon, lat):
             w2 = k * inv_l[il]
             a1 = w2 + k1
             a0 = g0 * ((b + m) * w2 - k0)
-            lon[it, ib, im, il] = _cubic(a2, a1, a0, tol2, R * (w2 + t1), R * g0 * ((b + m) * w2 + k0))
-            lat[it, ib, im, il] = _quadratic(c1, w2 - mt2, tolc1, R * (w2 + mt2))
+            vlon = _cubic(a2, a1, a0, tol2, R * (w2 + t1), R * g0 * ((b + m) * w2 + k0))
+            vlat = _quadratic(c1, w2 - mt2, tolc1, R * (w2 + mt2))
+            lon[it, ib, im, il] = vlon
+            lat[it, ib, im, il] = vlat
+            both[it, ib, im, il] = _combine(vlon, vlat)
 
 
 def _points_body(m, l, t, b, lon, lat):
@@ -135,21 +144,23 @@ def classify_grid(mass_ratio, length, drag_weight, ballistic_ratio, out=None):
     ----------
     mass_ratio, length, drag_weight, ballistic_ratio : array_like, 1-D
         Axis values of m̂, ℓ̂, D/W, b [-] (length-1 axes for fixed values).
-    out : tuple of two uint8 arrays, shape (n_D/W, n_b, n_m̂, n_ℓ̂), optional
-        Where to write, to reuse memory across chunks.
+    out : tuple of three uint8 arrays, shape (n_D/W, n_b, n_m̂, n_ℓ̂), optional
+        Where to write (longitudinal, lateral, combined): lets a sweep fill
+        one D/W slice at a time.
 
     Returns
     -------
-    longitudinal, lateral : ndarray of uint8, shape (n_m̂, n_ℓ̂, n_D/W, n_b)
+    longitudinal, lateral, combined : ndarray of uint8, shape (n_m̂, n_ℓ̂, n_D/W, n_b)
         Views in the argument order (stored with ℓ̂ innermost).
     """
     axes = [np.ascontiguousarray(np.atleast_1d(np.asarray(a, dtype=float))) for a in
             (mass_ratio, length, drag_weight, ballistic_ratio)]
     m, l, t, b = axes
     shape = (t.size, b.size, m.size, l.size)
-    lon, lat = out if out is not None else (np.empty(shape, np.uint8), np.empty(shape, np.uint8))
-    _grid(m, l, t, b, lon, lat)
-    return lon.transpose(2, 3, 0, 1), lat.transpose(2, 3, 0, 1)
+    if out is None:
+        out = tuple(np.empty(shape, np.uint8) for _ in range(3))
+    _grid(m, l, t, b, *out)
+    return tuple(a.transpose(2, 3, 0, 1) for a in out)
 
 
 def classify_points(mass_ratio, length, drag_weight, ballistic_ratio):

@@ -24,6 +24,12 @@ def ensure_directory(directory) -> Path:
     return d
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
 @contextlib.contextmanager
 def atomic_path(path, suffix=None):
     """Yield a temporary path beside ``path``; rename it over ``path`` on success.
@@ -34,6 +40,7 @@ def atomic_path(path, suffix=None):
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=suffix or path.suffix or ".tmp", dir=path.parent)
     os.close(fd)
+    os.chmod(tmp, 0o666 & ~_umask())  # mkstemp's 0600 is for secrets, not figures
     try:
         yield Path(tmp)
         os.replace(tmp, path)

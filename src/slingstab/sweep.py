@@ -10,12 +10,14 @@ the continuous fields that the charts contour come from
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
 import numpy as np
 
 from . import analytic, model, stability
+from .errors import InputError
 
 PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio")
 CHUNK_SIZE = 2_000_000
@@ -119,6 +121,41 @@ def _fields(names, m, l, t, b, lon, lat):
     return {k: out[k] for k in names}
 
 
+#: Grids at least this large use the compiled kernel when ``engine="auto"``;
+#: below it numpy is fast enough and numba's import is not worth paying.
+COMPILED_THRESHOLD = 1_000_000
+#: Refuse grids whose results would not fit in this share of physical memory.
+MEMORY_SHARE = 0.5
+
+
+def physical_memory() -> int:
+    """Bytes of physical memory (a conservative 4 GiB where it cannot be read)."""
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (ValueError, OSError, AttributeError):  # pragma: no cover
+        return 4 << 30
+
+
+def result_bytes(total: int, n_fields: int = 0) -> int:
+    """Memory a sweep result takes: three uint8 verdicts plus float64 fields per point."""
+    return total * (3 + 8 * n_fields)
+
+
+def _resolve_engine(engine, total):
+    if engine == "auto":
+        from . import kernels
+
+        return "compiled" if kernels.available() and total >= COMPILED_THRESHOLD else "hurwitz"
+    if engine == "compiled":
+        from . import kernels
+
+        if not kernels.available():
+            raise InputError("the compiled engine needs numba (pip install numba)")
+    elif engine not in stability.ENGINES:
+        raise ValueError(f"unknown engine {engine!r}")
+    return engine
+
+
 def sweep_response(
     mass_ratio,
     length,
@@ -126,9 +163,10 @@ def sweep_response(
     ballistic_ratio=1.0,
     *,
     fields: tuple[str, ...] = (),
-    engine: str = "hurwitz",
+    engine: str = "auto",
     chunk_size: int = CHUNK_SIZE,
     progress: Optional[Callable[[int, int], None]] = None,
+    memory_limit: Optional[int] = None,
 ) -> SweepResult:
     """Verdicts on the Cartesian product of the four parameter arrays.
 
@@ -138,13 +176,23 @@ def sweep_response(
         m̂ > 0, ℓ̂ > 0, D/W ≥ 0, b > 0 [-]; a number is a fixed value.
     fields : tuple of str
         Continuous fields to return too, see :data:`FIELDS`.
-    engine : {"hurwitz", "eig"}
-        Verdict engine of :func:`slingstab.stability.verdicts`.
+    engine : {"auto", "compiled", "hurwitz", "eig"}
+        ``"compiled"``: the numba grid kernel (:mod:`slingstab.kernels`);
+        ``"hurwitz"``, ``"eig"``: :func:`slingstab.stability.verdicts`;
+        ``"auto"``: compiled for grids of at least :data:`COMPILED_THRESHOLD`
+        points when numba is installed, else hurwitz.  All give the same verdicts.
     chunk_size : int
-        Points evaluated at once (bounds the memory of the batched linear
-        algebra, not of the result).
+        Points evaluated at once by the numpy engines (bounds the memory of
+        the batched linear algebra, not of the result).
     progress : callable(done, total), optional
         Called after each chunk.
+    memory_limit : int, optional
+        Bytes the result may take; default half the physical memory.
+
+    Raises
+    ------
+    InputError
+        The result would not fit in ``memory_limit``; the message gives the size.
 
     Returns
     -------
@@ -156,15 +204,30 @@ def sweep_response(
     axes = {p: _axis(v, p) for p, v in zip(PARAMETERS, (mass_ratio, length, drag_weight, ballistic_ratio))}
     shape = tuple(len(a) for a in axes.values())
     total = int(np.prod(shape))
+    need = result_bytes(total, len(fields))
+    limit = int(MEMORY_SHARE * physical_memory()) if memory_limit is None else int(memory_limit)
+    if need > limit:
+        raise InputError(
+            f"a grid of {total:,} points needs {need / 2**30:.1f} GiB for its results, more than the "
+            f"{limit / 2**30:.1f} GiB allowed; lower the resolution or split the sweep"
+        )
+    engine = _resolve_engine(engine, total)
+    if engine == "compiled" and not fields:
+        return _compiled_grid(axes, shape, progress)
     lon = np.empty(total, dtype=np.uint8)
     lat = np.empty(total, dtype=np.uint8)
     out_fields = {f: np.empty(total) for f in fields}
     chunk = max(1, int(chunk_size))
+    if engine == "compiled":
+        from . import kernels
     for start in range(0, total, chunk):
         stop = min(total, start + chunk)
         idx = np.unravel_index(np.arange(start, stop), shape)
         m, l, t, b = (axes[p][i] for p, i in zip(PARAMETERS, idx))
-        lo, la, _ = stability.verdicts(m, l, t, b, engine=engine)
+        if engine == "compiled":
+            lo, la = kernels.classify_points(m, l, t, b)
+        else:
+            lo, la, _ = stability.verdicts(m, l, t, b, engine=engine)
         lon[start:stop], lat[start:stop] = lo, la
         for name, value in _fields(fields, m, l, t, b, lo, la).items():
             out_fields[name][start:stop] = value
@@ -178,6 +241,23 @@ def sweep_response(
         combined=stability.combine(lon, lat),
         fields={k: v.reshape(shape) for k, v in out_fields.items()},
     )
+
+
+def _compiled_grid(axes, shape, progress):
+    """Verdicts only, by the compiled kernel, one D/W slice at a time."""
+    from . import kernels
+
+    n_m, n_l, n_t, n_b = shape
+    stored = (n_t, n_b, n_m, n_l)
+    out = tuple(np.empty(stored, np.uint8) for _ in range(3))
+    m, l, t, b = (axes[p] for p in PARAMETERS)
+    per_slice = n_b * n_m * n_l
+    for it in range(n_t):
+        kernels.classify_grid(m, l, t[it:it + 1], b, out=tuple(a[it:it + 1] for a in out))
+        if progress is not None:
+            progress((it + 1) * per_slice, n_t * per_slice)
+    lon, lat, both = (a.transpose(2, 3, 0, 1) for a in out)
+    return SweepResult(axes=axes, longitudinal=lon, lateral=lat, combined=both, fields={})
 
 
 # --------------------------------------------------------------------------
