@@ -513,10 +513,58 @@ def _message(err) -> tuple[tuple, str]:
     return loc, msg
 
 
-def parse_yaml(text: str, filename: str = "<config>"):
-    """YAML text → LineDict; syntax errors become located InputErrors."""
+#: A config larger than this is refused before it is parsed.
+MAX_CONFIG_BYTES = 1 << 20
+#: Most YAML nodes a config may expand to once aliases are followed.
+MAX_NODES = 100_000
+
+
+def _expanded_nodes(root) -> int:
+    """Number of nodes after alias expansion, without expanding (memoized on node identity)."""
+    sizes: dict[int, int] = {}
+    stack = [(root, False)]
+    while stack:
+        node, done = stack.pop()
+        if id(node) in sizes:
+            continue
+        if isinstance(node, yaml.MappingNode):
+            children = [n for pair in node.value for n in pair]
+        elif isinstance(node, yaml.SequenceNode):
+            children = list(node.value)
+        else:
+            sizes[id(node)] = 1
+            continue
+        if done:
+            sizes[id(node)] = min(1 + sum(sizes[id(c)] for c in children), MAX_NODES + 1)
+        else:
+            stack.append((node, True))
+            stack.extend((c, False) for c in children if id(c) not in sizes)
+    return sizes[id(root)]
+
+
+def _load_yaml(text: str):
+    loader = LineLoader(text)
     try:
-        raw = yaml.load(text, Loader=LineLoader)  # noqa: S506 - SafeLoader subclass
+        node = loader.get_single_node()
+        if node is None:
+            return None
+        n = _expanded_nodes(node)
+        if n > MAX_NODES:
+            raise InputError(f"{{file}}:{node.start_mark.line + 1}: the config expands to more than {MAX_NODES:,} "
+                             f"YAML nodes (nested aliases?); refused")
+        return loader.construct_document(node)
+    finally:
+        loader.dispose()
+
+
+def parse_yaml(text: str, filename: str = "<config>"):
+    """YAML text → LineDict; syntax errors become located InputErrors.
+
+    Safe loading only (no Python tags); alias bombs are refused after
+    composing, before anything is built.
+    """
+    try:
+        raw = _load_yaml(text)
     except InputError as exc:
         raise InputError(str(exc).replace("{file}", filename)) from None
     except yaml.MarkedYAMLError as exc:
@@ -554,6 +602,10 @@ def load(path) -> tuple[Config, Any]:
     """
     path = Path(path)
     try:
+        size = path.stat().st_size
+        if size > MAX_CONFIG_BYTES:
+            raise InputError(f"{path.name}: {size / 2**20:.1f} MiB is too large for a config "
+                             f"(at most {MAX_CONFIG_BYTES >> 20} MiB)")
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise InputError(f"config file not found: {str(path)!r}") from None
