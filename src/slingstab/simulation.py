@@ -1,0 +1,720 @@
+"""Nonlinear time simulation that checks the linear stability predictions.
+
+The first-principles model :func:`slingstab.nonlinear.rhs` (two point masses,
+rigid tether, square-law drag, no linearization) is integrated with
+:func:`scipy.integrate.solve_ivp` from the trim state plus a small
+perturbation.  The growth/decay rate and the frequency of the response are
+then *measured* from the time history and set beside the dominant
+eigenvalue of the linear subsystem the perturbation excites.
+
+Measurement
+-----------
+Each subsystem has one structural zero eigenvalue: a rigid motion that is
+itself an equilibrium (a steady speed/descent change, a heading change).
+Its contribution to any state is a constant, so it is removed exactly, and
+without any tolerance, by working with the *time derivatives* of the
+subsystem's states (evaluated from the equations of motion at every sample):
+for the longitudinal set the derivatives of [v, γ, θ, θ̇], for the lateral
+set those of [φ, λ, λ̇].  What is left is a sum of damped or growing
+exponentials, one per non-structural mode.  Their exponents are identified
+jointly from all these signals, sampled uniformly, by the matrix-pencil
+method (Hua & Sarkar 1990): the number of exponents is the subsystem's
+order minus one, capped at the numerical rank of the data.  The measured
+dominant eigenvalue is the identified exponent with the largest real part
+among those that contribute visibly to the response.  The fit's relative
+RMS residual is reported as a quality figure.
+
+Units: everything is computed in the paper's units (helicopter mass M,
+gravity g and trim speed v all 1; time unit v/g, length unit v²/g).  With
+``dimensional=True`` durations, q and r are taken and rates, times and
+lengths are reported in seconds, rad/s and metres via the scales of
+:class:`slingstab.model.Nondimensional`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import nonlinear, stability
+from .errors import InputError
+
+#: Perturbation names, what they mean and which subsystem they excite.
+PERTURBATIONS = {
+    "u": ("fractional speed change Δv/v", "longitudinal"),
+    "gamma": ("flight-path angle γ [rad]", "longitudinal"),
+    "delta": ("tether polar angle θ - θe [rad]", "longitudinal"),
+    "q": ("tether polar rate θ̇ [rad per time unit]", "longitudinal"),
+    "phi": ("heading φ [rad]", "lateral"),
+    "epsilon": ("tether azimuth λ - π [rad]", "lateral"),
+    "r": ("tether azimuth rate λ̇ [rad per time unit]", "lateral"),
+}
+METHODS = ("DOP853", "RK45", "RK23", "Radau", "BDF", "LSODA")
+
+# state index in nonlinear.STATE of each perturbation
+_INDEX = {"u": 0, "gamma": 1, "phi": 2, "delta": 3, "epsilon": 4, "q": 5, "r": 6}
+# states whose derivatives carry the non-structural modes of each subsystem
+_SIGNALS = {"longitudinal": (0, 1, 3, 5), "lateral": (2, 4, 6)}
+_ORDER = {"longitudinal": 3, "lateral": 2}  # non-structural modes per subsystem
+# The lateral rigid motion (a heading change) is an exact equilibrium; the
+# longitudinal one (a steady speed/descent change) only to first order, so
+# its second-order drift is differenced out (see _measure).
+_DIFFERENCES = {"longitudinal": 2, "lateral": 0}
+# Extra exponents allowed in the fit for nonlinear content (harmonics, drift).
+_EXTRA_ORDER = 3
+_DOMAIN = {"longitudinal": "state", "lateral": "derivative"}
+_DOMINANT_SHARE = 0.1
+_LINEAR_LIMIT = 0.02  # rad or fraction of speed
+_SIGNAL_NAMES = {"longitudinal": ("v̇", "γ̇", "θ̇", "θ̈"), "lateral": ("φ̇", "λ̇", "λ̈")}
+
+# validity limits of the minimal coordinates
+_THETA_MARGIN = 1e-3  # rad from the poles of the tether sphere
+_MIN_SPEED = 0.05  # fraction of the trim speed
+
+
+def parse_perturbations(items) -> dict[str, float]:
+    """``["delta=0.01", "u=0.005,phi=0.02"]`` -> ``{"delta": 0.01, "u": 0.005, "phi": 0.02}``.
+
+    Raises
+    ------
+    InputError
+        Unknown name, missing ``=``, a value that is not a finite number, or
+        a name given twice.
+    """
+    out: dict[str, float] = {}
+    for item in items or ():
+        for part in str(item).split(","):
+            part = part.strip()
+            if not part:
+                continue
+            name, sep, value = part.partition("=")
+            name = name.strip().lower()
+            if not sep:
+                raise InputError(f"--perturb expects NAME=VALUE (got {part!r}); names: {', '.join(PERTURBATIONS)}")
+            if name not in PERTURBATIONS:
+                raise InputError(f"unknown perturbation {name!r}; use one of {', '.join(PERTURBATIONS)}")
+            try:
+                x = float(value)
+            except ValueError:
+                raise InputError(f"--perturb {name}: {value.strip()!r} is not a number") from None
+            if not math.isfinite(x):
+                raise InputError(f"--perturb {name}: value must be finite (got {value.strip()})")
+            if name in out:
+                raise InputError(f"--perturb {name} given twice")
+            out[name] = x
+    return out
+
+
+@dataclass
+class ModeFit:
+    """Measured and predicted dominant mode of one subsystem (paper's time unit).
+
+    Attributes
+    ----------
+    subsystem : str
+        ``"longitudinal"`` or ``"lateral"``.
+    measured : complex or None
+        Dominant identified eigenvalue (Im ≥ 0); None when the response has
+        no non-structural content (a purely rigid perturbation).
+    predicted : complex
+        Dominant non-structural eigenvalue of the linear subsystem (Im ≥ 0).
+    predicted_mode : str
+        Its name, e.g. ``"pendulum oscillation"``.
+    identified : list of complex
+        All identified exponents (Im ≥ 0 of each pair), largest real part first.
+    predicted_all : list of complex
+        All non-structural linear eigenvalues (Im ≥ 0 of each pair).
+    residual : float
+        Relative RMS residual of the exponential fit [-].
+    participation : float
+        Share of the linear initial condition in the dominant mode,
+        |c_dom| / Σ|c_k| over the non-structural modes [-]; small when the
+        perturbation hardly excites the dominant mode.
+    signal_rms : float
+        RMS of the (normalised) derivative signals; 0 for a rigid motion.
+    """
+
+    subsystem: str
+    measured: complex | None
+    predicted: complex
+    predicted_mode: str
+    identified: list = field(default_factory=list)
+    predicted_all: list = field(default_factory=list)
+    residual: float = math.nan
+    participation: float = math.nan
+    signal_rms: float = 0.0
+
+    @property
+    def relative_error(self) -> float:
+        """|λ_measured - λ_predicted| / |λ_predicted| [-]; NaN without a measurement."""
+        if self.measured is None:
+            return math.nan
+        return abs(self.measured - self.predicted) / abs(self.predicted)
+
+    @property
+    def rate_error(self) -> float:
+        """(σ_measured - σ_predicted) / |λ_predicted| [-]."""
+        if self.measured is None:
+            return math.nan
+        return (self.measured.real - self.predicted.real) / abs(self.predicted)
+
+    @property
+    def frequency_error(self) -> float:
+        """(ω_measured - ω_predicted) / |λ_predicted| [-]."""
+        if self.measured is None:
+            return math.nan
+        return (abs(self.measured.imag) - abs(self.predicted.imag)) / abs(self.predicted)
+
+
+@dataclass
+class SimulationResult:
+    """Time histories (paper's units) and the measured-vs-predicted comparison.
+
+    Arrays are sampled uniformly in time.  Angles in radians.  Use
+    :attr:`time_scale` and :attr:`length_scale` (1 unless ``dimensional``) to
+    convert: t [s] = ``time * time_scale``, lengths [m] = ``x * length_scale``,
+    rates [1/s] = ``rate / time_scale``.
+
+    Attributes
+    ----------
+    time : ndarray (N,)
+        t in units of v/g.
+    states : ndarray (7, N)
+        ``[v, γ, φ, θ, λ, θ̇, λ̇]`` (v in units of the trim speed).
+    helicopter_position : ndarray (3, N)
+        Helicopter position (x forward, y right, z down) in units of v²/g.
+    load_position : ndarray (3, N)
+        Load relative to the helicopter, same axes and units.
+    tension : ndarray (N,)
+        Tether tension in units of the helicopter weight M g.
+    fits : dict[str, ModeFit]
+        One entry per excited subsystem.
+    dominant : str
+        The subsystem whose fit is headlined (largest predicted real part
+        among the excited ones).
+    slack : bool
+        The tension reached zero; the integration stopped there.
+    stop_reason : str or None
+        Why the integration ended before ``duration`` (slack or a limit of the
+        model's coordinates), else None.
+    """
+
+    params: tuple
+    perturbation: dict
+    time: np.ndarray
+    states: np.ndarray
+    helicopter_position: np.ndarray
+    load_position: np.ndarray
+    tension: np.ndarray
+    trim: np.ndarray
+    trim_tension: float
+    load_weight: float
+    fits: dict
+    dominant: str
+    duration: float
+    method: str
+    rtol: float
+    atol: float
+    slack: bool = False
+    slack_time: float | None = None
+    stop_reason: str | None = None
+    dimensional: bool = False
+    time_scale: float = 1.0
+    length_scale: float = 1.0
+    nfev: int = 0
+    warnings: list = field(default_factory=list)
+
+    # headline numbers, in the user's units ------------------------------
+    @property
+    def fit(self) -> ModeFit:
+        return self.fits[self.dominant]
+
+    @property
+    def time_unit(self) -> str:
+        return "s" if self.dimensional else "v/g"
+
+    @property
+    def measured_rate(self) -> float:
+        """Measured growth (> 0) or decay (< 0) rate [1/time unit]; NaN if none."""
+        m = self.fit.measured
+        return math.nan if m is None else m.real / self.time_scale
+
+    @property
+    def measured_frequency(self) -> float:
+        """Measured oscillation frequency [rad/time unit]; 0 for a real mode, NaN if none."""
+        m = self.fit.measured
+        return math.nan if m is None else abs(m.imag) / self.time_scale
+
+    @property
+    def predicted_eigenvalue(self) -> complex:
+        """Dominant linear eigenvalue of the excited subsystem [1/time unit]."""
+        return self.fit.predicted / self.time_scale
+
+    @property
+    def tension_min(self) -> float:
+        """Smallest tension over the run, in units of the load weight m g."""
+        return float(self.tension.min() / self.load_weight)
+
+    @property
+    def tension_max(self) -> float:
+        return float(self.tension.max() / self.load_weight)
+
+
+def _predicted(params, subsystem):
+    lon, lat = stability.modes(*params)
+    sub = lon if subsystem == "longitudinal" else lat
+    modes = [m for m in sub.modes if not m.structural]
+    return sub, modes
+
+
+def _modal_coordinates(sub, x0):
+    """Coefficients c of x0 = Σ c_k v_k over all modes (structural first)."""
+    V = np.column_stack([m.shape for m in sub.modes])
+    try:
+        return np.linalg.solve(V, x0.astype(complex))
+    except np.linalg.LinAlgError:
+        return np.linalg.lstsq(V, x0.astype(complex), rcond=None)[0]
+
+
+def _dominant_excitation(sub, x0):
+    """Index (in the non-structural list), share and amplitude of the dominant mode in x0.
+
+    The share is Σ|c| over the dominant mode (both members of a pair) over
+    Σ|c| of all non-structural modes; the amplitude is the largest |angle|
+    or |u| the dominant mode alone puts into the linear response at t = 0.
+    """
+    modes = [m for m in sub.modes if not m.structural]
+    lam = np.array([m.eigenvalue for m in modes])
+    k = max(range(len(lam)), key=lambda i: (lam[i].real, lam[i].imag))
+    c = np.abs(_modal_coordinates(sub, x0)[1:])
+    pair = [i for i in range(len(lam)) if np.isclose(lam[i], np.conj(lam[k])) or i == k]
+    total = c.sum()
+    share = float(c[pair].sum() / total) if total > 0 else 0.0
+    angles = [i for i, s in enumerate(sub.states) if s not in ("q", "r")]
+    amp = float(sum(c[i] * np.max(np.abs(modes[i].shape[angles])) for i in pair))
+    return k, share, amp
+
+
+def _dominant(eigs):
+    """Largest real part; of a complex pair the member with Im > 0."""
+    best = max(eigs, key=lambda z: (round(z.real, 12), abs(z.imag)))
+    return complex(best.real, abs(best.imag))
+
+
+def _upper(eigs):
+    """One member (Im ≥ 0) of each pair, largest real part first."""
+    eigs = np.asarray(eigs, dtype=complex)
+    out = [complex(z.real, abs(z.imag)) for z in eigs if z.imag >= -1e-12 * max(abs(z), 1e-300)]
+    return sorted(out, key=lambda z: -z.real)
+
+
+def matrix_pencil(signals, dt, order, rank_tol=1e-7):
+    """Exponents of a sum of exponentials common to several uniformly sampled signals.
+
+    Parameters
+    ----------
+    signals : ndarray (k, N)
+        Real signals s_j(t_n) = Σ_i c_ji exp(λ_i t_n), t_n = n dt.
+    dt : float
+    order : int
+        Largest number of exponents sought.
+    rank_tol : float
+        Singular values below ``rank_tol`` times the largest are noise; the
+        order is capped at the number above.
+
+    Returns
+    -------
+    eigs : ndarray (≤ order,) complex
+        Identified exponents λ_i (continuous time).
+    """
+    s = np.atleast_2d(np.asarray(signals, dtype=float))
+    k, n = s.shape
+    L = max(order, n // 3)
+    # stacked Hankel matrices: rows (j, i) hold s_j[i : i + L + 1]
+    idx = np.arange(n - L)[:, None] + np.arange(L + 1)[None, :]
+    Y = np.concatenate([sj[idx] for sj in s], axis=0)
+    _, sv, vh = np.linalg.svd(Y, full_matrices=False)
+    if sv[0] == 0:
+        return np.array([], dtype=complex)
+    rank = int(np.sum(sv > rank_tol * sv[0]))
+    M = max(1, min(order, rank))
+    V = vh[:M].conj().T  # (L+1, M)
+    V1, V2 = V[:-1], V[1:]
+    z = np.linalg.eigvals(np.linalg.pinv(V1) @ V2)
+    z = z[np.abs(z) > 0]
+    return np.log(z.astype(complex)) / dt
+
+
+def _measure(time, states, sys, subsystem, mirror=None):
+    """Identify the non-structural exponents of one subsystem from the history.
+
+    ``mirror``: the states of the run started from trim minus the
+    perturbation, on the same time grid.  Half the difference of the two
+    runs' derivatives cancels every even-order nonlinear term exactly
+    (in particular the quadratic forcing of the rigid family), leaving the
+    linear response plus third-order terms.
+    """
+    rows = list(_SIGNALS[subsystem])
+    # measure only while the response is small: stop where any angle or the
+    # fractional speed of the (odd part of the) response exceeds _LINEAR_LIMIT
+    trim = states[:, 0] if mirror is None else 0.5 * (states[:, 0] + mirror[:, 0])
+    dev = states - (trim[:, None] if mirror is None else mirror)
+    dev = dev if mirror is None else 0.5 * dev
+    big = np.nonzero(np.max(np.abs(dev[:5]), axis=0) > _LINEAR_LIMIT)[0]
+    if big.size and big[0] >= 40:
+        n = int(big[0])
+        time, states = time[:n], states[:, :n]
+        mirror = None if mirror is None else mirror[:, :n]
+    if _DOMAIN[subsystem] == "state":
+        ref = sys.trim_state()[:, None] if mirror is None else mirror
+        sig = (states - ref)[rows] * (0.5 if mirror is not None else 1.0)
+    else:
+        deriv = np.array([nonlinear.rhs(0.0, states[:, i], sys) for i in range(states.shape[1])]).T[rows]
+        if mirror is not None:
+            deriv_m = np.array([nonlinear.rhs(0.0, mirror[:, i], sys) for i in range(mirror.shape[1])]).T[rows]
+            sig = 0.5 * (deriv - deriv_m)
+        else:
+            sig = deriv
+    # normalise each signal so that none dominates the fit by its unit
+    rms = np.sqrt(np.mean(sig**2, axis=1))
+    scale = rms.max()
+    if not np.isfinite(scale) or scale < 1e-11:
+        return None, [], math.nan, 0.0
+    keep = rms > 1e-6 * scale
+    sig = sig[keep] / rms[keep, None]
+    # Finite differences annihilate a constant and a linear trend (the slow
+    # second-order drift along the family of rigid motions) and keep every
+    # exponent: Δ e^{λt} = (1 - e^{-λ dt}) e^{λt}.
+    nd = _DIFFERENCES[subsystem]
+    dt = time[1] - time[0]
+    t = time - time[0]
+    eigs = matrix_pencil(np.diff(sig, n=nd, axis=1), dt, _ORDER[subsystem] + _EXTRA_ORDER)
+    # An exponent that changes its term by less than e^0.5 over the whole
+    # window cannot be told from the drift: it is not a mode.
+    eigs = eigs[np.abs(eigs) * t[-1] >= 0.5]
+    if eigs.size == 0:
+        return None, [], math.nan, float(scale)
+    eigs = eigs[eigs.real * t[-1] < 700.0]  # no overflow from a wild exponent
+    if eigs.size == 0:
+        return None, [], math.nan, float(scale)
+    # amplitudes on the undifferenced signals, the drift as a linear trend;
+    # growing terms referred to the end of the window so the basis is ≤ 1
+    t_ref = np.where(eigs.real > 0, t[-1], 0.0)
+    basis = np.column_stack([np.exp(np.outer(t, eigs) - eigs * t_ref), np.ones_like(t), t / t[-1]])
+    coef = np.linalg.lstsq(basis, sig.T.astype(complex), rcond=None)[0]
+    fit = (basis @ coef).real.T
+    residual = float(np.linalg.norm(fit - sig) / np.linalg.norm(sig))
+    amps = coef[: eigs.size].T  # (signals, exponents)
+    # The dominant mode is the one that dominates the end of the window.
+    # Exponents contributing there less than _DOMINANT_SHARE of the largest
+    # are faster-decaying modes and nonlinear harmonics; among the rest the
+    # largest real part is the measurement.
+    # (and contributing at least 1 % somewhere in the window, so that a
+    # small remainder growing out of a decayed response is not taken)
+    growth = np.abs(np.exp(np.outer(t, eigs) - eigs * t_ref))
+    contrib = np.max(np.abs(amps), axis=0) * growth
+    end, peak = contrib[-1], contrib.max(axis=0)
+    seen = peak >= 0.01 * peak.max()
+    visible = seen & (end >= _DOMINANT_SHARE * end[seen].max())
+    measured = _dominant(eigs[visible])
+    return measured, _upper(eigs), residual, float(scale)
+
+
+def default_duration(eigenvalue, amplitude, target=0.01):
+    """A window long enough to measure the dominant mode, short enough to stay linear.
+
+    Parameters
+    ----------
+    eigenvalue : complex
+        Dominant linear eigenvalue (paper's time unit).
+    amplitude : float
+        Initial amplitude of that mode in the linear response (rad or
+        fraction of speed).
+    target : float
+        Amplitude at which a growing run stops.
+
+    Growing: until the dominant mode has grown to ``target``, between 1 and
+    8 e-foldings.  Decaying: 5 time constants or 3 periods, whichever is
+    longer, but at most 8 time constants (later the mode is buried in the
+    integration error and the nonlinear remainder).  Neutral: 5 periods.
+    """
+    sigma, omega = eigenvalue.real, abs(eigenvalue.imag)
+    period = 2 * math.pi / omega if omega > 0 else math.inf
+    if sigma > 1e-9 * abs(eigenvalue):
+        efolds = math.log(target / amplitude) if amplitude > 0 else 8.0
+        return min(max(efolds, 1.0), 8.0) / sigma
+    if sigma < -1e-9 * abs(eigenvalue):
+        return min(max(5.0, 3 * period * -sigma if omega > 0 else 0.0), 8.0) / -sigma
+    return 5 * period if omega > 0 else 20.0
+
+
+def _check_params(params):
+    m, ell, dw, b = (float(x) for x in params)
+    for name, x in (("mass ratio", m), ("length", ell), ("ballistic ratio", b)):
+        if not (math.isfinite(x) and x > 0):
+            raise InputError(f"{name} must be a finite number > 0 (got {x:g})")
+    if not math.isfinite(dw) or dw < 0:
+        raise InputError(f"D/W must be a finite number >= 0 (got {dw:g})")
+    if dw == 0:
+        raise InputError(
+            "D/W = 0 puts the trimmed load straight below the helicopter, where the simulation's spherical "
+            "tether angles are singular; use a small D/W such as 1e-3 (Case II is neutrally stable)"
+        )
+    return m, ell, dw, b
+
+
+def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, unit_name):
+    """solve_ivp of the extended state [minimal coordinates, helicopter position].
+
+    Stops at tether slack (tension = 0), at the poles of the tether angles
+    and at a near-zero speed.  Returns (t, Y, nfev, stop_reason, slack_time).
+    """
+    from scipy.integrate import solve_ivp
+
+    def f(t, y):
+        dy = nonlinear.rhs(t, y[:7], sys)
+        v, gamma, phi = y[0], y[1], y[2]
+        pos = v * np.array([math.cos(gamma) * math.cos(phi), math.cos(gamma) * math.sin(phi), -math.sin(gamma)])
+        return np.concatenate([dy, pos])
+
+    def slack(t, y):
+        return float(nonlinear.forces(sys, y[:7])[2])
+
+    def pole(t, y):  # the tether angles' chart is singular with the load straight below/above
+        return min(y[3] - _THETA_MARGIN, math.pi - _THETA_MARGIN - y[3])
+
+    def stall(t, y):
+        return y[0] - _MIN_SPEED
+
+    for ev in (slack, pole, stall):
+        ev.terminal, ev.direction = True, -1
+
+    Y0 = np.concatenate([y0, np.zeros(3)])
+    if slack(0.0, Y0) <= 0:
+        return np.array([0.0]), Y0[:, None], 0, "tether slack at t = 0", 0.0
+    t_eval = np.linspace(0.0, T, samples)
+    kw = {"max_step": max_step} if max_step else {}
+    sol = solve_ivp(f, (0.0, T), Y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
+                    events=(slack, pole, stall), **kw)
+    if sol.status < 0:
+        raise RuntimeError(f"integration failed: {sol.message}")
+    stop, slack_time = None, None
+    if sol.status == 1:
+        if sol.t_events[0].size:
+            slack_time = float(sol.t_events[0][0])
+            stop = f"tether slack at t = {slack_time * time_unit:.4g} {unit_name}"
+        elif sol.t_events[1].size:
+            stop = "tether angle reached the pole of its coordinates (load straight below/above)"
+        else:
+            stop = "speed fell below 5 % of trim"
+    return sol.t, sol.y, sol.nfev, stop, slack_time
+
+
+def simulate_response(
+    params,
+    perturbation: dict,
+    duration: float | None = None,
+    method: str = "DOP853",
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    *,
+    dimensional: bool = False,
+    samples: int | None = None,
+    max_step: float | None = None,
+    measure_odd: bool = True,
+) -> SimulationResult:
+    """Integrate the nonlinear model from trim plus ``perturbation``.
+
+    Parameters
+    ----------
+    params : model.Nondimensional or tuple
+        (m̂, ℓ̂, D/W, b) and, for a ``Nondimensional``, the scales v/g [s]
+        and v²/g [m].
+    perturbation : dict
+        Initial deviations from trim by name (see :data:`PERTURBATIONS`):
+        u (fraction), gamma, phi, delta, epsilon (rad), q, r (rad per time
+        unit: v/g, or seconds when ``dimensional``).  Empty: delta = 0.001.
+    duration : float, optional
+        Length of the run (time unit as above); default
+        :func:`default_duration`.
+    method, rtol, atol :
+        Passed to :func:`scipy.integrate.solve_ivp`.
+    dimensional : bool
+        Interpret ``duration``, q and r in seconds and report in SI.
+    measure_odd : bool
+        Also integrate from trim minus the perturbation and measure from
+        half the difference of the two runs (cancels even-order nonlinear
+        terms; the time histories returned are those of the + run).
+    samples : int, optional
+        Number of uniform output samples (default: |λ| dt ≈ 0.2 for the
+        fastest linear mode, 400 to 4000).
+
+    Returns
+    -------
+    SimulationResult
+    """
+    m, ell, dw, b = _check_params(params[:4] if isinstance(params, tuple) else params.params)
+    time_scale = float(getattr(params, "unit_time", 1.0)) if dimensional else 1.0
+    length_scale = float(getattr(params, "unit_length", 1.0)) if dimensional else 1.0
+    if method not in METHODS:
+        raise InputError(f"unknown integration method {method!r}; use one of {', '.join(METHODS)}")
+    for name, tol in (("rtol", rtol), ("atol", atol)):
+        if not (math.isfinite(tol) and tol > 0):
+            raise InputError(f"--{name} must be a finite number > 0 (got {tol:g})")
+    perturbation = dict(perturbation or {"delta": 1e-3})
+    for name, x in perturbation.items():
+        if name not in PERTURBATIONS:
+            raise InputError(f"unknown perturbation {name!r}; use one of {', '.join(PERTURBATIONS)}")
+        if not math.isfinite(float(x)):
+            raise InputError(f"perturbation {name} must be finite (got {x})")
+
+    sys = nonlinear.SlungLoad.from_parameters(m, ell, dw, b)
+    trim = sys.trim_state()
+    y0 = trim.copy()
+    for name, x in perturbation.items():
+        x = float(x)
+        if name == "u":
+            y0[0] = trim[0] * (1.0 + x)
+        elif name in ("q", "r"):
+            y0[_INDEX[name]] += x * time_scale  # rad/s -> rad per v/g
+        else:
+            y0[_INDEX[name]] += x
+    if not (y0[0] > _MIN_SPEED and abs(y0[1]) < math.pi / 2 - 1e-3 and _THETA_MARGIN < y0[3] < math.pi - _THETA_MARGIN):
+        raise InputError("the perturbed state is outside the model's range (need v > 0, |γ| < 90°, 0 < θ < 180°)")
+
+    excited = sorted({PERTURBATIONS[n][1] for n, x in perturbation.items() if x != 0.0}) or ["longitudinal"]
+    predicted = {}
+    for sub_name in excited:
+        sub, modes = _predicted((m, ell, dw, b), sub_name)
+        lin = np.array([perturbation.get(s, 0.0) * (time_scale if s in ("q", "r") else 1.0) for s in sub.states])
+        k, share, amp = _dominant_excitation(sub, lin)
+        predicted[sub_name] = ([md.eigenvalue for md in modes], modes[k], share, amp)
+
+    all_lam = [z for lam, *_ in predicted.values() for z in lam]
+    if duration is None:
+        # the excited subsystem whose dominant mode grows fastest sets the window
+        sub_mode = max(predicted.values(), key=lambda e: e[1].eigenvalue.real)
+        T = default_duration(sub_mode[1].eigenvalue, sub_mode[3])
+    else:
+        if not (math.isfinite(duration) and duration > 0):
+            raise InputError(f"--duration must be a finite number > 0 (got {duration:g})")
+        T = float(duration) / time_scale
+    fastest = max(abs(z) for z in all_lam)
+    if samples is None:
+        samples = int(np.clip(math.ceil(5 * fastest * T), 400, 4000))  # |λ| dt ≈ 0.2
+
+    kw = dict(method=method, rtol=rtol, atol=atol, max_step=max_step, time_unit=time_scale,
+              unit_name="s" if dimensional else "v/g")
+    t_eval, Y, nfev, stop, slack_time = _integrate(sys, y0, T, samples, **kw)
+    warnings = []
+    is_slack = slack_time is not None
+    if is_slack:
+        warnings.append(f"tension reached zero ({stop}): the rigid-link model is not valid beyond this point; "
+                        "integration stopped")
+    elif stop:
+        warnings.append(f"integration stopped early: {stop}")
+    # the mirrored run (trim minus the perturbation) for the measurement
+    mirror = None
+    if measure_odd and t_eval.size >= 20:
+        t_m, Y_m, nfev_m, _, _ = _integrate(sys, 2 * trim - y0, T, samples, **kw)
+        nfev += nfev_m
+        n = min(t_m.size, t_eval.size)
+        if n >= 20:
+            mirror = Y_m[:7, :n]
+        else:
+            warnings.append("the mirrored run stopped early; the measurement includes even-order nonlinear terms")
+
+    states = Y[:7]
+    heli = Y[7:]
+    # load relative to the helicopter: ℓ e_r
+    th, la = states[3], states[4]
+    rel = ell * np.array([np.sin(th) * np.cos(la), np.sin(th) * np.sin(la), np.cos(th)])
+    tension = np.array([float(nonlinear.forces(sys, states[:, i])[2]) for i in range(states.shape[1])])
+
+    fits = {}
+    for sub_name, (lam, mode, part, _) in predicted.items():
+        if t_eval.size >= 20:
+            n = t_eval.size if mirror is None else mirror.shape[1]
+            measured, ident, resid, rms = _measure(t_eval[:n], states[:, :n], sys, sub_name, mirror)
+        else:
+            measured, ident, resid, rms = None, [], math.nan, 0.0
+        fits[sub_name] = ModeFit(
+            subsystem=sub_name,
+            measured=measured,
+            predicted=complex(mode.eigenvalue.real, abs(mode.eigenvalue.imag)),
+            predicted_mode=mode.name,
+            identified=ident,
+            predicted_all=_upper(np.array(lam)),
+            residual=resid,
+            participation=part,
+            signal_rms=rms,
+        )
+        if measured is None and t_eval.size >= 20:
+            warnings.append(f"{sub_name}: no non-structural motion in the response (a rigid motion); "
+                            "nothing to measure")
+        elif part < 0.02:
+            warnings.append(f"{sub_name}: the perturbation hardly excites the dominant mode ({mode.name}, "
+                            f"share {part:.2g}); the measurement is of another mode")
+        elif t_eval.size < 20:
+            warnings.append(f"{sub_name}: too few samples before the run stopped to measure the response")
+    dominant = max(fits, key=lambda k: fits[k].predicted.real)
+
+    return SimulationResult(
+        params=(m, ell, dw, b), perturbation=perturbation, time=t_eval, states=states,
+        helicopter_position=heli, load_position=rel, tension=tension, trim=trim,
+        trim_tension=float(nonlinear.forces(sys, trim)[2]), load_weight=m * sys.gravity,
+        fits=fits, dominant=dominant, duration=T, method=method, rtol=rtol, atol=atol,
+        slack=is_slack, slack_time=slack_time, stop_reason=stop, dimensional=dimensional,
+        time_scale=time_scale, length_scale=length_scale, nfev=nfev, warnings=warnings,
+    )
+
+
+def history_table(res: SimulationResult) -> tuple[list[str], np.ndarray]:
+    """Column names and values of the time histories in the user's units.
+
+    Nondimensional: time in v/g, speed in trim speeds, lengths in v²/g.
+    Dimensional: seconds, m/s, metres and feet.  Angles in degrees.
+    Tension in load weights (m g) and, when dimensional, also in newtons.
+    """
+    from .vehicle import FOOT
+
+    ts, ls = res.time_scale, res.length_scale
+    deg = np.degrees
+    s = res.states
+    cols = {}
+    if res.dimensional:
+        cols["time_s"] = res.time * ts
+        cols["speed_m_s"] = s[0] * ls / ts
+    else:
+        cols["time"] = res.time
+        cols["speed"] = s[0]
+    cols["u"] = s[0] / res.trim[0] - 1.0
+    cols["gamma_deg"] = deg(s[1])
+    cols["heading_phi_deg"] = deg(s[2])
+    cols["theta_deg"] = deg(s[3])
+    cols["lambda_deg"] = deg(s[4])
+    rate_unit = "deg_s" if res.dimensional else "deg_per_unit"
+    cols[f"theta_dot_{rate_unit}"] = deg(s[5]) / ts
+    cols[f"lambda_dot_{rate_unit}"] = deg(s[6]) / ts
+    for axis, row in zip("xyz", res.load_position):
+        if res.dimensional:
+            cols[f"load_{axis}_rel_m"] = row * ls
+            cols[f"load_{axis}_rel_ft"] = row * ls / FOOT
+        else:
+            cols[f"load_{axis}_rel"] = row
+    climb = -(res.helicopter_position[2])
+    if res.dimensional:
+        cols["helicopter_altitude_change_m"] = climb * ls
+        cols["helicopter_altitude_change_ft"] = climb * ls / FOOT
+    else:
+        cols["helicopter_altitude_change"] = climb
+    cols["tension_per_load_weight"] = res.tension / res.load_weight
+    return list(cols), np.column_stack(list(cols.values()))
+
+
+def history_csv(res: SimulationResult) -> str:
+    names, values = history_table(res)
+    lines = [",".join(names)]
+    lines += [",".join(f"{x:.10g}" for x in row) for row in values]
+    return "\n".join(lines) + "\n"
