@@ -11,18 +11,30 @@ Measurement
 -----------
 Each subsystem has one structural zero eigenvalue: a rigid motion that is
 itself an equilibrium (a steady speed/descent change, a heading change).
-Its contribution to any state is a constant, so it is removed exactly, and
-without any tolerance, by working with the *time derivatives* of the
-subsystem's states (evaluated from the equations of motion at every sample):
-for the longitudinal set the derivatives of [v, γ, θ, θ̇], for the lateral
-set those of [φ, λ, λ̇].  What is left is a sum of damped or growing
-exponentials, one per non-structural mode.  Their exponents are identified
-jointly from all these signals, sampled uniformly, by the matrix-pencil
-method (Hua & Sarkar 1990): the number of exponents is the subsystem's
-order minus one, capped at the numerical rank of the data.  The measured
-dominant eigenvalue is the identified exponent with the largest real part
-among those that contribute visibly to the response.  The fit's relative
-RMS residual is reported as a quality figure.
+Its contribution to any state is a constant, so it is removed exactly by
+working with the *time derivatives* of the subsystem's states, evaluated
+from the equations of motion at every sample: for the longitudinal set the
+derivatives of [v, γ, θ, θ̇], for the lateral set those of [φ, λ, λ̇].
+
+A second run from trim *minus* the perturbation is made, and half the
+difference of the two runs is used: it cancels every even-order nonlinear
+term exactly (in particular the quadratic forcing of the longitudinal rigid
+family, which is an equilibrium only to first order), leaving the linear
+response plus third-order terms.  Only the part of the window where the
+response stays below 0.02 (rad, or fraction of speed) is used.
+
+What is left is a sum of exponentials, one per non-structural mode.  Their
+exponents are identified jointly from all the signals, sampled uniformly,
+by the matrix-pencil method (Hua & Sarkar 1990), with a few more exponents
+than the subsystem has modes to absorb the nonlinear remainder; amplitudes
+then follow by linear least squares with an added constant and linear
+trend.  The measured dominant eigenvalue is the identified exponent with
+the largest real part among those that still contribute at least 10 % of
+the response at the end of the window (and 1 % somewhere in it): the mode
+that dominates the late response, which is what "dominant" means.  The
+relative RMS residual of the fit is reported as a quality figure.  The
+linear model is used only to choose a default window, to name the
+predicted mode and to warn when the perturbation hardly excites it.
 
 Units: everything is computed in the paper's units (helicopter mass M,
 gravity g and trim speed v all 1; time unit v/g, length unit v²/g).  With
@@ -57,13 +69,10 @@ _INDEX = {"u": 0, "gamma": 1, "phi": 2, "delta": 3, "epsilon": 4, "q": 5, "r": 6
 # states whose derivatives carry the non-structural modes of each subsystem
 _SIGNALS = {"longitudinal": (0, 1, 3, 5), "lateral": (2, 4, 6)}
 _ORDER = {"longitudinal": 3, "lateral": 2}  # non-structural modes per subsystem
-# The lateral rigid motion (a heading change) is an exact equilibrium; the
-# longitudinal one (a steady speed/descent change) only to first order, so
-# its second-order drift is differenced out (see _measure).
-_DIFFERENCES = {"longitudinal": 2, "lateral": 0}
-# Extra exponents allowed in the fit for nonlinear content (harmonics, drift).
+# Extra exponents allowed in the fit for nonlinear content (harmonics and
+# the slow drift along the longitudinal family of rigid motions, which is an
+# equilibrium only to first order).
 _EXTRA_ORDER = 3
-_DOMAIN = {"longitudinal": "state", "lateral": "derivative"}
 _DOMINANT_SHARE = 0.1
 _LINEAR_LIMIT = 0.02  # rad or fraction of speed
 _SIGNAL_NAMES = {"longitudinal": ("v̇", "γ̇", "θ̇", "θ̈"), "lateral": ("φ̇", "λ̇", "λ̈")}
@@ -366,16 +375,12 @@ def _measure(time, states, sys, subsystem, mirror=None):
         n = int(big[0])
         time, states = time[:n], states[:, :n]
         mirror = None if mirror is None else mirror[:, :n]
-    if _DOMAIN[subsystem] == "state":
-        ref = sys.trim_state()[:, None] if mirror is None else mirror
-        sig = (states - ref)[rows] * (0.5 if mirror is not None else 1.0)
+    deriv = np.array([nonlinear.rhs(0.0, states[:, i], sys) for i in range(states.shape[1])]).T[rows]
+    if mirror is not None:
+        deriv_m = np.array([nonlinear.rhs(0.0, mirror[:, i], sys) for i in range(mirror.shape[1])]).T[rows]
+        sig = 0.5 * (deriv - deriv_m)
     else:
-        deriv = np.array([nonlinear.rhs(0.0, states[:, i], sys) for i in range(states.shape[1])]).T[rows]
-        if mirror is not None:
-            deriv_m = np.array([nonlinear.rhs(0.0, mirror[:, i], sys) for i in range(mirror.shape[1])]).T[rows]
-            sig = 0.5 * (deriv - deriv_m)
-        else:
-            sig = deriv
+        sig = deriv
     # normalise each signal so that none dominates the fit by its unit
     rms = np.sqrt(np.mean(sig**2, axis=1))
     scale = rms.max()
@@ -383,13 +388,9 @@ def _measure(time, states, sys, subsystem, mirror=None):
         return None, [], math.nan, 0.0
     keep = rms > 1e-6 * scale
     sig = sig[keep] / rms[keep, None]
-    # Finite differences annihilate a constant and a linear trend (the slow
-    # second-order drift along the family of rigid motions) and keep every
-    # exponent: Δ e^{λt} = (1 - e^{-λ dt}) e^{λt}.
-    nd = _DIFFERENCES[subsystem]
     dt = time[1] - time[0]
     t = time - time[0]
-    eigs = matrix_pencil(np.diff(sig, n=nd, axis=1), dt, _ORDER[subsystem] + _EXTRA_ORDER)
+    eigs = matrix_pencil(sig, dt, _ORDER[subsystem] + _EXTRA_ORDER)
     # An exponent that changes its term by less than e^0.5 over the whole
     # window cannot be told from the drift: it is not a mode.
     eigs = eigs[np.abs(eigs) * t[-1] >= 0.5]
@@ -398,7 +399,7 @@ def _measure(time, states, sys, subsystem, mirror=None):
     eigs = eigs[eigs.real * t[-1] < 700.0]  # no overflow from a wild exponent
     if eigs.size == 0:
         return None, [], math.nan, float(scale)
-    # amplitudes on the undifferenced signals, the drift as a linear trend;
+    # amplitudes by least squares, with the drift as a constant and a trend;
     # growing terms referred to the end of the window so the basis is ≤ 1
     t_ref = np.where(eigs.real > 0, t[-1], 0.0)
     basis = np.column_stack([np.exp(np.outer(t, eigs) - eigs * t_ref), np.ones_like(t), t / t[-1]])
@@ -675,7 +676,7 @@ def history_table(res: SimulationResult) -> tuple[list[str], np.ndarray]:
 
     Nondimensional: time in v/g, speed in trim speeds, lengths in v²/g.
     Dimensional: seconds, m/s, metres and feet.  Angles in degrees.
-    Tension in load weights (m g) and, when dimensional, also in newtons.
+    Tension in load weights (m g).
     """
     from .vehicle import FOOT
 
