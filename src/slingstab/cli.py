@@ -231,6 +231,124 @@ def critical_length(
         print(f"high-speed asymptote (M+m)/K_L, Eq. (18): ℓ̂ = {out['asymptote']:.4g} in units of v²/g at this speed")
 
 
+@app.command()
+def simulate(
+    mass_ratio: Optional[float] = MassRatio, length: Optional[float] = Length,
+    drag_weight: Optional[float] = DragWeight, ballistic_ratio: Optional[float] = Ballistic,
+    helicopter_mass: Optional[str] = HeliMass, load_mass: Optional[str] = LoadMass, speed: Optional[str] = Speed,
+    tether: Optional[str] = Tether, load_drag_area: Optional[str] = LoadArea,
+    helicopter_drag_area: Optional[str] = HeliArea, air_density: Optional[str] = Density,
+    ch54: bool = Ch54,
+    perturb: Optional[list[str]] = typer.Option(
+        None, "--perturb", help="NAME=VALUE, repeatable or comma-separated: u (Δv/v), gamma, phi, delta (θ−θe), "
+        "epsilon (λ−π) [rad], q, r [rad per v/g, or rad/s with dimensional inputs]. Default delta=0.001."),
+    duration: Optional[float] = typer.Option(
+        None, "--duration", help="Length of the run [v/g, or s with dimensional inputs]; default from the modes."),
+    method: str = typer.Option("DOP853", "--method", help="solve_ivp method: DOP853, RK45, RK23, Radau, BDF, LSODA."),
+    rtol: float = typer.Option(1e-10, "--rtol", help="Relative tolerance of the integrator."),
+    atol: float = typer.Option(1e-12, "--atol", help="Absolute tolerance of the integrator."),
+    out: str = typer.Option("outputs", "--out", help="Directory for the PNG and CSV."),
+    name: str = typer.Option("simulate", "--name", help="File stem of the outputs."),
+    as_json: bool = Json,
+):
+    """Nonlinear time response from trim plus a perturbation; measured vs predicted dominant eigenvalue."""
+    point = {k: v for k, v in locals().items() if k in (
+        "mass_ratio", "length", "drag_weight", "ballistic_ratio", "helicopter_mass", "load_mass", "speed", "tether",
+        "load_drag_area", "helicopter_drag_area", "air_density", "ch54")}
+    p, veh = resolve_point(**point)
+    from . import outputs, report, simulation
+
+    pert = simulation.parse_perturbations(perturb)
+    if not name or "/" in name or name.startswith("."):
+        raise InputError(f"--name must be a plain file stem (got {name!r})")
+    directory = outputs.ensure_directory(out)
+    res = simulation.simulate_response(p, pert, duration=duration, method=method, rtol=rtol, atol=atol,
+                                       dimensional=veh is not None)
+    from . import timeplot
+
+    csv_path = outputs.write_text(directory / f"{name}.csv", simulation.history_csv(res))
+    fig = timeplot.response_figure(res)
+    png_path = outputs.save_figure(fig, directory / f"{name}.png", dpi=110)
+    files = [str(png_path), str(csv_path)]
+
+    for w in res.warnings:
+        print(f"slingstab: warning: {w}", file=sys.stderr)
+    unit = res.time_unit
+    ts = res.time_scale
+
+    def lam(z):
+        return None if z is None else {"real": z.real / ts, "imag": abs(z.imag) / ts}
+
+    fits = {}
+    for sub, f in res.fits.items():
+        fits[sub] = {
+            "measured": None if f.measured is None else {"rate": f.measured.real / ts,
+                                                         "frequency": abs(f.measured.imag) / ts},
+            "predicted": lam(f.predicted),
+            "predicted_mode": f.predicted_mode,
+            "relative_error": report._num(f.relative_error),
+            "rate_error": report._num(f.rate_error),
+            "frequency_error": report._num(f.frequency_error),
+            "identified": [lam(z) for z in f.identified],
+            "predicted_all": [lam(z) for z in f.predicted_all],
+            "fit_residual": report._num(f.residual),
+            "excitation_share": report._num(f.participation),
+        }
+    head = fits[res.dominant]
+    result = {
+        "parameters": report.parameters_dict(p),
+        "time_unit": unit,
+        "subsystem": res.dominant,
+        "measured": head["measured"] or {"rate": None, "frequency": None},
+        "predicted": head["predicted"],
+        "predicted_mode": head["predicted_mode"],
+        "relative_error": head["relative_error"],
+        "stable_in_simulation": None if res.fit.measured is None else bool(res.fit.measured.real < 0),
+        "subsystems": fits,
+        "perturbation": res.perturbation,
+        "duration": res.time[-1] * ts,
+        "duration_requested": res.duration * ts,
+        "method": res.method, "rtol": res.rtol, "atol": res.atol,
+        "tension_min": res.tension_min,
+        "tension_max": res.tension_max,
+        "tension_trim": res.trim_tension / res.load_weight,
+        "tension_unit": "load weight m g",
+        "slack": res.slack,
+        "slack_time": None if res.slack_time is None else res.slack_time * ts,
+        "stop_reason": res.stop_reason,
+        "warnings": res.warnings,
+        "files": files,
+    }
+    if as_json:
+        print(json.dumps(result, indent=2))
+        return
+    print(report.parameters_text(p))
+    if veh is not None:
+        print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
+    print(f"perturbation: {', '.join(f'{k}={v:g}' for k, v in res.perturbation.items())}; "
+          f"{res.method}, rtol={res.rtol:g}, atol={res.atol:g}; ran {result['duration']:.4g} {unit}")
+    for sub, f in fits.items():
+        pr = f["predicted"]
+        print(f"{sub}:")
+        print(f"  predicted  ({f['predicted_mode']}): rate {pr['real']:+.6g} 1/{unit}, "
+              f"frequency {pr['imag']:.6g} rad/{unit}")
+        if f["measured"] is None:
+            print("  measured   : none (no non-structural motion)")
+        else:
+            me = f["measured"]
+            print(f"  measured   (nonlinear sim.) : rate {me['rate']:+.6g} 1/{unit}, "
+                  f"frequency {me['frequency']:.6g} rad/{unit}")
+            print(f"  relative error |Δλ|/|λ| = {f['relative_error']:.2g} "
+                  f"(rate {f['rate_error']:+.2g}, frequency {f['frequency_error']:+.2g}); "
+                  f"fit residual {f['fit_residual']:.2g}")
+    print(f"tension T/(m g): min {res.tension_min:.4g}, max {res.tension_max:.4g}, trim {result['tension_trim']:.4g}"
+          + ("  SLACK: the rigid-link model is invalid from there" if res.slack else ""))
+    verdict = result["stable_in_simulation"]
+    print(f"simulation: {'no measurable motion' if verdict is None else ('decays (stable)' if verdict else 'grows (unstable)')}")
+    for f_ in files:
+        print(f"wrote {f_}")
+
+
 def main(argv=None):
     """Entry point: runs the app and turns every user error into one line."""
     try:  # typer >= 0.22 vendors its own click

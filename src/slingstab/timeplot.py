@@ -1,0 +1,92 @@
+"""Figure of a nonlinear time response (matplotlib object API, Agg, no pyplot)."""
+from __future__ import annotations
+
+import math
+
+
+def _fmt_lambda(z, unit):
+    if z is None:
+        return "—"
+    if z.imag:
+        return f"{z.real:+.4g} ± {abs(z.imag):.4g}i 1/{unit}"
+    return f"{z.real:+.4g} 1/{unit}"
+
+
+def response_figure(res, title=None):
+    """Time histories of speed, γ, heading, θ, λ, load position and tension.
+
+    Parameters
+    ----------
+    res : slingstab.simulation.SimulationResult
+    title : str, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from .simulation import history_table
+
+    names, values = history_table(res)
+    col = {n: values[:, i] for i, n in enumerate(names)}
+    dim = res.dimensional
+    t = col["time_s" if dim else "time"]
+    tunit = "s" if dim else "v/g"
+    lunit = "ft" if dim else "v²/g"
+
+    fig = Figure(figsize=(11, 10), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(4, 2, sharex=True)
+    ax = axes.ravel()
+
+    ax[0].plot(t, 100 * col["u"], color="C0")
+    ax[0].set_ylabel("speed change u = Δv/v [%]")
+    ax[1].plot(t, col["gamma_deg"], color="C1")
+    ax[1].set_ylabel("flight-path angle γ [deg]")
+    ax[2].plot(t, col["heading_phi_deg"], color="C2")
+    ax[2].set_ylabel("heading φ [deg]")
+    theta_e = math.degrees(res.trim[3])
+    ax[3].plot(t, col["theta_deg"], color="C3")
+    ax[3].axhline(theta_e, color="0.6", lw=0.8, ls="--", label=f"trim θe = {theta_e:.2f}°")
+    ax[3].set_ylabel("tether polar angle θ [deg]")
+    ax[3].legend(loc="best", fontsize=8)
+    ax[4].plot(t, col["lambda_deg"] - 180.0, color="C4")
+    ax[4].set_ylabel("tether azimuth λ − 180° [deg]")
+    suffix = "_ft" if dim else ""
+    for axis, c in zip("xyz", ("C0", "C1", "C2")):
+        key = f"load_{axis}_rel{suffix}"
+        ax[5].plot(t, col[key] - col[key][0], color=c, label=f"Δ{axis}")
+    ax[5].set_ylabel(f"load position rel. helicopter,\nchange from start [{lunit}]")
+    ax[5].legend(loc="best", fontsize=8, title="x fwd, y right, z down", title_fontsize=7)
+    ax[6].plot(t, col["tension_per_load_weight"], color="C5")
+    ax[6].axhline(res.trim_tension / res.load_weight, color="0.6", lw=0.8, ls="--", label="trim")
+    if res.tension_min < 0.25 * res.trim_tension / res.load_weight:
+        ax[6].axhline(0.0, color="k", lw=0.8)
+    ax[6].set_ylabel("tether tension T / (m g)")
+    ax[6].legend(loc="best", fontsize=8)
+    if res.slack:
+        for a in ax:
+            a.axvline(res.slack_time * res.time_scale, color="r", lw=0.8, ls=":")
+        ax[6].annotate("slack: model invalid", (res.slack_time * res.time_scale, 0.0), color="r", fontsize=8)
+    alt_key = "helicopter_altitude_change_ft" if dim else "helicopter_altitude_change"
+    ax[7].plot(t, col[alt_key], color="C6")
+    ax[7].set_ylabel(f"helicopter altitude change [{lunit}]")
+    for a in axes[-1]:
+        a.set_xlabel(f"time [{tunit}]")
+    for a in ax:
+        a.grid(True, lw=0.4, alpha=0.6)
+
+    ts = res.time_scale
+    m, ell, dw, b = res.params
+    head = title or "Nonlinear response of helicopter + slung load"
+    pert = ", ".join(f"{k}={v:g}" for k, v in res.perturbation.items())
+    lines = [head, f"m̂={m:.4g}, ℓ̂={ell:.4g}, D/W={dw:.4g}, b={b:.4g}; perturbation {pert}; {res.method}"]
+    for fit in res.fits.values():
+        meas = None if fit.measured is None else fit.measured / ts
+        lines.append(f"{fit.subsystem}: measured λ = {_fmt_lambda(meas, tunit)}, predicted ({fit.predicted_mode}) "
+                     f"λ = {_fmt_lambda(fit.predicted / ts, tunit)}"
+                     + ("" if math.isnan(fit.relative_error) else f", |Δλ|/|λ| = {fit.relative_error:.2g}"))
+    fig.suptitle("\n".join(lines), fontsize=10)
+    return fig
