@@ -498,10 +498,13 @@ def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, 
     kw = {"max_step": max_step} if max_step else {}
     sol = solve_ivp(f, (0.0, T), Y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
                     events=(slack, pole, stall), **kw)
-    if sol.status < 0:
-        raise RuntimeError(f"integration failed: {sol.message}")
     stop, slack_time = None, None
-    if sol.status == 1:
+    if sol.status < 0:  # typically λ̇ blowing up with the load swinging over a pole of the tether angles
+        stop = f"the integrator failed at t = {sol.t[-1] * time_unit:.4g} {unit_name} ({sol.message})" \
+            if sol.t.size else f"the integrator failed ({sol.message})"
+        if not sol.t.size:
+            return np.array([0.0]), Y0[:, None], sol.nfev, stop, None
+    elif sol.status == 1:
         if sol.t_events[0].size:
             slack_time = float(sol.t_events[0][0])
             stop = f"tether slack at t = {slack_time * time_unit:.4g} {unit_name}"

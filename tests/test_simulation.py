@@ -1,0 +1,207 @@
+"""Nonlinear time simulation against the linear predictions (issue 6).
+
+Every expected value is computed independently: the predicted eigenvalues
+come from the analytic matrices (slingstab.stability), the measurements from
+integrating the first-principles model (slingstab.nonlinear).
+"""
+import json
+import math
+
+import numpy as np
+import pytest
+
+from slingstab import analytic, simulation, stability, vehicle
+from slingstab.cli import main
+from slingstab.errors import InputError
+from slingstab.vehicle import FOOT
+
+TOL = 0.02  # relative to |λ|
+
+
+def dominant(params, subsystem):
+    lon, lat = stability.modes(*params)
+    sub = lon if subsystem == "longitudinal" else lat
+    lam = max((m.eigenvalue for m in sub.modes if not m.structural), key=lambda z: (z.real, z.imag))
+    return complex(lam.real, abs(lam.imag))
+
+
+def check(res, subsystem, params):
+    fit = res.fits[subsystem]
+    expected = dominant(params, subsystem)
+    assert fit.predicted == pytest.approx(expected, rel=1e-12)
+    assert fit.measured is not None
+    err = abs(fit.measured - expected) / abs(expected)
+    assert err < TOL, (fit.measured, expected)
+    return fit
+
+
+@pytest.mark.parametrize(
+    "params, perturbation, subsystem, kind",
+    [
+        # stable, b != 1
+        ((0.5, 2.0, 1.0, 0.7), {"delta": 1e-3}, "longitudinal", "stable"),
+        ((0.5, 2.0, 1.0, 0.7), {"epsilon": 1e-3}, "lateral", "stable"),
+        # statically unstable: l > lc = 4.24 (m = 0.5, D/W = 1)
+        ((0.5, 6.0, 1.0, 1.0), {"epsilon": 1e-3}, "lateral", "static"),
+        ((0.5, 6.0, 1.0, 1.0), {"delta": 1e-3}, "longitudinal", "static"),
+        ((0.5, 6.0, 1.0, 0.7), {"gamma": 1e-3}, "longitudinal", "static"),
+        # dynamically unstable: lateral m = 1.5, short tether; longitudinal m > 1 + cos²θe
+        ((1.5, 0.3, 1.0, 1.0), {"r": 1e-3}, "lateral", "dynamic"),
+        ((2.5, 1.0, 1.0, 1.0), {"delta": 1e-3}, "longitudinal", "dynamic"),
+        ((3.0, 1.0, 0.5, 1.3), {"u": 1e-3}, "longitudinal", "dynamic"),
+    ],
+)
+def test_measured_matches_dominant_eigenvalue(params, perturbation, subsystem, kind):
+    res = simulation.simulate_response(params, perturbation)
+    fit = check(res, subsystem, params)
+    assert res.dominant == subsystem and not res.slack
+    lam = fit.measured
+    if kind == "stable":
+        assert lam.real < 0 and lam.imag > 0
+    elif kind == "static":
+        assert lam.real > 0 and lam.imag == 0
+    else:
+        assert lam.real > 0 and lam.imag > 0
+    # the analytic verdict agrees with what the simulation shows
+    lon, lat = stability.modes(*params)
+    sub = lon if subsystem == "longitudinal" else lat
+    assert sub.stable == (kind == "stable")
+
+
+def test_rigid_heading_change_stays_a_heading_change():
+    params = (0.5, 2.0, 1.0, 0.7)
+    res = simulation.simulate_response(params, {"phi": 0.1, "epsilon": 0.1}, duration=20.0)
+    s = res.states
+    # no pendulum motion: tether rates zero, heading and azimuth stay put
+    assert np.max(np.abs(s[5])) < 1e-9 and np.max(np.abs(s[6])) < 1e-9
+    assert np.allclose(s[2], 0.1, atol=1e-9) and np.allclose(s[4] - np.pi, 0.1, atol=1e-9)
+    assert np.allclose(s[0], 1.0, atol=1e-9) and np.allclose(s[3], res.trim[3], atol=1e-9)
+    assert res.fits["lateral"].measured is None
+    # the helicopter flies the new heading: its track turns by 0.1 rad
+    x, y = res.helicopter_position[:2, -1]
+    assert math.atan2(y, x) == pytest.approx(0.1, abs=1e-9)
+
+
+def ch54(ft, area=None):
+    kw = {} if area is None else {"helicopter_drag_area": area * FOOT**2}
+    return vehicle.ch54(tether_length=ft * FOOT, **kw).nondimensional()
+
+
+@pytest.mark.parametrize("area", [None, 50.0])
+def test_ch54_200ft_is_stable_in_simulation(area):
+    p = ch54(200.0, area)
+    for pert, sub in (({"delta": 1e-3}, "longitudinal"), ({"epsilon": 1e-3}, "lateral")):
+        res = simulation.simulate_response(p, pert, dimensional=True)
+        check(res, sub, p.params)
+        assert res.measured_rate < 0
+        # dimensional: 1/s, via v/g = 5.25 s at 100 kt
+        assert res.time_scale == pytest.approx(p.unit_time) and p.unit_time == pytest.approx(5.2456, rel=1e-3)
+        assert res.measured_rate == pytest.approx(res.fit.measured.real / p.unit_time)
+
+
+def test_ch54_beyond_critical_length_diverges_b1():
+    lc_ft = analytic.critical_length(ch54(200.0).mass_ratio, 1.54) * ch54(200.0).unit_length / FOOT
+    assert lc_ft == pytest.approx(9806, abs=2)
+    p = ch54(15000.0)  # 1.5 lc
+    for pert, sub in (({"epsilon": 1e-3}, "lateral"), ({"delta": 1e-3}, "longitudinal")):
+        res = simulation.simulate_response(p, pert, dimensional=True)
+        check(res, sub, p.params)
+        assert res.measured_rate > 0 and res.measured_frequency == 0.0
+
+
+def test_ch54_with_drag_area_longitudinal_diverges_first():
+    p = ch54(4000.0, 50.0)  # b = 0.055: longitudinal lc = 3112 ft < 4000 ft < lateral lc = 9806 ft
+    lc_lon = analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio)
+    assert lc_lon * p.unit_length / FOOT == pytest.approx(3112, abs=2)
+    lon = simulation.simulate_response(p, {"delta": 1e-3}, dimensional=True)
+    check(lon, "longitudinal", p.params)
+    assert lon.measured_rate > 0
+    lat = simulation.simulate_response(p, {"epsilon": 1e-3}, dimensional=True)
+    check(lat, "lateral", p.params)
+    assert lat.measured_rate < 0
+
+
+def test_large_perturbation_goes_slack_and_stops():
+    res = simulation.simulate_response((0.5, 2.0, 0.3, 1.0), {"delta": 1.5}, duration=10.0)
+    assert res.slack and 0 < res.slack_time < 10.0
+    assert res.time[-1] <= res.slack_time + 1e-12
+    assert res.tension_min < 0.05 * res.trim_tension / res.load_weight
+    assert any("rigid-link model is not valid" in w for w in res.warnings)
+
+
+def test_small_perturbation_keeps_tension_near_trim():
+    res = simulation.simulate_response((0.5, 2.0, 1.0, 0.7), {"delta": 1e-3})
+    trim = res.trim_tension / res.load_weight
+    assert trim == pytest.approx(1 / math.cos(math.atan(1.0)), rel=1e-12)  # T = W / cos θe at trim
+    assert not res.slack and abs(res.tension_min - trim) < 1e-2
+
+
+def test_dw_zero_is_refused():
+    with pytest.raises(InputError, match="D/W = 0"):
+        simulation.simulate_response((0.5, 2.0, 0.0, 1.0), {"delta": 1e-3})
+
+
+@pytest.mark.parametrize(
+    "items, expected",
+    [(["delta=0.01"], {"delta": 0.01}), (["delta=0.01,u=0.005", "phi=-2e-3"], {"delta": 0.01, "u": 0.005, "phi": -0.002})],
+)
+def test_parse_perturbations(items, expected):
+    assert simulation.parse_perturbations(items) == expected
+
+
+@pytest.mark.parametrize("bad", ["eps=0.1", "delta=abc", "delta", "delta=nan", "delta=1,delta=2"])
+def test_parse_perturbations_rejects(bad):
+    with pytest.raises(InputError):
+        simulation.parse_perturbations([bad])
+
+
+def run_cli(args, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(args)
+    out = capsys.readouterr()
+    return exc.value.code, out.out, out.err
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--perturb", "eps=0.1"], "unknown perturbation 'eps'"),
+        (["--perturb", "delta=abc"], "'abc' is not a number"),
+        (["--perturb", "delta=0.01", "--method", "Euler"], "unknown integration method"),
+        (["--perturb", "delta=0.01", "--rtol", "-1"], "--rtol must be"),
+    ],
+)
+def test_cli_bad_input_is_one_line_exit_2(args, message, capsys, tmp_path):
+    code, out, err = run_cli(["simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1",
+                              "--out", str(tmp_path), *args], capsys)
+    assert code == 2
+    assert err.count("\n") == 1 and message in err and "Traceback" not in err
+
+
+def test_cli_json_files_and_slack_warning(capsys, tmp_path):
+    code, out, err = run_cli(["simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "0.3",
+                              "--perturb", "delta=1.5", "--duration", "5", "--out", str(tmp_path),
+                              "--name", "slack", "--json"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    assert data["slack"] is True and data["tension_min"] < 0.05
+    assert "slingstab: warning: tension reached zero" in err
+    assert sorted(p.split("/")[-1] for p in data["files"]) == ["slack.csv", "slack.png"]
+    assert (tmp_path / "slack.png").stat().st_size > 10_000
+    header = (tmp_path / "slack.csv").read_text().splitlines()[0]
+    assert header.startswith("time,speed,u,gamma_deg") and "tension_per_load_weight" in header
+
+
+def test_cli_dimensional_units(capsys, tmp_path):
+    code, out, err = run_cli(["simulate", "--ch54", "--tether", "200ft", "--perturb", "epsilon=0.001",
+                              "--out", str(tmp_path), "--json"], capsys)
+    assert code == 0 and err == ""
+    data = json.loads(out)
+    p = ch54(200.0)
+    lam = dominant(p.params, "lateral") / p.unit_time
+    assert data["time_unit"] == "s" and data["subsystem"] == "lateral" and data["slack"] is False
+    assert data["predicted"]["real"] == pytest.approx(lam.real, rel=1e-12)
+    assert data["measured"]["rate"] == pytest.approx(lam.real, rel=TOL)
+    assert data["measured"]["frequency"] == pytest.approx(lam.imag, rel=TOL)
+    header = (tmp_path / "simulate.csv").read_text().splitlines()[0]
+    assert "time_s" in header and "load_x_rel_ft" in header
