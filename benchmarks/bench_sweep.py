@@ -88,7 +88,8 @@ print(dt, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
 def sweep_4d(n=100):
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
     code = SWEEP_4D.format(n=n)
-    subprocess.run([sys.executable, "-c", code.replace(f"{n}", "5")], check=True, env=env)  # warm the JIT cache
+    subprocess.run([sys.executable, "-c", code.replace(f"{n}", "5")], check=True, env=env,
+                   capture_output=True)  # warm the JIT cache
     best = None
     for _ in range(2):
         out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True, env=env)
@@ -130,7 +131,7 @@ def main():
         "fast_points_per_s": n / t_fast,
         "compiled_points_per_s": n / t_c,
         "fast_over_eig": t_eig / t_fast,
-        "compiled_over_fast": t_fast / t_c,
+        "fast_time_over_compiled_time": t_fast / t_c,
         "fast_ns_per_point": 1e9 * t_fast / n,
         "compiled_ns_per_point": 1e9 * t_c / n,
         "sweep_4d_points": (30 if args.quick else 100) ** 4,
@@ -156,7 +157,8 @@ def main():
     ]
     for name, pps in rows:
         print(f"  {name:<44} {pps:12.3e} points/s  {1e9 / pps:9.2f} ns/point")
-    print(f"fast / eig: {res['fast_over_eig']:.0f}x   fast time / compiled time: {res['compiled_over_fast']:.2f}")
+    print(f"fast / eig: {res['fast_over_eig']:.0f}x faster   "
+          f"fast time / compiled time: {res['fast_time_over_compiled_time']:.2f} (target <= 5)")
     print(f"4-D sweep of {res['sweep_4d_points']:.0e} points: {s4:.2f} s, peak {peak:.0f} MiB")
     print(f"slingstab --help: {res['help_seconds']:.3f} s   critical-length --ch54: {res['ch54_seconds']:.3f} s")
     if "chart_paper_seconds" in res:

@@ -490,10 +490,10 @@ def main(argv=None):
     try:
         code = command.main(args=argv, prog_name="slingstab", standalone_mode=False)
     except InputError as exc:
-        print(f"slingstab: error: {exc}", file=sys.stderr)
+        print(f"slingstab: error: {' '.join(str(exc).split())}", file=sys.stderr)
         raise SystemExit(2) from None
     except click_exc.UsageError as exc:
-        print(f"slingstab: error: {exc.format_message()}", file=sys.stderr)
+        print(f"slingstab: error: {' '.join(exc.format_message().split())}", file=sys.stderr)
         raise SystemExit(2) from None
     except (click_exc.Abort, KeyboardInterrupt):
         print("slingstab: interrupted", file=sys.stderr)
@@ -510,6 +510,8 @@ def main(argv=None):
         print(f"slingstab: internal error: {type(exc).__name__}: {exc} (set SLINGSTAB_DEBUG=1 for a traceback)",
               file=sys.stderr)
         raise SystemExit(3) from None
+    if code == 130:  # typer turns Ctrl-C into exit code 130 without a word
+        print("slingstab: interrupted", file=sys.stderr)
     raise SystemExit(code if isinstance(code, int) else 0)
 
 

@@ -571,8 +571,11 @@ def parse_yaml(text: str, filename: str = "<config>"):
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else 1
         raise InputError(f"{filename}:{line}: invalid YAML: {exc.problem or exc.context}") from None
+    except yaml.reader.ReaderError as exc:
+        line = text[: exc.position].count("\n") + 1
+        raise InputError(f"{filename}:{line}: invalid YAML: {exc.reason} (character {exc.character!r})") from None
     except yaml.YAMLError as exc:
-        raise InputError(f"{filename}: invalid YAML: {exc}") from None
+        raise InputError(f"{filename}: invalid YAML: {' '.join(str(exc).split())}") from None
     if not isinstance(raw, dict):
         raise InputError(f"{filename}:1: the config must be a mapping with 'version' and 'charts'")
     return raw
@@ -609,8 +612,10 @@ def load(path) -> tuple[Config, Any]:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise InputError(f"config file not found: {str(path)!r}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"cannot read config {str(path)!r}: {exc}") from None
+    except UnicodeDecodeError as exc:
+        raise InputError(f"{path.name}: cannot read config: not UTF-8 text (byte {exc.start})") from None
+    except OSError as exc:
+        raise InputError(f"{path.name}: cannot read config: {exc.strerror or exc}") from None
     raw = parse_yaml(text, path.name)
     return validate(raw, path.name), raw
 

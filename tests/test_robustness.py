@@ -1,0 +1,247 @@
+"""Hostile and mistaken input: one located line, exit 2, nothing written, nothing lost."""
+import os
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+
+import pytest
+import yaml
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from conftest import ROOT
+from test_config import GOOD
+
+
+def check_refused(run_cli, tmp_path, path, fragment):
+    out = tmp_path / "out"
+    for command in (("validate", path), ("chart", path, "--out", out)):
+        code, stdout, err = run_cli(*command)
+        assert code == 2, err
+        assert err.count("\n") == 1 and "Traceback" not in err, err
+        assert fragment in err, err
+        assert err.startswith(f"slingstab: error: {path.name}"), err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "text, fragment",
+    [
+        ("version: 1\ncharts: [\n", "bad.yaml:3: invalid YAML"),
+        ("", "bad.yaml:1: the config must be a mapping"),
+        ("# only a comment\n", "bad.yaml:1: the config must be a mapping"),
+        ("- 1\n- 2\n", "bad.yaml:1: the config must be a mapping"),
+        ("version: 1\n", "bad.yaml:1: charts: missing"),
+        ("version: 1\ncharts: 3\n", "bad.yaml:2: charts:"),
+        ("version: 1\ncharts:\n  - name: x\n    kind: stability-region\n", "bad.yaml:3: charts[0].grid: missing"),
+        (GOOD.replace("\ncharts:", "\nchart:"), "did you mean 'charts'?"),
+        (GOOD.replace("version: 1", "version: 99"), "bad.yaml:1: version: 99 is newer"),
+        (GOOD.replace("version: 1", "version: one"), "bad.yaml:1: version:"),
+        (GOOD.replace("num: 11}", "num: 0}", 1), "bad.yaml:7: charts[0].grid.mass_ratio.num"),
+        (GOOD.replace("drag_weight: 1.0", "drag_weight: -0.5", 1), "charts[0].grid.drag_weight: must be >= 0"),
+        (GOOD.replace("drag_weight: 1.0", "drag_weight: .nan", 1), "charts[0].grid.drag_weight"),
+        (GOOD.replace("drag_weight: 1.0", "drag_weight: .inf", 1), "charts[0].grid.drag_weight"),
+        (GOOD.replace("stop: 3,", "stop: 1e400,", 1), "charts[0].grid.mass_ratio"),
+        ("version: 1\nversion: 1\ncharts: []\n", "bad.yaml:2: duplicate key 'version'"),
+        ("\tversion: 1\n", "invalid YAML"),
+    ],
+)
+def test_bad_configs(tmp_path, run_cli, text, fragment):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    check_refused(run_cli, tmp_path, path, fragment)
+
+
+def test_python_tags_are_never_executed(tmp_path, run_cli):
+    marker = tmp_path / "pwned"
+    path = tmp_path / "bad.yaml"
+    for text in (f'!!python/object/apply:os.system ["touch {marker}"]\n',
+                 f'version: 1\ncharts: !!python/object/apply:os.system ["touch {marker}"]\n',
+                 "version: !!python/name:os.system\ncharts: []\n"):
+        path.write_text(text)
+        check_refused(run_cli, tmp_path, path, "invalid YAML: could not determine a constructor")
+    assert not marker.exists()
+
+
+def test_alias_bomb_is_refused_before_it_expands(tmp_path, run_cli):
+    lines = ["version: 1", "charts:", '  - &a ["x", "x", "x", "x", "x", "x", "x", "x", "x"]']
+    for i in range(1, 12):  # 9**12 ≈ 3e11 nodes once expanded
+        lines.append(f"  - &{chr(97 + i)} [" + ", ".join([f"*{chr(96 + i)}"] * 9) + "]")
+    path = tmp_path / "bad.yaml"
+    path.write_text("\n".join(lines) + "\n")
+    check_refused(run_cli, tmp_path, path, "expands to more than 100,000 YAML nodes")
+
+
+def test_file_of_many_megabytes_is_refused_unread(tmp_path, run_cli):
+    path = tmp_path / "bad.yaml"
+    path.write_text("version: 1\n# " + "x" * (8 << 20) + "\ncharts: []\n")
+    check_refused(run_cli, tmp_path, path, "bad.yaml: 8.0 MiB is too large for a config")
+
+
+def test_binary_file_is_refused(tmp_path, run_cli):
+    path = tmp_path / "bad.yaml"
+    path.write_bytes(b"\xff\xfe\x00\x01 not text")
+    check_refused(run_cli, tmp_path, path, "cannot read config")
+
+
+# --------------------------------------------------------------------------
+# Generated bad configs: never a traceback
+# --------------------------------------------------------------------------
+junk = st.recursive(
+    st.none() | st.booleans() | st.integers(-10**6, 10**6) | st.floats(allow_nan=True, allow_infinity=True)
+    | st.text(max_size=12),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=8), inner, max_size=4),
+    max_leaves=12,
+)
+
+
+def _mutate(data, path, value):
+    node = data
+    for key in path[:-1]:
+        node = node[key]
+    node[path[-1]] = value
+    return data
+
+
+def _paths(obj, prefix=()):
+    yield prefix
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            yield from _paths(v, prefix + (k,))
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            yield from _paths(v, prefix + (i,))
+
+
+GOOD_DATA = yaml.safe_load(GOOD)
+PATHS = [p for p in _paths(GOOD_DATA) if p]
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.lists(st.tuples(st.sampled_from(PATHS), junk), min_size=1, max_size=3))
+def test_generated_bad_configs_never_trace_back(tmp_path, run_cli, edits):
+    data = yaml.safe_load(GOOD)
+    for p, value in edits:
+        try:
+            _mutate(data, p, value)
+        except (KeyError, IndexError, TypeError):
+            pass  # an earlier edit removed that place
+    path = tmp_path / "gen.yaml"
+    path.write_text(yaml.safe_dump(data, allow_unicode=True))
+    code, out, err = run_cli("validate", path)
+    assert code in (0, 2), err
+    if code == 2:
+        assert err.count("\n") == 1 and err.startswith("slingstab: error: gen.yaml"), err
+        assert "Traceback" not in err and "internal error" not in err
+
+
+@settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@given(st.binary(max_size=200) | st.text(max_size=200))
+def test_arbitrary_bytes_never_trace_back(tmp_path, run_cli, blob):
+    path = tmp_path / "gen.yaml"
+    path.write_bytes(blob if isinstance(blob, bytes) else blob.encode("utf-8", "surrogatepass"))
+    code, out, err = run_cli("validate", path)
+    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err and "internal error" not in err, err
+
+
+# --------------------------------------------------------------------------
+# Parameters and grids
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize("flag, value", [("--mass-ratio", "0"), ("--mass-ratio", "-1"), ("--length", "-2"),
+                                         ("--drag-weight", "-0.1"), ("--ballistic-ratio", "0"),
+                                         ("--ballistic-ratio", "nan"), ("--length", "inf"),
+                                         ("--mass-ratio", "1:-1:5")])
+def test_sweep_rejects_impossible_parameters(tmp_path, run_cli, flag, value):
+    args = {"--mass-ratio": "0.1:2:5", "--length": "1:5:5", "--drag-weight": "1", "--ballistic-ratio": "1"}
+    args[flag] = value
+    out = tmp_path / "g.csv"
+    code, _, err = run_cli("sweep", *[x for kv in args.items() for x in kv], "--out", out)
+    assert code == 2 and err.count("\n") == 1 and flag in err, err
+    assert not out.exists()
+
+
+def test_grid_too_large_is_refused_up_front_with_its_size(tmp_path, run_cli):
+    out = tmp_path / "g.csv"
+    t0 = time.process_time()
+    code, _, err = run_cli("sweep", "--mass-ratio", "0.1:2:100000", "--length", "1:5:100000", "--drag-weight",
+                           "0.1:3:100000", "--out", out)
+    assert code == 2 and "points needs" in err and "GiB" in err and err.count("\n") == 1, err
+    assert "1,000,000,000,000,000" in err
+    assert not out.exists()
+
+
+def test_case2_drag_weight_zero_is_exact(run_cli):
+    import json
+
+    code, out, _ = run_cli("modes", "--mass-ratio", "0.5", "--length", "3", "--drag-weight", "0", "--json")
+    d = json.loads(out)
+    assert d["verdict"] == "marginal" and d["stable"] is False and d["instability"] == []
+    w = ((1 + 0.5) / 3) ** 0.5  # Eq. (14)
+    pend = [e for e in d["longitudinal"]["eigenvalues"] if e["imag"] > 0]
+    assert pend[0]["real"] == 0.0 and pend[0]["imag"] == pytest.approx(w, rel=1e-12)
+
+
+# --------------------------------------------------------------------------
+# Outputs
+# --------------------------------------------------------------------------
+def test_failed_chart_run_keeps_previous_outputs(tmp_path, run_cli, monkeypatch):
+    cfg = tmp_path / "good.yaml"
+    cfg.write_text(GOOD)
+    out = tmp_path / "out"
+    code, _, err = run_cli("chart", cfg, "--out", out, "--quiet")
+    assert code == 0, err
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert {"lon.png", "lon.csv", "lon.yaml", "lat.png", "lat.csv", "lat.yaml"} <= set(before)
+
+    from slingstab import charts
+
+    real = charts.stability_region_plot
+    calls = []
+
+    def failing(*args, **kwargs):
+        calls.append(1)
+        if len(calls) == 2:
+            raise KeyboardInterrupt  # Ctrl-C while drawing the second chart
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(charts, "stability_region_plot", failing)
+    code, _, err = run_cli("chart", cfg, "--out", out, "--quiet")
+    assert code == 130 and "interrupted" in err
+    after = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert set(after) == set(before)  # no temporary or truncated files
+    for name, data in after.items():
+        assert data == before[name]  # deterministic re-render of chart 1, untouched chart 2
+
+
+def test_unwritable_output_directory_is_a_clear_error(tmp_path, run_cli):
+    cfg = tmp_path / "good.yaml"
+    cfg.write_text(GOOD)
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    code, _, err = run_cli("chart", cfg, "--out", blocker / "sub")
+    assert code == 2 and err.count("\n") == 1 and "output directory" in err, err
+    code, _, err = run_cli("sweep", "--mass-ratio", "0.1:1:3", "--length", "1", "--drag-weight", "1",
+                           "--out", blocker / "sub" / "g.csv")
+    assert code == 2 and err.count("\n") == 1 and "output directory" in err, err
+
+
+def test_ctrl_c_during_a_long_sweep_exits_promptly_and_leaves_no_files(tmp_path):
+    out = tmp_path / "g.csv"
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "slingstab.cli", "sweep", "--mass-ratio", "0.05:3:400", "--length", "0.5:30:400",
+         "--drag-weight", "0.1:3:100", "--ballistic-ratio", "0.2:5:10", "--engine", "hurwitz", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    time.sleep(2.0)
+    assert proc.poll() is None, proc.communicate()
+    proc.send_signal(signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        raise
+    assert proc.returncode == 130, err
+    assert err.strip().splitlines()[-1] == "slingstab: interrupted" and "Traceback" not in err
+    assert list(tmp_path.iterdir()) == []
