@@ -63,12 +63,6 @@ def test_kernels_reproduce_the_numpy_closed_form_bit_for_bit(rng):
     h_lon, h_lat = stability.hurwitz_verdicts(*_grid(ax))
     np.testing.assert_array_equal(lon, h_lon)
     np.testing.assert_array_equal(lat, h_lat)
-    m, l, t, b = (rng.uniform(0.02, 5, 5000), rng.uniform(0.05, 100, 5000), rng.uniform(0, 5, 5000),
-                  rng.uniform(0.05, 20, 5000))
-    p_lon, p_lat = kernels.classify_points(m, l, t, b)
-    h_lon, h_lat = stability.hurwitz_verdicts(m, l, t, b)
-    np.testing.assert_array_equal(p_lon, h_lon)
-    np.testing.assert_array_equal(p_lat, h_lat)
 
 
 def test_exact_special_points():

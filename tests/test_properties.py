@@ -23,8 +23,18 @@ def _match(a, b):
 @settings(max_examples=300, deadline=None)
 @given(point)
 def test_engines_agree(p):
-    assert stability.verdicts(*p, engine="hurwitz")[2] == stability.verdicts(*p, engine="eig")[2]
-    assert stability.hurwitz_verdicts(*p) == stability.eig_verdicts(*p)
+    """Equal verdicts, except within the eigenvalue engine's resolution of a boundary.
+
+    The closed form decides signs from polynomial coefficients (relative round-off); eigenvalues
+    are only good to ~eps·‖B‖, so a point 1e-12 away from m̂ = 1 is "marginal" to them.
+    """
+    hurwitz = stability.hurwitz_verdicts(*p)
+    eig = stability.eig_verdicts(*p)
+    for h, e, B in zip(hurwitz, eig, stability.deflated_matrices(*p)):
+        if h != e:
+            assert e == stability.MARGINAL, (h, e)
+            closest = np.abs(np.linalg.eigvals(B).real).min()
+            assert closest <= 1e3 * np.finfo(float).eps * np.abs(B).max()
 
 
 @settings(max_examples=100, deadline=None)

@@ -185,21 +185,30 @@ def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = 
                             colors=ANALYTIC_COLOR, linewidths=1.2, linestyles=[(0, (4, 3))]):
                         handles_lines.setdefault("analytic", Line2D([], [], color=ANALYTIC_COLOR, lw=1.2,
                                                                     ls=(0, (4, 3)), label="paper (analytic)"))
-            _set_scales(ax, xscale, yscale)
-            ax.set_xlim(result.axes[x].min(), result.axes[x].max())
-            ax.set_ylim(result.axes[y].min(), result.axes[y].max())
-            if ptitle:
-                ax.set_title(ptitle)
-        for ax in axes.reshape(rows, cols)[-1]:
-            ax.set_xlabel(LABELS[x])
-        for ax in axes.reshape(rows, cols)[:, 0]:
-            ax.set_ylabel(LABELS[y])
+            _finish_panel(ax, result, x, y, xscale, yscale, ptitle)
+        _label_edges(axes, rows, cols, x, y)
         handles = [Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
                    for i in range(5) if i < 4 or i in present]
         handles += [handles_lines[k] for k in ("static", "dynamic", "split", "analytic") if k in handles_lines]
         fig.legend(handles=handles, loc="outside lower center", ncol=3, frameon=False)
         fig.suptitle(title or f"{subsystem.capitalize()} stability" + (f", {fixed}" if fixed else ""))
     return fig
+
+
+def _finish_panel(ax, result, x, y, xscale, yscale, title):
+    _set_scales(ax, xscale, yscale)
+    ax.set_xlim(result.axes[x].min(), result.axes[x].max())
+    ax.set_ylim(result.axes[y].min(), result.axes[y].max())
+    if title:
+        ax.set_title(title)
+
+
+def _label_edges(axes, rows, cols, x, y):
+    """Axis labels on the bottom row and the left column of a panel grid only."""
+    for ax in axes.reshape(rows, cols)[-1]:
+        ax.set_xlabel(LABELS[x])
+    for ax in axes.reshape(rows, cols)[:, 0]:
+        ax.set_ylabel(LABELS[y])
 
 
 def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "combined", *,
@@ -220,15 +229,8 @@ def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "comb
             Z = _grid2d(field, idx, x, y)
             mesh = ax.pcolormesh(X, Y, Z, cmap="RdBu_r", norm=norm, shading="nearest", rasterized=True)
             _zero_contour(ax, X, Y, Z, colors="k", linewidths=1.2)
-            _set_scales(ax, xscale, yscale)
-            ax.set_xlim(result.axes[x].min(), result.axes[x].max())
-            ax.set_ylim(result.axes[y].min(), result.axes[y].max())
-            if ptitle:
-                ax.set_title(ptitle)
-        for ax in axes.reshape(rows, cols)[-1]:
-            ax.set_xlabel(LABELS[x])
-        for ax in axes.reshape(rows, cols)[:, 0]:
-            ax.set_ylabel(LABELS[y])
+            _finish_panel(ax, result, x, y, xscale, yscale, ptitle)
+        _label_edges(axes, rows, cols, x, y)
         cb = fig.colorbar(mesh, ax=list(axes), extend="both", shrink=0.9)
         cb.set_label(r"largest Re $\lambda$ [g/v]  (black: 0)")
         fig.suptitle(title or f"{subsystem.capitalize()} growth rate" + (f", {fixed}" if fixed else ""))

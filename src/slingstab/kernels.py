@@ -111,30 +111,8 @@ def _grid_body(m_ax, l_ax, t_ax, b_ax, lon, lat, both):
             both[it, ib, im, il] = _combine(vlon, vlat)
 
 
-def _points_body(m, l, t, b, lon, lat):
-    R = _ROUNDOFF
-    for i in numba.prange(m.size) if numba is not None else range(m.size):
-        tt, bb, mm = t[i], b[i], m[i]
-        c = 1.0 / math.sqrt(1.0 + tt * tt)
-        s = tt * c
-        s2, c2, t2 = s * s, c * c, tt * tt
-        opm = 1.0 + mm
-        w2 = opm / (l[i] * c)
-        a2 = 2.0 * tt * (bb + mm * (s2 + bb * c2)) / opm - mm * tt + tt * (1.0 + c2)
-        a1 = w2 + (s2 * (4.0 * bb * opm - 2.0 * bb * t2 * (mm - 1.0) - mm * (3.0 - t2)) - 3.0 * mm * mm * t2) / opm
-        k0 = mm * s2 * (1.0 + bb * t2) + mm * mm * t2
-        a0 = 2.0 * tt * ((bb + mm) * w2 - k0) / opm
-        tol2 = R * (2.0 * tt * (bb + mm * (s2 + bb * c2)) / opm + mm * tt + tt * (1.0 + c2))
-        tol1 = R * (w2 + (s2 * (4.0 * bb * opm + 2.0 * bb * t2 * abs(mm - 1.0) + mm * (3.0 + t2))
-                          + 3.0 * mm * mm * t2) / opm)
-        tol0 = R * 2.0 * tt * ((bb + mm) * w2 + k0) / opm
-        lon[i] = _cubic(a2, a1, a0, tol2, tol1, tol0)
-        lat[i] = _quadratic(tt * (1.0 - mm), w2 - mm * t2, R * tt * (1.0 + mm), R * (w2 + mm * t2))
-
-
 if numba is not None:
     _grid = numba.njit(parallel=True, cache=True, error_model="numpy")(_grid_body)
-    _points = numba.njit(parallel=True, cache=True, error_model="numpy")(_points_body)
 
 
 def classify_grid(mass_ratio, length, drag_weight, ballistic_ratio, out=None):
@@ -161,15 +139,3 @@ def classify_grid(mass_ratio, length, drag_weight, ballistic_ratio, out=None):
         out = tuple(np.empty(shape, np.uint8) for _ in range(3))
     _grid(m, l, t, b, *out)
     return tuple(a.transpose(2, 3, 0, 1) for a in out)
-
-
-def classify_points(mass_ratio, length, drag_weight, ballistic_ratio):
-    """Verdicts at arbitrary (broadcast) points; same result as the numpy engine."""
-    m, l, t, b = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in
-                                       (mass_ratio, length, drag_weight, ballistic_ratio)))
-    shape = m.shape
-    flat = [np.ascontiguousarray(a).ravel() for a in (m, l, t, b)]
-    lon = np.empty(m.size, np.uint8)
-    lat = np.empty(m.size, np.uint8)
-    _points(*flat, lon, lat)
-    return lon.reshape(shape), lat.reshape(shape)

@@ -219,15 +219,12 @@ def sweep_response(
     out_fields = {f: np.empty(total) for f in fields}
     chunk = max(1, int(chunk_size))
     if engine == "compiled":
-        from . import kernels
+        engine = "hurwitz"  # fields need flat chunks anyway: the same verdicts by numpy
     for start in range(0, total, chunk):
         stop = min(total, start + chunk)
         idx = np.unravel_index(np.arange(start, stop), shape)
         m, l, t, b = (axes[p][i] for p, i in zip(PARAMETERS, idx))
-        if engine == "compiled":
-            lo, la = kernels.classify_points(m, l, t, b)
-        else:
-            lo, la, _ = stability.verdicts(m, l, t, b, engine=engine)
+        lo, la, _ = stability.verdicts(m, l, t, b, engine=engine)
         lon[start:stop], lat[start:stop] = lo, la
         for name, value in _fields(fields, m, l, t, b, lo, la).items():
             out_fields[name][start:stop] = value
