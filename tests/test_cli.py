@@ -74,6 +74,12 @@ def test_modes_dimensional_uses_seconds(capsys):
     # the lightly trailing load at 200 ft swings with a period near 2π√(ℓ cos θe / g (1+m̂))-ish seconds
     periods = [e["period"] for e in d["lateral"]["eigenvalues"] if e["period"]]
     assert 10 < periods[0] < 20
+    # mode shapes carry rates in the eigenvalue's unit: q = λ δ, r = λ ε with λ in 1/s
+    for sub, rate, angle in (("longitudinal", "q", "delta"), ("lateral", "r", "epsilon")):
+        for e in d[sub]["eigenvalues"][1:]:
+            lam = complex(e["real"], e["imag"])
+            shape = {k: complex(v["real"], v["imag"]) for k, v in e["shape"].items()}
+            assert abs(shape[rate] - lam * shape[angle]) < 1e-9 * max(1.0, abs(lam))
     code, out, _ = run(capsys, "modes", "--ch54", "--tether", "12000ft", "--json")
     assert json.loads(out)["instability"] == ["static"]  # beyond the 9806 ft critical length
 

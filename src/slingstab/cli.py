@@ -148,7 +148,8 @@ def modes(
     print()
     print(report.modes_table("Lateral", out["lateral"], unit))
     print()
-    print(f"vehicle: {out['verdict'].upper() if not out['stable'] else 'STABLE'}")
+    kinds = " and ".join(out["instability"])
+    print(f"vehicle: {'UNSTABLE (' + kinds + ')' if kinds else out['verdict'].upper()}")
 
 
 @app.command("critical-length")

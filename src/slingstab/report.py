@@ -23,10 +23,26 @@ def _fmt(x, width=10, prec=4):
     return f"{x:{width}.{prec}g}"
 
 
+#: States that are rates: with a time unit of ``time_scale`` seconds they scale by 1/time_scale.
+RATE_STATES = {"q", "r"}
+
+
+def _shape_in_units(states, shape, time_scale):
+    """Mode shape with rate components in the same time unit as the eigenvalue, largest = 1."""
+    scaled = [c / time_scale if s in RATE_STATES else c for s, c in zip(states, shape)]
+    k = max(range(len(scaled)), key=lambda i: abs(scaled[i]))
+    return [c / scaled[k] for c in scaled]
+
+
 def modes_dict(sub: SubsystemModes, time_scale: float = 1.0) -> dict:
-    """JSON-ready description of one subsystem; rates divided by ``time_scale``."""
+    """JSON-ready description of one subsystem; rates divided by ``time_scale`` [s].
+
+    Eigenvalues, frequencies and the rate components of the mode shapes (q, r) are in
+    1/``time_scale``: per v/g with the default 1, per second with ``time_scale = v/g``.
+    """
     out = []
     for mode in sub.modes:
+        shape = _shape_in_units(sub.states, mode.shape, time_scale)
         lam = mode.eigenvalue / time_scale
         re, im = float(lam.real), float(lam.imag)
         w = abs(lam)
@@ -41,7 +57,7 @@ def modes_dict(sub: SubsystemModes, time_scale: float = 1.0) -> dict:
                 "period": _num(2 * math.pi / abs(im)) if im != 0 else None,
                 "time_to_double": _num(math.log(2) / re) if re > 0 and not mode.structural else None,
                 "time_to_half": _num(-math.log(2) / re) if re < 0 else None,
-                "shape": {s: {"real": float(c.real), "imag": float(c.imag)} for s, c in zip(sub.states, mode.shape)},
+                "shape": {s: {"real": float(c.real), "imag": float(c.imag)} for s, c in zip(sub.states, shape)},
             }
         )
     return {
