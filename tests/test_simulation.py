@@ -109,6 +109,19 @@ def test_ch54_beyond_critical_length_diverges_b1():
         assert res.measured_rate > 0 and res.measured_frequency == 0.0
 
 
+def test_just_beyond_critical_length_the_slow_divergence_is_measured():
+    # 11000 ft ≈ 1.12 lc: the divergence is slow (λ ≈ 0.002 1/s) and its linear range tiny
+    # (~1e-4 rad); the default perturbation starts inside it
+    p = ch54(11000.0)
+    res = simulation.simulate_response(p, {}, dimensional=True)
+    assert res.perturbation["delta"] < 1e-4
+    check(res, "longitudinal", p.params)
+    assert not res.warnings
+    # a perturbation far outside that range is measured badly, and says so
+    res = simulation.simulate_response(p, {"delta": 1e-2}, dimensional=True)
+    assert any("linear range" in w for w in res.warnings)
+
+
 def test_ch54_with_drag_area_longitudinal_diverges_first():
     p = ch54(4000.0, 50.0)  # b = 0.055: longitudinal lc = 3112 ft < 4000 ft < lateral lc = 9806 ft
     lc_lon = analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio)

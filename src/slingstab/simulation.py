@@ -75,6 +75,8 @@ _ORDER = {"longitudinal": 3, "lateral": 2}  # non-structural modes per subsystem
 _EXTRA_ORDER = 3
 _DOMINANT_SHARE = 0.1
 _LINEAR_LIMIT = 0.02  # rad or fraction of speed
+_LINEAR_SHARE = 0.05  # of |λ| (paper's units): see linear_range
+_WINDOW_LIMIT = 0.01  # largest deviation a measurement window reaches
 _SIGNAL_NAMES = {"longitudinal": ("v̇", "γ̇", "θ̇", "θ̈"), "lateral": ("φ̇", "λ̇", "λ̈")}
 
 # validity limits of the minimal coordinates
@@ -355,7 +357,24 @@ def matrix_pencil(signals, dt, order, rank_tol=1e-7):
     return np.log(z.astype(complex)) / dt
 
 
-def _measure(time, states, sys, subsystem, mirror=None):
+def linear_range(eigenvalue) -> float:
+    """Largest deviation for which the response is still linear to ~1 % of |λ|.
+
+    A quadratic term C x² beside the linear λ x shifts the measured exponent
+    by about C x; with C of order one in the paper's units, x must stay well
+    below |λ|.  Near a static boundary |λ| is small and so is this range.
+    """
+    return min(_LINEAR_LIMIT, _LINEAR_SHARE * abs(eigenvalue))
+
+
+def _window(limit, perturbation_size):
+    """Deviation up to which a run is measured (and a growing run lasts): the linear range,
+    but with room for about 2.3 e-folds above the perturbation (a perturbation beyond the
+    range is warned about), and never beyond 0.01."""
+    return min(_WINDOW_LIMIT, max(limit, 10.0 * perturbation_size))
+
+
+def _measure(time, states, sys, subsystem, mirror=None, linear_limit=None):
     """Identify the non-structural exponents of one subsystem from the history.
 
     ``mirror``: the states of the run started from trim minus the
@@ -370,7 +389,8 @@ def _measure(time, states, sys, subsystem, mirror=None):
     trim = states[:, 0] if mirror is None else 0.5 * (states[:, 0] + mirror[:, 0])
     dev = states - (trim[:, None] if mirror is None else mirror)
     dev = dev if mirror is None else 0.5 * dev
-    big = np.nonzero(np.max(np.abs(dev[:5]), axis=0) > _LINEAR_LIMIT)[0]
+    limit = _LINEAR_LIMIT if linear_limit is None else linear_limit
+    big = np.nonzero(np.max(np.abs(dev[:5]), axis=0) > limit)[0]
     if big.size and big[0] >= 40:
         n = int(big[0])
         time, states = time[:n], states[:, :n]
@@ -566,6 +586,7 @@ def simulate_response(
     for name, tol in (("rtol", rtol), ("atol", atol)):
         if not (math.isfinite(tol) and tol > 0):
             raise InputError(f"--{name} must be a finite number > 0 (got {tol:g})")
+    default_perturbation = not perturbation
     perturbation = dict(perturbation or {"delta": 1e-3})
     for name, x in perturbation.items():
         if name not in PERTURBATIONS:
@@ -596,10 +617,24 @@ def simulate_response(
         predicted[sub_name] = ([md.eigenvalue for md in modes], modes[k], share, amp)
 
     all_lam = [z for lam, *_ in predicted.values() for z in lam]
-    if duration is None:
-        # the excited subsystem whose dominant mode grows fastest sets the window
+    # the excited subsystem whose dominant mode grows fastest sets the window
+    sub_mode = max(predicted.values(), key=lambda e: e[1].eigenvalue.real)
+    limit = linear_range(sub_mode[1].eigenvalue)
+    warnings = []
+    if default_perturbation and 1e-3 > 0.1 * limit:
+        # near a boundary: start well inside the (small) linear range
+        scale = 0.1 * limit / 1e-3
+        perturbation = {"delta": 0.1 * limit}
+        y0 = trim.copy()
+        y0[_INDEX["delta"]] += perturbation["delta"]
+        predicted = {k: (lam, mode, share, amp * scale) for k, (lam, mode, share, amp) in predicted.items()}
         sub_mode = max(predicted.values(), key=lambda e: e[1].eigenvalue.real)
-        T = default_duration(sub_mode[1].eigenvalue, sub_mode[3])
+    size = max(abs(float(x)) for x in perturbation.values())
+    if not default_perturbation and size > limit:
+        warnings.append(f"the perturbation exceeds the linear range here (about {limit:.2g}, 5 % of the dominant "
+                        f"|λ|); the measured rate may show nonlinear effects: try a perturbation below {0.1 * limit:.2g}")
+    if duration is None:
+        T = default_duration(sub_mode[1].eigenvalue, sub_mode[3], target=_window(limit, size))
     else:
         if not (math.isfinite(duration) and duration > 0):
             raise InputError(f"--duration must be a finite number > 0 (got {duration:g})")
@@ -611,7 +646,6 @@ def simulate_response(
     kw = dict(method=method, rtol=rtol, atol=atol, max_step=max_step, time_unit=time_scale,
               unit_name="s" if dimensional else "v/g")
     t_eval, Y, nfev, stop, slack_time = _integrate(sys, y0, T, samples, **kw)
-    warnings = []
     is_slack = slack_time is not None
     if is_slack:
         warnings.append(f"tension reached zero ({stop}): the rigid-link model is not valid beyond this point; "
@@ -640,7 +674,8 @@ def simulate_response(
     for sub_name, (lam, mode, part, _) in predicted.items():
         if t_eval.size >= 20:
             n = t_eval.size if mirror is None else mirror.shape[1]
-            measured, ident, resid, rms = _measure(t_eval[:n], states[:, :n], sys, sub_name, mirror)
+            measured, ident, resid, rms = _measure(t_eval[:n], states[:, :n], sys, sub_name, mirror,
+                                                   linear_limit=_window(linear_range(mode.eigenvalue), size))
         else:
             measured, ident, resid, rms = None, [], math.nan, 0.0
         fits[sub_name] = ModeFit(
