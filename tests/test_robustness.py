@@ -234,7 +234,9 @@ def test_ctrl_c_during_a_long_sweep_exits_promptly_and_leaves_no_files(tmp_path)
         [sys.executable, "-m", "slingstab.cli", "sweep", "--mass-ratio", "0.05:3:400", "--length", "0.5:30:400",
          "--drag-weight", "0.1:3:100", "--ballistic-ratio", "0.2:5:10", "--engine", "hurwitz", "--out", str(out)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
-    time.sleep(2.0)
+    first = proc.stderr.readline()  # the sweep has started once it says so
+    assert first.startswith("sweeping 160,000,000 points"), first
+    time.sleep(0.5)
     assert proc.poll() is None, proc.communicate()
     proc.send_signal(signal.SIGINT)
     try:
