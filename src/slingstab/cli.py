@@ -349,6 +349,7 @@ def sweep(
         raise InputError(f"--engine must be auto, compiled, hurwitz or eig (got {engine!r})")
     total = int(np.prod([len(v) for v in values]))
     fields = ("growth_rate",) if growth else ()
+    sw.check_size(total, len(fields))
     if total >= PROGRESS_MIN_POINTS:
         print(f"sweeping {total:,} points", file=sys.stderr, flush=True)
     with _progress_bar(total) as update:

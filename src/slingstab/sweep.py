@@ -141,6 +141,23 @@ def result_bytes(total: int, n_fields: int = 0) -> int:
     return total * (3 + 8 * n_fields)
 
 
+def check_size(total: int, n_fields: int = 0, memory_limit: Optional[int] = None) -> None:
+    """Refuse up front a grid whose results would not fit in memory.
+
+    Raises
+    ------
+    InputError
+        With the size the grid would need and the limit (default half the physical memory).
+    """
+    need = result_bytes(total, n_fields)
+    limit = int(MEMORY_SHARE * physical_memory()) if memory_limit is None else int(memory_limit)
+    if need > limit:
+        raise InputError(
+            f"a grid of {total:,} points needs {need / 2**30:.1f} GiB for its results, more than the "
+            f"{limit / 2**30:.1f} GiB allowed; lower the resolution or split the sweep"
+        )
+
+
 def _resolve_engine(engine, total):
     if engine == "auto":
         from . import kernels
@@ -204,13 +221,7 @@ def sweep_response(
     axes = {p: _axis(v, p) for p, v in zip(PARAMETERS, (mass_ratio, length, drag_weight, ballistic_ratio))}
     shape = tuple(len(a) for a in axes.values())
     total = int(np.prod(shape))
-    need = result_bytes(total, len(fields))
-    limit = int(MEMORY_SHARE * physical_memory()) if memory_limit is None else int(memory_limit)
-    if need > limit:
-        raise InputError(
-            f"a grid of {total:,} points needs {need / 2**30:.1f} GiB for its results, more than the "
-            f"{limit / 2**30:.1f} GiB allowed; lower the resolution or split the sweep"
-        )
+    check_size(total, len(fields), memory_limit)
     engine = _resolve_engine(engine, total)
     if engine == "compiled" and not fields:
         return _compiled_grid(axes, shape, progress)
