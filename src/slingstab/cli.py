@@ -279,13 +279,11 @@ def chart(
     from . import pipeline
 
     conf, raw = cfg.load(config)  # validates every chart before anything is computed or written
-    total = sum(pipeline.grid_size(c) for c in conf.charts)
-    with _progress_bar(total) as update:
+    sizes = [pipeline.grid_size(c) for c in conf.charts]
+    with _progress_bar(sum(sizes)) as update:
         progress = None
         if update is not None:
-            base = [0]
-            for c in conf.charts:
-                base.append(base[-1] + pipeline.grid_size(c))
+            base = [sum(sizes[:i]) for i in range(len(sizes))]
             progress = lambda i, done, n: update(base[i] + done)  # noqa: E731
         pipeline.run(conf, raw, out, progress=progress, log=None if quiet else print)
 

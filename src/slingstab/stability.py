@@ -132,6 +132,11 @@ def quadratic_verdict(c1, c0, tol1, tol0) -> np.ndarray:
     return (static * STATIC | dynamic * DYNAMIC | marginal * MARGINAL).astype(np.uint8)
 
 
+def cubic_discriminant(a2, a1, a0):
+    """Discriminant of s³ + a₂ s² + a₁ s + a₀: negative iff one real root and a complex pair."""
+    return 18.0 * a2 * a1 * a0 - 4.0 * a2**3 * a0 + a2 * a2 * a1 * a1 - 4.0 * a1**3 - 27.0 * a0 * a0
+
+
 def cubic_verdict(a2, a1, a0, tol2, tol1, tol0) -> np.ndarray:
     """Verdict for the roots of s³ + a₂ s² + a₁ s + a₀ (real coefficients).
 
@@ -143,8 +148,7 @@ def cubic_verdict(a2, a1, a0, tol2, tol1, tol0) -> np.ndarray:
     s0 = _sign(a0, tol0)
     hurwitz = a2 * a1 - a0
     sh = _sign(hurwitz, np.abs(a2) * tol1 + np.abs(a1) * tol2 + tol0)
-    disc = 18.0 * a2 * a1 * a0 - 4.0 * a2**3 * a0 + a2 * a2 * a1 * a1 - 4.0 * a1**3 - 27.0 * a0 * a0
-    complex_roots = disc < 0
+    complex_roots = cubic_discriminant(a2, a1, a0) < 0
     real_positive = ~complex_roots & ((_sign(a2, tol2) < 0) | (_sign(a1, tol1) < 0))
     static = (s0 < 0) | (real_positive & (s0 != 0))
     # three real roots with a₀ ≈ 0: the other two solve s² + a₂ s + a₁
@@ -168,9 +172,8 @@ def hurwitz_verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
     s, c, t = model._trig(t)
     opm = 1.0 + m
     w2 = opm / (l * c)
-    big = np.abs
     tol2 = _ROUNDOFF * (2.0 * t * (b + m * (s * s + b * c * c)) / opm + m * t + t * (1.0 + c * c))
-    tol1 = _ROUNDOFF * (w2 + (s * s * (4.0 * b * opm + 2.0 * b * t * t * big(m - 1.0) + m * (3.0 + t * t)) + 3.0 * m * m * t * t) / opm)
+    tol1 = _ROUNDOFF * (w2 + (s * s * (4.0 * b * opm + 2.0 * b * t * t * np.abs(m - 1.0) + m * (3.0 + t * t)) + 3.0 * m * m * t * t) / opm)
     tol0 = _ROUNDOFF * 2.0 * t * ((b + m) * w2 + m * s * s * (1.0 + b * t * t) + m * m * t * t) / opm
     lon = cubic_verdict(a2, a1, a0, tol2, tol1, tol0)
     lat = quadratic_verdict(c1, c0, _ROUNDOFF * t * (1.0 + m), _ROUNDOFF * (w2 + m * t * t))

@@ -89,8 +89,8 @@ def _fields(names, m, l, t, b, lon, lat):
         a2, a1, a0 = model.longitudinal_coefficients(m, l, t, b)
         if "a0" in names:
             out["a0"] = a0
+        disc = stability.cubic_discriminant(a2, a1, a0)
         if "hurwitz" in names:
-            disc = 18.0 * a2 * a1 * a0 - 4.0 * a2**3 * a0 + a2 * a2 * a1 * a1 - 4.0 * a1**3 - 27.0 * a0 * a0
             out["hurwitz"] = np.where(disc < 0, a2 * a1 - a0, np.nan)
         if "lon_split" in names:
             keep = (lon == stability.DYNAMIC) | ((lon == stability.STATIC) & (a0 > 0))

@@ -57,7 +57,7 @@ class Vehicle:
         if not (math.isfinite(self.speed) and self.speed > 0):
             raise InputError(f"speed must be a finite number > 0 (got {self.speed:g}): hover is outside the model, "
                              "which is linearized about forward flight with v as its unit of speed")
-        for name in ("helicopter_mass", "load_mass", "speed", "air_density", "gravity"):
+        for name in ("helicopter_mass", "load_mass", "air_density", "gravity"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise InputError(f"{name.replace('_', '-')} must be a finite number > 0 (got {value:g})")
