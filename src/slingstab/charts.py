@@ -65,11 +65,16 @@ def _metadata(fmt):
     }[fmt]
 
 
-def save(fig: Figure, path) -> Path:
-    """Atomically save ``fig`` (format from the suffix) with volatile metadata removed."""
+def save(fig: Figure, path, fileset=None) -> Path:
+    """Atomically save ``fig`` (format from the suffix) with volatile metadata removed.
+
+    With ``fileset`` (:class:`slingstab.outputs.FileSet`) the figure is part of a set renamed together.
+    """
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower()
     with style():
+        if fileset is not None:
+            return fileset.save_figure(fig, path, metadata=_metadata(fmt))
         return outputs.save_figure(fig, path, metadata=_metadata(fmt))
 
 

@@ -5,15 +5,21 @@ which :func:`main` prints as one line with exit code 2.
 """
 from __future__ import annotations
 
-import json
-import math
 import os
 import sys
-from typing import Optional
 
-import typer
+from .errors import InputError, install_signal_handlers
 
-from .errors import InputError
+# Run as the console script or with -m: catch Ctrl-C/SIGTERM/SIGHUP before the heavy imports below
+# (typer, then numpy), so that a signal at any moment is one line, not a traceback.
+if __name__ == "__main__" or os.path.basename(sys.argv[0] if sys.argv else "") == "slingstab":
+    install_signal_handlers()
+
+import json  # noqa: E402
+import math  # noqa: E402
+from typing import Optional  # noqa: E402
+
+import typer  # noqa: E402
 
 app = typer.Typer(
     name="slingstab",
@@ -110,6 +116,15 @@ def resolve_point(
     p = model.Nondimensional(mass_ratio, math.nan if length is None else length, drag_weight,
                              1.0 if ballistic_ratio is None else ballistic_ratio)
     return p, None
+
+
+def check_stem(name, option):
+    """A plain file stem: no directory part, no leading dot, no control characters, fits NAME_MAX."""
+    from .config import NAME_RE, MAX_NAME_LENGTH
+
+    if not NAME_RE.match(name or "") or len(name) > MAX_NAME_LENGTH:
+        raise InputError(f"{option} must be a plain file stem of at most {MAX_NAME_LENGTH} letters, digits, "
+                         f"'_', '-', '.' (got {name[:40]!r})")
 
 
 @app.command()
@@ -264,6 +279,9 @@ def validate(config: str = typer.Argument(..., help="YAML config file.")):
     from . import config as cfg
 
     conf, _ = cfg.load(config)
+    from . import pipeline
+
+    pipeline.check_sizes(conf)  # the same refusals as chart: validate OK means chart runs
     kinds = ", ".join(f"{c.name} ({c.kind})" for c in conf.charts)
     print(f"{config}: OK, {len(conf.charts)} chart(s): {kinds}")
 
@@ -285,7 +303,7 @@ def chart(
         if update is not None:
             base = [sum(sizes[:i]) for i in range(len(sizes))]
             progress = lambda i, done, n: update(base[i] + done)  # noqa: E731
-        pipeline.run(conf, raw, out, progress=progress, log=None if quiet else print)
+        pipeline.run(conf, raw, out, progress=progress, log=None if quiet else print, protected=(config,))
 
 
 RangeOpt = "a number (fixed) or start:stop:num[:log]"
@@ -391,16 +409,19 @@ def simulate(
     from . import outputs, report, simulation
 
     pert = simulation.parse_perturbations(perturb)
-    if not name or "/" in name or name.startswith("."):
-        raise InputError(f"--name must be a plain file stem (got {name!r})")
-    directory = outputs.ensure_directory(out)
+    check_stem(name, "--name")
+    simulation.check_options(duration=duration, method=method, rtol=rtol, atol=atol,
+                             time_scale=p.unit_time if veh is not None else 1.0)
+    directory = outputs.ensure_directory(out)  # only once every input is known to be good
     res = simulation.simulate_response(p, pert, duration=duration, method=method, rtol=rtol, atol=atol,
                                        dimensional=veh is not None)
     from . import timeplot
 
-    csv_path = outputs.write_text(directory / f"{name}.csv", simulation.history_csv(res))
     fig = timeplot.response_figure(res)
-    png_path = outputs.save_figure(fig, directory / f"{name}.png", dpi=110)
+    csv_path, png_path = directory / f"{name}.csv", directory / f"{name}.png"
+    with outputs.FileSet() as fileset:  # the PNG and the CSV are one set: both new or both old
+        fileset.write_text(csv_path, simulation.history_csv(res))
+        fileset.save_figure(fig, png_path, dpi=110)
     files = [str(png_path), str(csv_path)]
 
     for w in res.warnings:
@@ -481,40 +502,105 @@ def simulate(
         print(f"wrote {f_}")
 
 
-def main(argv=None):
-    """Entry point: runs the app and turns every user error into one line."""
-    try:  # typer >= 0.22 vendors its own click
-        from typer._click import exceptions as click_exc
-    except ImportError:  # pragma: no cover
-        from click import exceptions as click_exc
+def _names(exc) -> set:
+    """Class names along the MRO: click's exceptions are matched by name, whichever click typer vendors."""
+    return {c.__name__ for c in type(exc).__mro__}
 
-    command = typer.main.get_command(app)
+
+def _say(text: str) -> None:
+    """One line on stderr; a closed stderr is not worth a second failure."""
     try:
-        code = command.main(args=argv, prog_name="slingstab", standalone_mode=False)
-    except InputError as exc:
-        print(f"slingstab: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        raise SystemExit(2) from None
-    except click_exc.UsageError as exc:
-        print(f"slingstab: error: {' '.join(exc.format_message().split())}", file=sys.stderr)
-        raise SystemExit(2) from None
-    except (click_exc.Abort, KeyboardInterrupt):
-        print("slingstab: interrupted", file=sys.stderr)
-        raise SystemExit(130) from None
-    except click_exc.ClickException as exc:
-        print(f"slingstab: error: {exc.format_message()}", file=sys.stderr)
-        raise SystemExit(exc.exit_code) from None
-    except OSError as exc:
-        print(f"slingstab: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
-        raise SystemExit(2) from None
-    except Exception as exc:  # a bug: say so in one line unless asked for the traceback
-        if os.environ.get("SLINGSTAB_DEBUG"):
-            raise
-        print(f"slingstab: internal error: {type(exc).__name__}: {exc} (set SLINGSTAB_DEBUG=1 for a traceback)",
-              file=sys.stderr)
-        raise SystemExit(3) from None
-    if code == 130:  # typer turns Ctrl-C into exit code 130 without a word
-        print("slingstab: interrupted", file=sys.stderr)
-    raise SystemExit(code if isinstance(code, int) else 0)
+        print(f"slingstab: {' '.join(text.split())}", file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
+def _silence_stdout() -> None:
+    """Point fd 1 at /dev/null, so the interpreter's final flush cannot fail a second time."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def _exit_code(exc: BaseException) -> int:
+    """Report ``exc`` in (at most) one line and return the exit code (see :mod:`slingstab.errors`)."""
+    from .errors import Interrupted, OutputError
+
+    names = _names(exc)
+    if isinstance(exc, SystemExit):
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    if isinstance(exc, Interrupted):
+        _say("interrupted" if exc.name == "SIGINT" else f"interrupted by {exc.name}")
+        return exc.exit_code
+    if isinstance(exc, KeyboardInterrupt):
+        _say("interrupted")
+        return 130
+    if isinstance(exc, InputError):
+        _say(f"error: {exc}")
+        return 2
+    if isinstance(exc, OutputError):
+        _say(f"error: {exc}")
+        return 1
+    if isinstance(exc, BrokenPipeError):  # stdout's reader went away (| head): quiet, as SIGPIPE would be
+        _silence_stdout()
+        return 141
+    if "NoArgsIsHelpError" in names:  # the help text itself, as click prints it
+        _say_raw(exc.format_message())
+        return 2
+    if "Exit" in names and hasattr(exc, "exit_code"):  # typer.Exit, --help
+        return int(exc.exit_code)
+    if "Abort" in names:  # typer.Abort, EOF at a prompt
+        _say("aborted")
+        return 1
+    if {"UsageError", "ClickException"} & names and hasattr(exc, "format_message"):
+        _say(f"error: {exc.format_message()}")
+        return int(getattr(exc, "exit_code", 2))
+    if isinstance(exc, OSError) and exc.filename is None and exc.errno is not None:
+        _silence_stdout()  # only stdout is written without a path: files go through outputs.OutputError
+        _say(f"error: cannot write to stdout: {exc.strerror}")
+        return 1
+    if isinstance(exc, OSError):
+        _say(f"error: {exc.strerror or exc}: {exc.filename}")
+        return 1
+    if isinstance(exc, MemoryError):
+        _say("error: out of memory")
+        return 1
+    if os.environ.get("SLINGSTAB_DEBUG"):
+        import traceback
+
+        traceback.print_exception(exc)
+    else:
+        _say(f"internal error: {type(exc).__name__}: {exc} (set SLINGSTAB_DEBUG=1 for the traceback)")
+    return 3
+
+
+def _say_raw(text: str) -> None:
+    try:
+        print(text, file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
+def main(argv=None):
+    """Entry point: runs the app; every failure is one line and an exit code (see :mod:`slingstab.errors`)."""
+    from .errors import restore_signal_handlers
+
+    previous = install_signal_handlers()  # a no-op when the module's top already did it
+    try:
+        command = typer.main.get_command(app)
+        args = sys.argv[1:] if argv is None else [str(a) for a in argv]
+        with command.make_context("slingstab", args) as ctx:  # public click API, no standalone handling
+            code = command.invoke(ctx)
+        sys.stdout.flush()  # a closed or full stdout fails here, inside the handler
+        code = code if isinstance(code, int) else 0
+    except BaseException as exc:  # noqa: B036 -- everything becomes one line and a code
+        code = _exit_code(exc)
+    finally:
+        restore_signal_handlers(previous)  # in-process callers (tests) get their own handlers back
+    raise SystemExit(code)
 
 
 if __name__ == "__main__":

@@ -205,7 +205,10 @@ class Grid(Strict):
         return [p for p in PARAMETERS if isinstance(getattr(self, p), list)]
 
 
-NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+#: A chart name is a file stem; \Z, not $, so that "c1\n" is refused.
+NAME_RE = re.compile(r"\A[A-Za-z0-9][A-Za-z0-9_.-]*\Z")
+#: Longest chart name: ".NAME.<8>.yaml" temporaries must fit the 255-byte NAME_MAX.
+MAX_NAME_LENGTH = 200
 Format = Literal["png", "svg", "pdf"]
 
 
@@ -219,6 +222,8 @@ class ChartBase(Strict):
     def _name(cls, v):
         if not NAME_RE.match(v):
             raise ValueError("must be a file-name stem: letters, digits, '_', '-', '.' (no '/' or spaces)")
+        if len(v) > MAX_NAME_LENGTH:
+            raise ValueError(f"must be at most {MAX_NAME_LENGTH} characters (got {len(v)})")
         return v
 
     @field_validator("formats")

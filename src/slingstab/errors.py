@@ -1,5 +1,102 @@
-"""The one exception the CLI turns into a one-line message and exit code 2."""
+"""The exceptions the CLI turns into one line, and the signals it turns into them.
+
+Exit codes (see README, "What slingstab refuses, and why"):
+
+* 2 -- :class:`InputError`: bad input, refused before anything is written;
+* 1 -- :class:`OutputError`: an output could not be written (disk full,
+  permission denied, a FIFO whose reader went away); the message names the path;
+* 128 + n -- :class:`Interrupted` by signal n (130 for Ctrl-C, 143 SIGTERM, 129 SIGHUP);
+* 141 -- stdout was a pipe that closed (``slingstab … | head``): quiet, like a
+  tool killed by SIGPIPE;
+* 3 -- an internal error (a bug), one line unless ``SLINGSTAB_DEBUG=1``.
+
+This module imports nothing heavy: :func:`install_signal_handlers` runs first
+thing in the entry point, before typer, numpy or matplotlib are imported.
+"""
+from __future__ import annotations
+
+import signal
+
+#: The signals that interrupt a run cleanly (temporary files removed, outputs kept whole).
+SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
 
 
 class InputError(ValueError):
-    """Bad user input; the message is shown as is, without a traceback."""
+    """Bad user input; the message is shown as is, without a traceback (exit 2)."""
+
+
+class OutputError(Exception):
+    """An output file could not be written; the message names the path (exit 1)."""
+
+    def __init__(self, path, exc: OSError):
+        reason = getattr(exc, "strerror", None) or str(exc) or type(exc).__name__
+        super().__init__(f"cannot write {str(path)!r}: {reason}")
+        self.path = str(path)
+        self.errno = getattr(exc, "errno", None)
+
+
+class Interrupted(BaseException):
+    """A signal (SIGINT, SIGTERM, SIGHUP) arrived; unwinding removes temporary files.
+
+    A ``BaseException`` (like KeyboardInterrupt) so that no ``except Exception``
+    swallows it, but not a KeyboardInterrupt, which typer would turn into a bare
+    exit code.
+    """
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = int(signum)
+
+    @property
+    def exit_code(self) -> int:
+        return 128 + self.signum
+
+    @property
+    def name(self) -> str:
+        try:
+            return signal.Signals(self.signum).name
+        except ValueError:  # pragma: no cover
+            return f"signal {self.signum}"
+
+
+def _handler(signum, frame):
+    # Ignore further signals: the unwinding that removes temporary files must not be cut short.
+    for s in SIGNALS:
+        signal.signal(s, signal.SIG_IGN)
+    raise Interrupted(signum)
+
+
+def install_signal_handlers() -> dict:
+    """Turn SIGINT, SIGTERM and SIGHUP into :class:`Interrupted`; return the previous handlers.
+
+    A signal the parent ignores (``nohup``, background jobs) stays ignored.
+    Outside the main thread (where handlers cannot be set) nothing changes.
+    """
+    old = {}
+    try:
+        for s in SIGNALS:
+            previous = signal.getsignal(s)
+            if previous is not signal.SIG_IGN and previous is not _handler:
+                old[s] = signal.signal(s, _handler)
+    except ValueError:  # not the main thread
+        pass
+    return old
+
+
+def restore_signal_handlers(old: dict) -> None:
+    """Put back the handlers :func:`install_signal_handlers` replaced (for in-process callers)."""
+    for s, h in old.items():
+        signal.signal(s, h)
+
+
+class blocked_signals:
+    """Context manager: defer SIGINT/SIGTERM/SIGHUP (a commit of renames is not cut in half)."""
+
+    def __enter__(self):
+        self._old = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS) if hasattr(signal, "pthread_sigmask") else None
+        return self
+
+    def __exit__(self, *exc):
+        if self._old is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, self._old)  # a pending signal is delivered here
+        return False

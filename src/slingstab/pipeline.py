@@ -7,12 +7,15 @@ All files are written atomically.
 """
 from __future__ import annotations
 
+import contextlib
+import math
 from pathlib import Path
 
 import numpy as np
 
 from . import config as cfg
 from . import outputs, sweep
+from .errors import InputError
 
 REGION_FIELDS = {
     "longitudinal": ("a0", "hurwitz", "lon_split", "eq13", "eq12", "lon_static"),
@@ -30,19 +33,23 @@ def axis_values(spec):
     return np.atleast_1d(np.asarray(spec, dtype=float))
 
 
+def _count(spec) -> int:
+    if isinstance(spec, cfg.Range):
+        return int(spec.num)
+    return len(spec) if isinstance(spec, list) else 1
+
+
 def grid_size(chart) -> int:
-    """Number of grid points a chart evaluates."""
+    """Number of grid points a chart evaluates (Python integers: no overflow, nothing allocated)."""
     if isinstance(chart, cfg.GridChart):
-        return int(np.prod([axis_values(getattr(chart.grid, p)).size for p in cfg.PARAMETERS]))
+        return math.prod(_count(getattr(chart.grid, p)) for p in cfg.PARAMETERS)
     return 0
 
 
 def compute(chart, progress=None):
     """The numbers behind one chart (no matplotlib)."""
     if isinstance(chart, cfg.GridChart):
-        fields = REGION_FIELDS[chart.subsystem] if chart.kind == "stability-region" else (GROWTH_FIELD[chart.subsystem],)
-        if chart.kind == "stability-region" and not chart.overlay_analytic:
-            fields = tuple(f for f in fields if f in ("a0", "hurwitz", "c0", "c1", "lon_split", "lat_split"))
+        fields = chart_fields(chart)
         values = [axis_values(getattr(chart.grid, p)) for p in cfg.PARAMETERS]
         return sweep.sweep_response(*values, fields=fields, progress=progress)
     if isinstance(chart, cfg.CriticalLengthChart):
@@ -76,9 +83,12 @@ def figure(chart, data):
                                              overlay_analytic=chart.overlay_analytic, title=chart.title)
 
 
-def write_csv(path, chart, data) -> Path:
-    """The plotted data of one chart as CSV (atomic)."""
-    with outputs.atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
+def write_csv(path, chart, data, fileset=None) -> Path:
+    """The plotted data of one chart as CSV (atomic, or part of ``fileset``)."""
+    with contextlib.ExitStack() as stack:
+        files = fileset if fileset is not None else stack.enter_context(outputs.FileSet())
+        tmp = stack.enter_context(files.writing(path))
+        fh = stack.enter_context(open(tmp, "w", encoding="utf-8", newline=""))
         if isinstance(chart, cfg.GridChart):
             extra = () if chart.kind == "stability-region" else (GROWTH_FIELD[chart.subsystem],)
             sweep.write_grid_csv(fh, data, fields=extra)
@@ -109,29 +119,79 @@ def write_csv(path, chart, data) -> Path:
     return Path(path)
 
 
-def run(config: cfg.Config, raw, out_dir, progress=None, log=None) -> list[Path]:
+def check_sizes(config: cfg.Config) -> None:
+    """Refuse, before anything is computed or written, a config any of whose grids would not fit in memory."""
+    for chart in config.charts:
+        total = grid_size(chart)
+        if total:
+            sweep.check_size(total, len(chart_fields(chart)))
+
+
+def chart_fields(chart) -> tuple[str, ...]:
+    """The continuous fields a grid chart's sweep computes."""
+    if chart.kind != "stability-region":
+        return (GROWTH_FIELD[chart.subsystem],)
+    fields = REGION_FIELDS[chart.subsystem]
+    if not chart.overlay_analytic:
+        fields = tuple(f for f in fields if f in ("a0", "hurwitz", "c0", "c1", "lon_split", "lat_split"))
+    return fields
+
+
+def chart_files(config: cfg.Config, out_dir) -> list[list[Path]]:
+    """The files each chart writes: figures, CSV, config copy."""
+    out = Path(out_dir)
+    return [[out / f"{c.name}.{fmt}" for fmt in c.formats] + [out / f"{c.name}.csv", out / f"{c.name}.yaml"]
+            for c in config.charts]
+
+
+def check_targets(config: cfg.Config, out_dir, protected=()) -> None:
+    """Refuse a run that would write over one of the ``protected`` files (the input config)."""
+    import os
+
+    keep = [Path(p) for p in protected]
+    for files in chart_files(config, out_dir):
+        for f in files:
+            for p in keep:
+                same = os.path.realpath(f) == os.path.realpath(p)
+                if not same and f.exists() and p.exists():
+                    same = os.path.samefile(f, p)
+                if same:
+                    raise InputError(f"{f}: would overwrite the input config {str(p)!r}; "
+                                     f"choose another --out or chart name")
+
+
+def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=()) -> list[Path]:
     """Compute and write every chart of an already validated config.
+
+    Each chart's files are a set: all are written to temporary files, then
+    renamed together (:class:`slingstab.outputs.FileSet`), so an interrupted
+    run leaves each chart's complete old or complete new files.
 
     Parameters
     ----------
     progress : callable(chart_index, done, total), optional
     log : callable(str), optional
         Told about each file written.
+    protected : iterable of paths
+        Files never to write over (the input config).
     """
     from . import charts
 
+    check_sizes(config)
+    check_targets(config, out_dir, protected)
     out = outputs.ensure_directory(out_dir)
     written = []
-    for i, chart in enumerate(config.charts):
+    for i, (chart, files) in enumerate(zip(config.charts, chart_files(config, out))):
         cb = None if progress is None else (lambda done, total, i=i: progress(i, done, total))
         data = compute(chart, progress=cb)
         fig = figure(chart, data)
-        with charts.closing(fig):
-            for fmt in chart.formats:
-                written.append(charts.save(fig, out / f"{chart.name}.{fmt}"))
-        written.append(write_csv(out / f"{chart.name}.csv", chart, data))
-        written.append(outputs.write_text(out / f"{chart.name}.yaml", cfg.chart_yaml(raw, i)))
+        with charts.closing(fig), outputs.FileSet() as fileset:
+            for f in files[:-2]:
+                charts.save(fig, f, fileset=fileset)
+            write_csv(files[-2], chart, data, fileset=fileset)
+            fileset.write_text(files[-1], cfg.chart_yaml(raw, i))
+        written.extend(files)
         if log is not None:
-            for p in written[-(len(chart.formats) + 2):]:
+            for p in files:
                 log(str(p))
     return written

@@ -470,6 +470,40 @@ def default_duration(eigenvalue, amplitude, target=0.01):
     return 5 * period if omega > 0 else 20.0
 
 
+#: Accepted integrator tolerances (scipy raises rtol below 100 ulps itself; tighter atol only stalls).
+RTOL_RANGE = (1e-13, 1e-2)
+ATOL_RANGE = (1e-20, 1e-2)
+#: Longest run, in the paper's time unit v/g (at 100 kt, v/g ≈ 5.2 s: about 14 hours).
+MAX_DURATION = 1e4
+#: Shortest run [v/g]: the matrix pencil needs some motion to measure.
+MIN_DURATION = 1e-3
+#: Right-hand-side evaluations after which a run is stopped (bounds stiff or ill-posed runs).
+MAX_EVALUATIONS = 2_000_000
+
+
+def check_options(*, duration=None, method="DOP853", rtol=1e-10, atol=1e-12, time_scale=1.0):
+    """Refuse integration options outside their stated bounds, before anything runs.
+
+    Parameters
+    ----------
+    duration : float or None
+        Run length [v/g, or s when ``time_scale`` is v/g in s].
+    time_scale : float
+        Seconds per paper time unit v/g [s] (1 for nondimensional input).
+    """
+    if method not in METHODS:
+        raise InputError(f"unknown integration method {method!r}; use one of {', '.join(METHODS)}")
+    for name, tol, (lo, hi) in (("rtol", rtol, RTOL_RANGE), ("atol", atol, ATOL_RANGE)):
+        if not (math.isfinite(tol) and lo <= tol <= hi):
+            raise InputError(f"--{name} must be between {lo:g} and {hi:g} (got {tol:g})")
+    if duration is not None:
+        unit = "v/g" if time_scale == 1.0 else "s"
+        lo, hi = MIN_DURATION * time_scale, MAX_DURATION * time_scale
+        if not (math.isfinite(duration) and lo <= duration <= hi):
+            raise InputError(f"--duration must be between {lo:.4g} and {hi:.4g} {unit} "
+                             f"({MIN_DURATION:g} to {MAX_DURATION:g} times v/g) (got {duration:g})")
+
+
 def _check_params(params):
     m, ell, dw, b = (float(x) for x in params)
     for name, x in (("mass ratio", m), ("length", ell), ("ballistic ratio", b)):
@@ -493,7 +527,13 @@ def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, 
     """
     from scipy.integrate import solve_ivp
 
+    calls = [0]
+
     def f(t, y):
+        calls[0] += 1
+        if calls[0] > MAX_EVALUATIONS:
+            raise InputError(f"the integration needed more than {MAX_EVALUATIONS:,} steps; shorten --duration "
+                             f"or loosen --rtol/--atol")
         dy = nonlinear.rhs(t, y[:7], sys)
         v, gamma, phi = y[0], y[1], y[2]
         pos = v * np.array([math.cos(gamma) * math.cos(phi), math.cos(gamma) * math.sin(phi), -math.sin(gamma)])
@@ -581,11 +621,7 @@ def simulate_response(
     m, ell, dw, b = _check_params(params[:4] if isinstance(params, tuple) else params.params)
     time_scale = float(getattr(params, "unit_time", 1.0)) if dimensional else 1.0
     length_scale = float(getattr(params, "unit_length", 1.0)) if dimensional else 1.0
-    if method not in METHODS:
-        raise InputError(f"unknown integration method {method!r}; use one of {', '.join(METHODS)}")
-    for name, tol in (("rtol", rtol), ("atol", atol)):
-        if not (math.isfinite(tol) and tol > 0):
-            raise InputError(f"--{name} must be a finite number > 0 (got {tol:g})")
+    check_options(duration=duration, method=method, rtol=rtol, atol=atol, time_scale=time_scale)
     default_perturbation = not perturbation
     perturbation = dict(perturbation or {"delta": 1e-3})
     for name, x in perturbation.items():
