@@ -527,13 +527,14 @@ def _silence_stdout() -> None:
 
 def _exit_code(exc: BaseException) -> int:
     """Report ``exc`` in (at most) one line and return the exit code (see :mod:`slingstab.errors`)."""
+    from . import errors
     from .errors import Interrupted, OutputError
 
     names = _names(exc)
     if isinstance(exc, SystemExit):
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
     if isinstance(exc, Interrupted):
-        _say("interrupted" if exc.name == "SIGINT" else f"interrupted by {exc.name}")
+        _say(errors.interrupted_message(exc.signum).split(": ", 1)[1])
         return exc.exit_code
     if isinstance(exc, KeyboardInterrupt):
         _say("interrupted")
@@ -586,9 +587,10 @@ def _say_raw(text: str) -> None:
 
 def main(argv=None):
     """Entry point: runs the app; every failure is one line and an exit code (see :mod:`slingstab.errors`)."""
-    from .errors import restore_signal_handlers
+    from . import errors
 
     previous = install_signal_handlers()  # a no-op when the module's top already did it
+    errors.running = True  # from here a signal unwinds (temporary files are removed on the way)
     try:
         command = typer.main.get_command(app)
         args = sys.argv[1:] if argv is None else [str(a) for a in argv]
@@ -599,7 +601,8 @@ def main(argv=None):
     except BaseException as exc:  # noqa: B036 -- everything becomes one line and a code
         code = _exit_code(exc)
     finally:
-        restore_signal_handlers(previous)  # in-process callers (tests) get their own handlers back
+        errors.running = False
+        errors.restore_signal_handlers(previous)  # in-process callers (tests) get their own handlers back
     raise SystemExit(code)
 
 

@@ -59,10 +59,26 @@ class Interrupted(BaseException):
             return f"signal {self.signum}"
 
 
+#: Set by the CLI's main() once it runs; before that (while modules load) nothing can need cleaning up.
+running = False
+
+
+def interrupted_message(signum: int) -> str:
+    name = signal.Signals(signum).name
+    return "slingstab: interrupted" if name == "SIGINT" else f"slingstab: interrupted by {name}"
+
+
 def _handler(signum, frame):
     # Ignore further signals: the unwinding that removes temporary files must not be cut short.
     for s in SIGNALS:
         signal.signal(s, signal.SIG_IGN)
+    if not running:  # still importing: no file is open, so leave at once, without a traceback
+        import os
+
+        try:
+            os.write(2, (interrupted_message(signum) + "\n").encode())
+        finally:
+            os._exit(128 + signum)
     raise Interrupted(signum)
 
 

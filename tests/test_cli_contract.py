@@ -1,0 +1,384 @@
+"""The command-line contract, tested on the installed console script as a user runs it.
+
+Every failure is one line on stderr and an exit code (2 refused input, 1 an
+output that could not be written, 128+n a signal, 141 a closed stdout pipe,
+3 a bug); no traceback; no temporary or partial file; previous outputs either
+untouched or replaced as a complete set; devices and FIFOs stay what they are.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import stat
+import subprocess
+import sys
+import textwrap
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+from test_config import GOOD
+
+SCRIPT = shutil.which("slingstab", path=str(Path(sys.executable).parent)) or shutil.which("slingstab")
+POINT = ("--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1")
+
+
+# --------------------------------------------------------------------------
+# Helpers: one place that builds command lines, so that option renames are one edit
+# --------------------------------------------------------------------------
+def argv(command, *args):
+    return [SCRIPT, command, *[str(a) for a in args]]
+
+
+def out_dir_option():
+    return "--out"
+
+
+def sweep_args(mass_ratio="0.1:2:5", length="1:5:5", drag_weight="1", out=None, *extra):
+    args = ["--mass-ratio", mass_ratio, "--length", length, "--drag-weight", drag_weight, *extra]
+    return args + (["--out", str(out)] if out is not None else [])
+
+
+def run(command, *args, timeout=60, **kw):
+    kw.setdefault("capture_output", "stdout" not in kw)
+    if "stdout" in kw:
+        kw.setdefault("stderr", subprocess.PIPE)
+    return subprocess.run(argv(command, *args), text=True, timeout=timeout, **kw)
+
+
+def assert_one_line(err: str, start="slingstab: error: ", fragment=""):
+    assert err.endswith("\n") and err.count("\n") == 1, repr(err)
+    assert err.startswith(start) and "Traceback" not in err, err
+    assert fragment in err, err
+
+
+def assert_refused(r, fragment="", code=2):
+    assert r.returncode == code, (r.returncode, r.stderr)
+    assert_one_line(r.stderr, fragment=fragment)
+
+
+def snapshot(directory: Path) -> dict:
+    return {p.name: p.read_bytes() for p in sorted(directory.iterdir())}
+
+
+def no_temporaries(directory: Path):
+    left = [p.name for p in directory.iterdir() if p.name.startswith(".") or p.suffix == ".tmp"]
+    assert not left, left
+
+
+# --------------------------------------------------------------------------
+# 1. The error handler
+# --------------------------------------------------------------------------
+def test_the_console_script_is_installed():
+    assert SCRIPT and os.access(SCRIPT, os.X_OK)
+
+
+@pytest.mark.parametrize("command, args", [("modes", POINT), ("sweep", sweep_args(out="-"))])
+def test_closed_stdout_pipe_exits_quietly_with_141(command, args):
+    r_fd, w_fd = os.pipe()
+    os.close(r_fd)  # the reader is gone before the first byte: every write is EPIPE
+    try:
+        proc = subprocess.run(argv(command, *args), stdout=w_fd, stderr=subprocess.PIPE, text=True, timeout=60)
+    finally:
+        os.close(w_fd)
+    assert proc.returncode == 141, proc.stderr
+    assert proc.stderr == ""
+
+
+def test_head_reading_one_byte(tmp_path):
+    """`slingstab modes … | head -c1` and `sweep --out - | head -1`: no message, whatever the timing."""
+    for command, args in (("modes", POINT), ("sweep", sweep_args("0.1:2:200", "1:5:200", out="-"))):
+        proc = subprocess.Popen(argv(command, *args), stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        assert len(proc.stdout.read(1)) == 1
+        proc.stdout.close()
+        err = proc.stderr.read().decode()
+        proc.wait(timeout=60)
+        assert proc.returncode in (0, 141) and err.strip() in ("", "stdout: 40000 rows"), (proc.returncode, err)
+        assert "Traceback" not in err and "Exception ignored" not in err
+
+
+def test_full_stdout_is_one_line():
+    with open("/dev/full", "w") as full:  # opening /dev/full for writing is harmless
+        r = subprocess.run(argv("modes", *POINT), stdout=full, stderr=subprocess.PIPE, text=True, timeout=60)
+    assert_refused(r, "cannot write to stdout: No space left on device", code=1)
+
+
+def test_internal_error_is_one_line_and_debug_gives_the_traceback():
+    code = textwrap.dedent("""\
+        import sys
+        from slingstab import report, cli
+        def broken(*a, **k):
+            raise ZeroDivisionError("a planted bug")
+        report.parameters_text = broken
+        cli.main(sys.argv[1:])
+    """)
+    cmd = [sys.executable, "-c", code, "modes", *POINT]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 3
+    assert_one_line(r.stderr, start="slingstab: internal error: ZeroDivisionError: a planted bug",
+                    fragment="(set SLINGSTAB_DEBUG=1 for the traceback)")
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=60, env={**os.environ, "SLINGSTAB_DEBUG": "1"})
+    assert r.returncode == 3 and "Traceback" in r.stderr and "a planted bug" in r.stderr
+
+
+def test_usage_errors_are_one_line():
+    assert_refused(run("modes", "--no-such-option"), "No such option: --no-such-option")
+    assert_refused(run("no-such-command"), "No such command")
+    assert_refused(run("modes", "--mass-ratio", "abc"), "--mass-ratio")
+
+
+def test_unwritable_target_names_the_path(tmp_path):
+    blocked = tmp_path / "ro"
+    blocked.mkdir()
+    target = blocked / "g.csv"
+    target.mkdir()  # a directory where the CSV should go: no rename can replace it
+    r = run("sweep", *sweep_args(out=target))
+    assert_refused(r, f"cannot write {str(target)!r}", code=1)
+    assert target.is_dir() and not any(target.iterdir())
+    no_temporaries(blocked)
+
+
+# --------------------------------------------------------------------------
+# 3. Non-regular targets are written, never renamed over
+# --------------------------------------------------------------------------
+def _read_fifo(path, into, limit=None):
+    with open(path, "rb") as fh:
+        into.append(fh.read() if limit is None else fh.read(limit))
+
+
+def test_sweep_into_a_fifo_writes_through_it(tmp_path):
+    fifo = tmp_path / "pipe.csv"
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=_read_fifo, args=(fifo, got))
+    reader.start()
+    r = run("sweep", *sweep_args(out=fifo))
+    reader.join(30)
+    assert r.returncode == 0, r.stderr
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    assert got[0].decode().splitlines()[0].startswith("mass_ratio,length,drag_weight,ballistic_ratio")
+    assert len(got[0].decode().splitlines()) == 26
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe.csv"]
+
+
+def test_fifo_whose_reader_leaves_is_one_line_and_stays_a_fifo(tmp_path):
+    fifo = tmp_path / "pipe.csv"
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=_read_fifo, args=(fifo, got, 10))
+    reader.start()
+    r = run("sweep", *sweep_args("0.1:2:1000", "1:5:300", out=fifo))
+    reader.join(30)
+    assert_refused(r, f"cannot write {str(fifo)!r}: Broken pipe", code=1)
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe.csv"]
+
+
+def test_chart_into_fifos_and_through_symlinks(tmp_path):
+    cfg = tmp_path / "good.yaml"
+    cfg.write_text(GOOD)
+    out = tmp_path / "out"
+    out.mkdir()
+    os.mkfifo(out / "lon.png")
+    real = tmp_path / "real-lat.csv"
+    real.write_text("old\n")
+    (out / "lat.csv").symlink_to(real)
+    got = []
+    reader = threading.Thread(target=_read_fifo, args=(out / "lon.png", got))
+    reader.start()
+    r = run("chart", cfg, out_dir_option(), out, "--quiet")
+    reader.join(30)
+    assert r.returncode == 0, r.stderr
+    assert got[0].startswith(b"\x89PNG")
+    assert stat.S_ISFIFO(os.lstat(out / "lon.png").st_mode)
+    assert (out / "lat.csv").is_symlink() and real.read_text().startswith("mass_ratio,")
+    no_temporaries(out)
+
+
+# --------------------------------------------------------------------------
+# 6. Signals: the old set or the new set, nothing else
+# --------------------------------------------------------------------------
+def _variant(text):
+    """GOOD with other numbers: every file of every chart differs from GOOD's."""
+    return text.replace("num: 11}", "num: 12}")
+
+
+@pytest.fixture(scope="module")
+def chart_sets(tmp_path_factory):
+    """The outputs of GOOD (old) and of its variant (new), each run to completion."""
+    base = tmp_path_factory.mktemp("sets")
+    sets = {}
+    for key, text in (("old", GOOD), ("new", _variant(GOOD))):
+        cfg = base / f"{key}.yaml"
+        cfg.write_text(text)
+        r = run("chart", cfg, out_dir_option(), base / key, "--quiet", timeout=120)
+        assert r.returncode == 0, r.stderr
+        sets[key] = snapshot(base / key)
+    assert all(sets["old"][n] != sets["new"][n] for n in sets["old"])
+    return sets
+
+
+class Watched:
+    """A subprocess whose stderr (with -X importtime lines) is read by a thread."""
+
+    def __init__(self, cmd, pre_exec_ignore_hup=False):
+        env = {**os.environ, "PYTHONPROFILEIMPORTTIME": "1"}
+        self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
+        self.lines, self.seen, self.cond = [], set(), threading.Condition()
+        self.thread = threading.Thread(target=self._read, daemon=True)
+        self.thread.start()
+
+    def _read(self):
+        for line in self.proc.stderr:
+            with self.cond:
+                self.lines.append(line)
+                if line.startswith("import time:"):
+                    self.seen.add(line.rstrip().split("|")[-1].strip())
+                self.cond.notify_all()
+        with self.cond:
+            self.seen.add(None)  # EOF
+            self.cond.notify_all()
+
+    def wait_for_import(self, module, timeout=60):
+        """Block until ``module`` has been imported (or the process ended)."""
+        with self.cond:
+            assert self.cond.wait_for(lambda: module in self.seen or None in self.seen, timeout)
+            assert module in self.seen, "".join(self.lines[-5:])
+
+    def wait_for_temporary(self, directory: Path, timeout=60):
+        t0 = time.monotonic()
+        while time.monotonic() - t0 < timeout and self.proc.poll() is None:
+            if any(p.name.startswith(".") for p in directory.iterdir()):
+                return
+            time.sleep(0.001)
+
+    def finish(self, timeout=60):
+        self.proc.wait(timeout)
+        self.thread.join(timeout)
+        return self.proc.returncode, "".join(ln for ln in self.lines if not ln.startswith("import time:"))
+
+
+def _check_signal_outcome(code, err, signum):
+    if code == 0:
+        assert err == "", err
+        return
+    assert code == 128 + signum, (code, err)
+    name = signal.Signals(signum).name
+    expected = "slingstab: interrupted" if signum == signal.SIGINT else f"slingstab: interrupted by {name}"
+    assert err == expected + "\n", err
+
+
+def _interrupt(cmd, out, signum, moment, compute_module):
+    w = Watched(cmd)
+    if moment == "imports":
+        w.wait_for_import("json")  # after the handlers, while typer and numpy load
+    elif moment == "compute":
+        w.wait_for_import(compute_module)
+    else:
+        w.wait_for_import("json")
+        w.wait_for_temporary(out)
+    w.proc.send_signal(signum)
+    code, err = w.finish()
+    _check_signal_outcome(code, err, signum)
+    no_temporaries(out)
+    return code
+
+
+@pytest.mark.parametrize("signum, moment", [(signal.SIGINT, "imports"), (signal.SIGHUP, "imports"),
+                                            (signal.SIGTERM, "compute"), (signal.SIGINT, "write"),
+                                            (signal.SIGTERM, "write"), (signal.SIGHUP, "write")],
+                         ids=["INT-imports", "HUP-imports", "TERM-compute", "INT-write", "TERM-write", "HUP-write"])
+def test_chart_interrupted_leaves_old_or_new_set(tmp_path, chart_sets, signum, moment):
+    out = tmp_path / "out"
+    out.mkdir()
+    for name, data in chart_sets["old"].items():
+        (out / name).write_bytes(data)
+    cfg = tmp_path / "cfg.yaml"
+    cfg.write_text(_variant(GOOD))
+    _interrupt(argv("chart", cfg, out_dir_option(), out, "--quiet"), out, signum, moment, "slingstab.sweep")
+    after = snapshot(out)
+    assert set(after) == set(chart_sets["old"])
+    for chart in ("lon", "lat"):
+        files = [f"{chart}.png", f"{chart}.csv", f"{chart}.yaml"]
+        olds = [after[f] == chart_sets["old"][f] for f in files]
+        news = [after[f] == chart_sets["new"][f] for f in files]
+        assert all(olds) or all(news), (chart, olds, news)
+
+
+@pytest.mark.parametrize("signum, moment", [(signal.SIGINT, "imports"), (signal.SIGTERM, "compute"),
+                                            (signal.SIGHUP, "write"), (signal.SIGINT, "write")],
+                         ids=["INT-imports", "TERM-compute", "HUP-write", "INT-write"])
+def test_simulate_interrupted_leaves_old_or_new_set(tmp_path, signum, moment):
+    out = tmp_path / "out"
+    out.mkdir()
+    old = {"simulate.png": b"old png", "simulate.csv": b"old csv"}
+    for name, data in old.items():
+        (out / name).write_bytes(data)
+    _interrupt(argv("simulate", *POINT, "--duration", "8", out_dir_option(), out), out, signum, moment,
+               "scipy.integrate")
+    after = snapshot(out)
+    assert set(after) == set(old)
+    if after != old:  # the complete new set
+        assert after["simulate.png"].startswith(b"\x89PNG") and after["simulate.csv"].startswith(b"t")
+
+
+def test_ignored_signal_stays_ignored(tmp_path):
+    """Under nohup (SIGHUP ignored) a hang-up does not stop the run."""
+    cmd = [sys.executable, "-c",
+           "import signal, os, sys; signal.signal(signal.SIGHUP, signal.SIG_IGN); "
+           f"os.execv({SCRIPT!r}, [{SCRIPT!r}, 'modes', *{list(POINT)!r}])"]
+    w = Watched(cmd)
+    w.wait_for_import("json")
+    w.proc.send_signal(signal.SIGHUP)
+    code, err = w.finish()
+    assert code == 0 and err == "", err
+
+
+# --------------------------------------------------------------------------
+# 5. chart never writes over its own config
+# --------------------------------------------------------------------------
+def test_chart_never_overwrites_its_config(tmp_path):
+    cfg = tmp_path / "lon.yaml"
+    cfg.write_text("# my comments\n" + GOOD)
+    before = cfg.read_bytes()
+    r = run("chart", cfg, out_dir_option(), tmp_path, "--quiet")
+    assert_refused(r, "would overwrite the input config")
+    assert cfg.read_bytes() == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["lon.yaml"]
+    link = tmp_path / "other"
+    link.symlink_to(tmp_path)  # the same directory by another name
+    r = run("chart", cfg, out_dir_option(), link, "--quiet")
+    assert_refused(r, "would overwrite the input config")
+    assert cfg.read_bytes() == before
+
+
+# --------------------------------------------------------------------------
+# 9. simulate's options
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize("option, value, fragment", [
+    ("--atol", "1e-300", "--atol must be between 1e-20 and 0.01"),
+    ("--rtol", "0", "--rtol must be between 1e-13 and 0.01"),
+    ("--rtol", "nan", "--rtol must be between"),
+    ("--duration", "1e308", "--duration must be between 0.001 and 1e+04 v/g"),
+    ("--duration", "5e-324", "--duration must be between"),
+    ("--duration", "1e7", "--duration must be between"),
+    ("--duration", "-1", "--duration must be between"),
+    ("--name", "a/b", "--name must be a plain file stem"),
+    ("--name", "x" * 240, "--name must be a plain file stem"),
+])
+def test_simulate_refuses_bad_options_before_creating_out(tmp_path, option, value, fragment):
+    out = tmp_path / "a" / "b"
+    r = run("simulate", *POINT, option, value, out_dir_option(), out)
+    assert_refused(r, fragment)
+    assert not (tmp_path / "a").exists()
+
+
+def test_simulate_duration_bound_in_seconds_with_dimensional_inputs(tmp_path):
+    r = run("simulate", "--ch54", "--tether", "200ft", "--duration", "1e6", out_dir_option(), tmp_path / "o")
+    unit = 100 * 1852 / 3600 / 9.80665  # v/g at 100 kt [s]
+    assert_refused(r, f"--duration must be between {1e-3 * unit:.4g} and {1e4 * unit:.4g} s")
+    assert not (tmp_path / "o").exists()
