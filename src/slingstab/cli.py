@@ -47,11 +47,24 @@ Json = typer.Option(False, "--json", help="Print one JSON object instead of text
 
 
 def _check(name, value, *, allow_zero=False):
+    """A nondimensional option inside its documented domain (:mod:`slingstab.domain`)."""
     if value is None:
         return
-    ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0)
-    if not ok:
-        raise InputError(f"--{name} must be a finite number {'>= 0' if allow_zero else '> 0'} (got {value:g})")
+    from . import domain
+
+    domain.check(name.replace("-", "_"), value, f"--{name}")
+
+
+def _check_point(p, dimensional):
+    """The nondimensional point, however it was given, inside the domain (one line naming its source)."""
+    from . import domain
+
+    for name, value in zip(domain.DOMAINS, p.params):
+        if name == "length" and math.isnan(value):
+            continue
+        where = (f"the {name.replace('_', ' ')} {domain.SYMBOLS[name]} from the dimensional inputs" if dimensional
+                 else f"--{name.replace('_', '-')}")
+        domain.check(name, value, where)
 
 
 def resolve_point(
@@ -108,6 +121,7 @@ def resolve_point(
                                      p.unit_length, p.unit_time)
         if need_length and math.isnan(p.length):
             raise InputError("--tether is needed (the tether length)")
+        _check_point(p, dimensional=True)
         return p, veh
     missing = [n for n, v in (("--mass-ratio", mass_ratio), ("--length", length), ("--drag-weight", drag_weight))
                if v is None and (n != "--length" or need_length)]
@@ -116,6 +130,20 @@ def resolve_point(
     p = model.Nondimensional(mass_ratio, math.nan if length is None else length, drag_weight,
                              1.0 if ballistic_ratio is None else ballistic_ratio)
     return p, None
+
+
+def _json(obj) -> str:
+    """JSON text without NaN or Infinity (they are not JSON): undefined numbers become null."""
+    def clean(x):
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, (list, tuple)):
+            return [clean(v) for v in x]
+        return x
+
+    return json.dumps(clean(obj), indent=2, allow_nan=False)
 
 
 def check_stem(name, option):
@@ -153,7 +181,7 @@ def modes(
     out["instability"] = stability.instability_kinds(combined)
     out["verdict"] = stability.verdict_name(combined)
     if as_json:
-        print(json.dumps(out, indent=2))
+        print(_json(out))
         return
     print(report.parameters_text(p))
     if veh is not None:
@@ -220,7 +248,7 @@ def critical_length(
             }
         )
     if as_json:
-        print(json.dumps(out, indent=2))
+        print(_json(out))
         return
     print(f"mass ratio m̂ = {p.mass_ratio:.5g}")
     if veh is not None and out["drag_weight_from_area"] is not None and out["drag_weight_quoted"] is not None:
@@ -309,6 +337,36 @@ def chart(
 RangeOpt = "a number (fixed) or start:stop:num[:log]"
 
 
+def _sweep_axes(flags, growth):
+    """The four axes of a flag-driven sweep: parsed, range-checked and size-checked before allocating."""
+    import numpy as np
+
+    from . import domain
+    from . import sweep as sw
+
+    specs = {}
+    for name, text in flags.items():
+        option = f"--{name.replace('_', '-')}"
+        if text is None:
+            if name != "ballistic_ratio":
+                raise InputError(f"{option} is needed (a number or start:stop:num)")
+            text = "1"
+        try:
+            specs[name] = sw.parse_range_spec(text, name.replace("_", "-"))
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
+        for v in specs[name][:2]:  # both ends inside the domain: every point between them is too
+            domain.check(name, v, option)
+    sw.check_size(math.prod(spec[2] for spec in specs.values()), 1 if growth else 0)  # Python ints
+    values = []
+    for name, spec in specs.items():
+        try:
+            values.append(np.atleast_1d(sw.range_values(spec)))
+        except ValueError as exc:
+            raise InputError(f"--{name.replace('_', '-')}: {exc}") from None
+    return values
+
+
 @app.command()
 def sweep(
     config: Optional[str] = typer.Argument(None, help="YAML config with one grid chart (or use the flags)."),
@@ -343,29 +401,15 @@ def sweep(
                 raise InputError(f"{config}: no grid chart named {chart_name!r}")
         elif len(grids) != 1:
             raise InputError(f"{config}: has {len(grids)} grid charts; choose one with --chart NAME")
+        fields = ("growth_rate",) if growth else ()
+        sw.check_size(pipeline.grid_size(grids[0]), len(fields))  # counted before anything is allocated
         values = [pipeline.axis_values(getattr(grids[0].grid, p)) for p in cfg.PARAMETERS]
     else:
-        values = []
-        for name, text in flags.items():
-            if text is None:
-                if name == "ballistic_ratio":
-                    values.append(np.array([1.0]))
-                    continue
-                raise InputError(f"--{name.replace('_', '-')} is needed (a number or start:stop:num)")
-            try:
-                v = np.atleast_1d(sw.parse_range(text, name.replace("_", "-")))
-            except ValueError as exc:
-                raise InputError(str(exc)) from None
-            lo_ok = np.isfinite(v) & ((v >= 0) if name == "drag_weight" else (v > 0))
-            if not lo_ok.all():
-                raise InputError(f"--{name.replace('_', '-')} must be {'>= 0' if name == 'drag_weight' else '> 0'} "
-                                 f"and finite (got {v[~lo_ok][0]:g})")
-            values.append(v)
+        values = _sweep_axes(flags, growth)
     if engine not in ("auto", "compiled", "hurwitz", "eig"):
         raise InputError(f"--engine must be auto, compiled, hurwitz or eig (got {engine!r})")
-    total = int(np.prod([len(v) for v in values]))
+    total = math.prod(len(v) for v in values)
     fields = ("growth_rate",) if growth else ()
-    sw.check_size(total, len(fields))
     if total >= PROGRESS_MIN_POINTS:
         print(f"sweeping {total:,} points", file=sys.stderr, flush=True)
     with _progress_bar(total) as update:
@@ -473,7 +517,7 @@ def simulate(
         "files": files,
     }
     if as_json:
-        print(json.dumps(result, indent=2))
+        print(_json(result))
         return
     print(report.parameters_text(p))
     if veh is not None:
@@ -589,7 +633,11 @@ def main(argv=None):
     """Entry point: runs the app; every failure is one line and an exit code (see :mod:`slingstab.errors`)."""
     from . import errors
 
+    import warnings
+
     previous = install_signal_handlers()  # a no-op when the module's top already did it
+    warnings.filterwarnings("ignore", category=RuntimeWarning)  # numerics are checked by domain, not warnings
+    warnings.filterwarnings("ignore", category=UserWarning)  # library chatter is not the user's business
     errors.running = True  # from here a signal unwinds (temporary files are removed on the way)
     try:
         command = typer.main.get_command(app)

@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import difflib
 import math
+import os
 import re
+import stat
 from pathlib import Path
 from typing import Annotated, Any, Literal, Optional, Union
 
@@ -57,22 +59,58 @@ class LineList(list):
 
 
 class LineLoader(yaml.SafeLoader):
-    """SafeLoader that returns :class:`LineDict` / :class:`LineList`."""
+    """SafeLoader that returns :class:`LineDict` / :class:`LineList`, with YAML 1.2 numbers.
+
+    YAML 1.1 (pyyaml's default) reads ``1:30`` as the sexagesimal 90, ``017`` as
+    octal 15 and ``1_000`` as 1000, and ``1e3`` as a string; here only YAML 1.2
+    core numbers are numbers (``1e3`` included) and everything else is a string.
+    """
+
+
+_INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+LineLoader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT_TAG, _FLOAT_TAG)]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+LineLoader.add_implicit_resolver(_INT_TAG, re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$"),
+                                 list("-+0123456789"))
+LineLoader.add_implicit_resolver(
+    _FLOAT_TAG,
+    re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)"
+               r"|\.(?:nan|NaN|NAN))$"),
+    list("-+0123456789."))
+#: Longest integer literal read (Python refuses to convert more than 4300 digits anyway).
+MAX_INT_DIGITS = 30
+
+
+def _construct_int(loader, node):
+    text = loader.construct_scalar(node)
+    digits = text.lstrip("+-")
+    if len(digits) > MAX_INT_DIGITS:
+        raise yaml.constructor.ConstructorError(None, None, f"an integer of {len(digits)} digits is too long "
+                                                f"(at most {MAX_INT_DIGITS})", node.start_mark)
+    if digits[:2] in ("0o", "0x"):
+        return int(text, 0)
+    return int(text, 10)
 
 
 def _construct_mapping(loader, node):
-    loader.flatten_mapping(node)
+    explicit = {id(k) for k, _ in node.value if k.tag != "tag:yaml.org,2002:merge"}
+    loader.flatten_mapping(node)  # merge keys (<<: *base): merged pairs first, then this mapping's own
     out = LineDict()
     out.line = node.start_mark.line + 1
     out.key_lines = {}
+    own = set()
     for key_node, value_node in node.value:
         key = loader.construct_object(key_node, deep=True)
         try:
             hash(key)
         except TypeError:
             raise yaml.constructor.ConstructorError(None, None, "unhashable key", key_node.start_mark) from None
-        if key in out:
+        if key in own and id(key_node) in explicit:
             raise InputError(f"{{file}}:{key_node.start_mark.line + 1}: duplicate key {key!r}")
+        if id(key_node) in explicit:
+            own.add(key)  # a key of this mapping overrides a merged one, as YAML says
         out[key] = loader.construct_object(value_node, deep=True)
         out.key_lines[key] = key_node.start_mark.line + 1
     return out
@@ -87,6 +125,7 @@ def _construct_sequence(loader, node):
 
 LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
+LineLoader.add_constructor(_INT_TAG, _construct_int)
 
 
 def plain(obj):
@@ -104,7 +143,7 @@ def plain(obj):
 class Strict(BaseModel):
     """Base: unknown keys are errors that suggest the closest valid key."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)  # true and "1e3" are not numbers
 
     @model_validator(mode="before")
     @classmethod
@@ -182,20 +221,16 @@ class Grid(Strict):
     drag_weight: Optional[ParamSpec] = None
     ballistic_ratio: ParamSpec = 1.0
 
-    @field_validator("mass_ratio", "length", "ballistic_ratio")
+    @field_validator("mass_ratio", "length", "drag_weight", "ballistic_ratio")
     @classmethod
-    def _positive(cls, v):
-        if v is not None and not all(math.isfinite(x) and x > 0 for x in spec_values(v)):
-            bad = next(x for x in spec_values(v) if not (math.isfinite(x) and x > 0))
-            raise ValueError(f"must be > 0 (got {bad:g})")
-        return v
+    def _in_domain(cls, v, info):
+        """Every number inside the parameter's domain (:mod:`slingstab.domain`); a range's ends suffice."""
+        from . import domain
 
-    @field_validator("drag_weight")
-    @classmethod
-    def _nonnegative(cls, v):
-        if v is not None and not all(math.isfinite(x) and x >= 0 for x in spec_values(v)):
-            bad = next(x for x in spec_values(v) if not (math.isfinite(x) and x >= 0))
-            raise ValueError(f"must be >= 0 (got {bad:g})")
+        for x in spec_values(v) if v is not None else ():
+            why = domain.problem(info.field_name, x)
+            if why is not None:
+                raise ValueError(why)
         return v
 
     def ranges(self) -> list[str]:
@@ -449,7 +484,9 @@ class Config(Strict):
         if isinstance(v, bool) or not isinstance(v, int):
             raise ValueError(f"must be the integer {SUPPORTED_VERSION}")
         if v > SUPPORTED_VERSION:
-            raise ValueError(f"{v} is newer than this slingstab supports (version {SUPPORTED_VERSION}); upgrade slingstab")
+            shown = str(v) if v < 10**6 else "a number"
+            raise ValueError(f"{shown} is newer than this slingstab supports (version {SUPPORTED_VERSION}); "
+                             f"upgrade slingstab")
         if v < 1:
             raise ValueError(f"must be {SUPPORTED_VERSION}")
         return v
@@ -524,12 +561,21 @@ MAX_CONFIG_BYTES = 1 << 20
 MAX_NODES = 100_000
 
 
-def _expanded_nodes(root) -> int:
-    """Number of nodes after alias expansion, without expanding (memoized on node identity)."""
+#: Deepest nesting of mappings and sequences a config may have.
+MAX_DEPTH = 64
+
+
+def _check_nodes(root) -> None:
+    """Refuse, before anything is built, a composed YAML graph that is cyclic, too deep or too large.
+
+    Counts nodes as they would be after alias expansion, without expanding
+    (memoized on node identity); iterative, so no nesting depth can exhaust the stack.
+    """
     sizes: dict[int, int] = {}
-    stack = [(root, False)]
+    open_nodes: set[int] = set()  # on the current path: meeting one again is a self-referencing alias
+    stack = [(root, False, 1)]
     while stack:
-        node, done = stack.pop()
+        node, done, depth = stack.pop()
         if id(node) in sizes:
             continue
         if isinstance(node, yaml.MappingNode):
@@ -540,11 +586,22 @@ def _expanded_nodes(root) -> int:
             sizes[id(node)] = 1
             continue
         if done:
+            open_nodes.discard(id(node))
             sizes[id(node)] = min(1 + sum(sizes[id(c)] for c in children), MAX_NODES + 1)
-        else:
-            stack.append((node, True))
-            stack.extend((c, False) for c in children if id(c) not in sizes)
-    return sizes[id(root)]
+            continue
+        if depth > MAX_DEPTH:
+            raise InputError(f"{{file}}:{node.start_mark.line + 1}: nested more than {MAX_DEPTH} levels deep; refused")
+        open_nodes.add(id(node))
+        stack.append((node, True, depth))
+        for c in children:
+            if id(c) in open_nodes:
+                raise InputError(f"{{file}}:{c.start_mark.line + 1}: an alias refers to the node that contains "
+                                 f"it (a recursive structure); refused")
+            if id(c) not in sizes:
+                stack.append((c, False, depth + 1))
+    if sizes[id(root)] > MAX_NODES:
+        raise InputError(f"{{file}}:{root.start_mark.line + 1}: the config expands to more than {MAX_NODES:,} "
+                         f"YAML nodes (nested aliases?); refused")
 
 
 def _load_yaml(text: str):
@@ -553,10 +610,7 @@ def _load_yaml(text: str):
         node = loader.get_single_node()
         if node is None:
             return None
-        n = _expanded_nodes(node)
-        if n > MAX_NODES:
-            raise InputError(f"{{file}}:{node.start_mark.line + 1}: the config expands to more than {MAX_NODES:,} "
-                             f"YAML nodes (nested aliases?); refused")
+        _check_nodes(node)
         return loader.construct_document(node)
     finally:
         loader.dispose()
@@ -570,6 +624,8 @@ def parse_yaml(text: str, filename: str = "<config>"):
     """
     try:
         raw = _load_yaml(text)
+    except RecursionError:  # pyyaml's composer recurses once per nesting level
+        raise InputError(f"{filename}: nested too deeply to read (at most {MAX_DEPTH} levels); refused") from None
     except InputError as exc:
         raise InputError(str(exc).replace("{file}", filename)) from None
     except yaml.MarkedYAMLError as exc:
@@ -610,11 +666,15 @@ def load(path) -> tuple[Config, Any]:
     """
     path = Path(path)
     try:
-        size = path.stat().st_size
-        if size > MAX_CONFIG_BYTES:
-            raise InputError(f"{path.name}: {size / 2**20:.1f} MiB is too large for a config "
-                             f"(at most {MAX_CONFIG_BYTES >> 20} MiB)")
-        text = path.read_text(encoding="utf-8")
+        with open(path, "rb") as fh:  # a FIFO or /dev/zero works too: never more than the limit is read
+            size = os.fstat(fh.fileno()).st_size
+            if stat.S_ISREG(os.fstat(fh.fileno()).st_mode) and size > MAX_CONFIG_BYTES:
+                raise InputError(f"{path.name}: {size / 2**20:.1f} MiB is too large for a config "
+                                 f"(at most {MAX_CONFIG_BYTES >> 20} MiB)")
+            data = fh.read(MAX_CONFIG_BYTES + 1)
+        if len(data) > MAX_CONFIG_BYTES:
+            raise InputError(f"{path.name}: more than {MAX_CONFIG_BYTES >> 20} MiB, too large for a config")
+        text = data.decode("utf-8")
     except FileNotFoundError:
         raise InputError(f"config file not found: {str(path)!r}") from None
     except UnicodeDecodeError as exc:

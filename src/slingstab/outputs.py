@@ -88,12 +88,13 @@ class FileSet:
             return real
         suffix = suffix or real.suffix or ".tmp"
         prefix = f".{real.name}." if len(real.name) + len(suffix) + TEMP_OVERHEAD <= NAME_MAX else ".slingstab."
-        try:
-            fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=suffix[:16], dir=real.parent)
-        except OSError as exc:
-            raise OutputError(target, exc) from None
-        tmp = Path(tmp)
-        self._pending.append((tmp, real, target))
+        with blocked_signals():  # a signal between creating and recording it would orphan the file
+            try:
+                fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=suffix[:16], dir=real.parent)
+            except OSError as exc:
+                raise OutputError(target, exc) from None
+            tmp = Path(tmp)
+            self._pending.append((tmp, real, target))
         try:
             mode = stat.S_IMODE(os.stat(real).st_mode) if real.exists() else 0o666 & ~_umask()
             os.fchmod(fd, mode)  # mkstemp's 0600 is for secrets, not figures

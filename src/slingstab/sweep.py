@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
@@ -67,7 +68,7 @@ class SweepResult:
 
     @property
     def size(self) -> int:
-        return int(np.prod(self.shape))
+        return math.prod(self.shape)  # Python ints: no silent overflow
 
     def verdict(self, subsystem: str) -> np.ndarray:
         """Verdict array of ``"longitudinal"``, ``"lateral"`` or ``"combined"``."""
@@ -138,7 +139,12 @@ def physical_memory() -> int:
 
 def result_bytes(total: int, n_fields: int = 0) -> int:
     """Memory a sweep result takes: three uint8 verdicts plus float64 fields per point."""
-    return total * (3 + 8 * n_fields)
+    return int(total) * (3 + 8 * n_fields)
+
+
+#: Most points on one axis of a ``sweep`` given by flags (the axis, its CSV text and its index arrays
+#: cost about 100 bytes a point).
+MAX_AXIS_POINTS = 1_000_000
 
 
 def check_size(total: int, n_fields: int = 0, memory_limit: Optional[int] = None) -> None:
@@ -220,7 +226,7 @@ def sweep_response(
         raise ValueError(f"unknown sweep fields: {sorted(unknown)}")
     axes = {p: _axis(v, p) for p, v in zip(PARAMETERS, (mass_ratio, length, drag_weight, ballistic_ratio))}
     shape = tuple(len(a) for a in axes.values())
-    total = int(np.prod(shape))
+    total = math.prod(shape)  # Python ints: four 65536-point axes do not wrap to 0
     check_size(total, len(fields), memory_limit)
     engine = _resolve_engine(engine, total)
     if engine == "compiled" and not fields:
@@ -414,6 +420,67 @@ def write_rows_csv(fh, columns: dict) -> int:
     return n
 
 
+#: A number as the command line accepts it: ASCII digits only (``float()`` would also take ``٣``,
+#: ``1_000`` and ``infinity``).
+_NUMBER = re.compile(r"\s*[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\s*\Z")
+_INTEGER = re.compile(r"\s*[0-9]{1,12}\s*\Z")
+
+
+def parse_number(text: str) -> float:
+    """A decimal or scientific number in ASCII digits; ValueError otherwise (NaN, inf, ``٣``)."""
+    if not _NUMBER.match(text):
+        raise ValueError(text)
+    return float(text)
+
+
+def parse_range_spec(text: str, name: str):
+    """``"start:stop:num[:log]"`` or a number → (start, stop, num, spacing), nothing allocated.
+
+    Raises
+    ------
+    ValueError
+        With a one-line explanation.
+    """
+    parts = str(text).strip().split(":")
+    try:
+        if len(parts) not in (1, 3, 4):
+            raise ValueError
+        start = stop = parse_number(parts[0])
+        num, spacing = 1, "value"
+        if len(parts) > 1:
+            stop = parse_number(parts[1])
+            if not _INTEGER.match(parts[2]):
+                raise ValueError
+            num, spacing = int(parts[2]), (parts[3] if len(parts) == 4 else "linear")
+    except ValueError:
+        raise ValueError(f"--{name}: cannot read {text!r}; give a number or start:stop:num[:log] "
+                         f"in digits 0-9, e.g. 0.05:3:60") from None
+    if spacing not in ("linear", "log", "value"):
+        raise ValueError(f"--{name}: spacing must be 'linear' or 'log' (got {spacing!r})")
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise ValueError(f"--{name}: {'start and stop' if num > 1 or spacing != 'value' else 'the value'} "
+                         f"must be finite")
+    if not 1 <= num <= MAX_AXIS_POINTS:
+        raise ValueError(f"--{name}: num must be from 1 to {MAX_AXIS_POINTS:,} (got {num:,})")
+    if spacing == "log" and (start <= 0 or stop <= 0):
+        raise ValueError(f"--{name}: log spacing needs start > 0 and stop > 0")
+    return start, stop, num, spacing
+
+
+def range_values(spec):
+    """The values of a :func:`parse_range_spec` result: float or 1-D array."""
+    start, stop, num, spacing = spec
+    if spacing == "value":
+        return start
+    if spacing == "log":
+        return np.geomspace(start, stop, num)
+    with np.errstate(over="ignore", invalid="ignore"):
+        values = np.linspace(start, stop, num)  # 1e308:-1e308 overflows stop - start
+    if not np.isfinite(values).all():
+        raise ValueError("the range's span overflows; give start and stop of smaller magnitude")
+    return values
+
+
 def parse_range(text: str, name: str):
     """``"start:stop:num"`` (linear), ``"start:stop:num:log"`` or a single number.
 
@@ -426,28 +493,8 @@ def parse_range(text: str, name: str):
     ValueError
         With a one-line explanation.
     """
-    parts = str(text).strip().split(":")
     try:
-        if len(parts) == 1:
-            value = float(parts[0])
-            if not math.isfinite(value):
-                raise ValueError
-            return value
-        if len(parts) not in (3, 4):
-            raise ValueError
-        start, stop, num = float(parts[0]), float(parts[1]), int(parts[2])
-    except ValueError:
-        raise ValueError(f"--{name}: cannot read {text!r}; give a number or start:stop:num[:log], "
-                         f"e.g. 0.05:3:60") from None
-    spacing = parts[3] if len(parts) == 4 else "linear"
-    if spacing not in ("linear", "log"):
-        raise ValueError(f"--{name}: spacing must be 'linear' or 'log' (got {spacing!r})")
-    if not (math.isfinite(start) and math.isfinite(stop)):
-        raise ValueError(f"--{name}: start and stop must be finite")
-    if num < 1:
-        raise ValueError(f"--{name}: num must be >= 1 (got {num})")
-    if spacing == "log":
-        if start <= 0 or stop <= 0:
-            raise ValueError(f"--{name}: log spacing needs start > 0 and stop > 0")
-        return np.geomspace(start, stop, num)
-    return np.linspace(start, stop, num)
+        return range_values(parse_range_spec(text, name))
+    except ValueError as exc:
+        msg = str(exc)
+        raise ValueError(msg if msg.startswith("--") else f"--{name}: {msg}") from None

@@ -1,11 +1,27 @@
-"""Parsing dimensional inputs such as ``620slug``, ``100kt`` or ``64ft^2`` (pint).
+"""Parsing dimensional inputs such as ``620slug``, ``100kt`` or ``64ft^2``.
 
-pint is imported on first use only, so the nondimensional paths and the
-``--ch54`` preset start fast.
+The text is read by a small, bounded grammar of our own, never evaluated:
+
+    quantity := number [spaces] unit
+    number   := [+-] digits [. digits] [e|E [+-] digits]   (ASCII digits 0-9 only)
+    unit     := factor ((* | / | spaces) factor)*
+    factor   := (name | "(" unit ")") [(^ | **) [+-] digit]   exponents -4 … 4, parentheses 2 deep
+    name     := letters and underscores (a pint unit name: slug, kt, ft, kg, m, s, …)
+
+``²`` and ``³`` stand for ``^2`` and ``^3``.  At most :data:`MAX_LENGTH`
+characters.  pint only looks up and converts the unit names; arithmetic such as
+``10**10**10 kt`` is refused by the grammar, not evaluated.  Digits of other
+scripts (``٣``) are refused: a number is what the user sees as one everywhere.
+
+pint is imported on first use only, and its registry is loaded from pint's
+on-disk cache when the cache can be used (a read-only or missing cache falls
+back to building the registry), so the nondimensional paths and ``--ch54``
+start fast and the dimensional ones do not parse pint's definitions each run.
 """
 from __future__ import annotations
 
 import math
+import re
 from functools import lru_cache
 
 from .errors import InputError
@@ -19,13 +35,111 @@ KINDS = {
     "density": ("[mass] / [length] ** 3", "kg/m**3"),
     "acceleration": ("[length] / [time] ** 2", "m/s**2"),
 }
+#: Longest quantity text accepted.
+MAX_LENGTH = 100
+#: Largest |exponent| of a unit factor, and deepest nesting of parentheses.
+MAX_EXPONENT = 4
+MAX_DEPTH = 2
+
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+_TOKEN = re.compile(r"\s*(?:(?P<name>[A-Za-z][A-Za-z_]*)|(?P<pow>\*\*|\^)|(?P<op>[*/])|(?P<open>\()|(?P<close>\))"
+                    r"|(?P<int>[+-]?[0-9]+))")
 
 
 @lru_cache(maxsize=1)
 def registry():
+    """pint's UnitRegistry, from pint's cache folder when it can be used."""
     import pint
 
-    return pint.UnitRegistry()
+    try:
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # no writable cache (read-only home), or a damaged cache file
+        return pint.UnitRegistry()
+
+
+def _tokens(text):
+    pos, out = 0, []
+    while pos < len(text):
+        m = _TOKEN.match(text, pos)
+        if m is None or m.end() == pos:
+            if text[pos:].strip() == "":
+                break
+            raise ValueError(f"unexpected {text[pos]!r}")
+        kind = m.lastgroup
+        out.append((kind, m.group(kind)))
+        pos = m.end()
+    return out
+
+
+class _Parser:
+    """Recursive descent over the unit tokens; builds a pint Unit by multiplying looked-up names."""
+
+    def __init__(self, tokens, ureg):
+        self.t, self.i, self.ureg = tokens, 0, ureg
+
+    def peek(self):
+        return self.t[self.i] if self.i < len(self.t) else (None, None)
+
+    def take(self):
+        tok = self.peek()
+        self.i += 1
+        return tok
+
+    def unit(self, depth=0):
+        result = self.factor(depth)
+        while True:
+            kind, value = self.peek()
+            if kind == "op":
+                self.take()
+                rhs = self.factor(depth)
+                result = result * rhs if value == "*" else result / rhs
+            elif kind in ("name", "open"):  # "kg m": a space multiplies, as in pint
+                result = result * self.factor(depth)
+            else:
+                return result
+
+    def factor(self, depth):
+        kind, value = self.take()
+        if kind == "name":
+            try:
+                base = self.ureg.Unit(value)
+            except Exception:
+                raise ValueError(f"unknown unit {value!r}") from None
+        elif kind == "open":
+            if depth >= MAX_DEPTH:
+                raise ValueError(f"parentheses nested more than {MAX_DEPTH} deep")
+            base = self.unit(depth + 1)
+            if self.take()[0] != "close":
+                raise ValueError("missing ')'")
+        else:
+            raise ValueError("expected a unit name" + (f" before {value!r}" if value else ""))
+        if self.peek()[0] == "pow":
+            self.take()
+            kind, value = self.take()
+            if kind != "int" or abs(int(value)) > MAX_EXPONENT:
+                raise ValueError(f"an exponent must be an integer from -{MAX_EXPONENT} to {MAX_EXPONENT}")
+            base = base ** int(value)
+        return base
+
+
+def split(text: str):
+    """``"620 slug"`` → (620.0, "slug"): the number and the unit text, by the grammar above.
+
+    Raises
+    ------
+    ValueError
+        Not a number followed by a unit expression (the message says why).
+    """
+    if len(text) > MAX_LENGTH:
+        raise ValueError(f"longer than {MAX_LENGTH} characters")
+    s = text.strip().replace("²", "^2").replace("³", "^3")
+    m = _NUMBER.match(s)
+    if m is None:
+        raise ValueError("it does not start with a number (digits 0-9)")
+    value = float(m.group())
+    if not math.isfinite(value):
+        raise ValueError("the number is out of range")
+    return value, s[m.end():].strip()
 
 
 def parse(text: str, kind: str, field: str) -> float:
@@ -46,19 +160,31 @@ def parse(text: str, kind: str, field: str) -> float:
         Unparsable text, a missing unit, or a unit of the wrong kind.
     """
     dim, si = KINDS[kind]
-    ureg = registry()
+    text = str(text)
+    shown = text if len(text) <= 40 else text[:37] + "..."
     try:
-        q = ureg.Quantity(text.strip().replace("²", "**2").replace("³", "**3"))
-    except Exception as exc:  # pint raises several unrelated types
-        raise InputError(f"{field}: cannot read {text!r} as a {kind} ({type(exc).__name__})") from None
-    if not isinstance(q, ureg.Quantity) or q.dimensionless:
-        raise InputError(f"{field}: {text!r} needs a unit of {kind}, e.g. {_example(kind)}")
+        value, unit_text = split(text)
+        if not unit_text:
+            raise InputError(f"{field}: {shown!r} needs a unit of {kind}, e.g. {_example(kind)}")
+        ureg = registry()
+        parser = _Parser(_tokens(unit_text), ureg)
+        unit = parser.unit()
+        if parser.i != len(parser.t):
+            raise ValueError(f"unexpected {parser.peek()[1]!r}")
+    except ValueError as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise InputError(f"{field}: cannot read {shown!r} as a {kind}: {exc} "
+                         f"(give a number and a unit, e.g. {_example(kind)})") from None
+    q = ureg.Quantity(value, unit)
+    if q.dimensionless:
+        raise InputError(f"{field}: {shown!r} needs a unit of {kind}, e.g. {_example(kind)}")
     if q.dimensionality != ureg.get_dimensionality(dim):
-        raise InputError(f"{field}: {text!r} is not a {kind} (it has dimension {q.dimensionality})")
-    value = float(q.to(si).magnitude)
-    if not math.isfinite(value):
-        raise InputError(f"{field}: {text!r} is not a finite {kind}")
-    return value
+        raise InputError(f"{field}: {shown!r} is not a {kind} (it has dimension {q.dimensionality})")
+    si_value = float(q.to(si).magnitude)
+    if not math.isfinite(si_value):
+        raise InputError(f"{field}: {shown!r} is not a finite {kind}")
+    return si_value
 
 
 def _example(kind):

@@ -1,0 +1,68 @@
+"""The domain of each nondimensional parameter: where slingstab's numbers are right.
+
+Outside it the closed forms still exist but the floating-point arithmetic
+does not: above D/W ≈ 1.3e154, ``t*t`` overflows and cos θe = 1/√(1+t²)
+becomes 0, turning a static instability into "marginal"; near 1e-308 the
+critical length (1+m̂)/(m̂ sin θe tan θe) overflows to infinity.  Six decades
+either side of 1 keep every intermediate (products of up to four parameters,
+the cubic's discriminant with terms up to ~t⁶ m̂² ℓ̂² b²) far from overflow and
+underflow, and cover every physical slung load by orders of magnitude
+(the paper's charts span m̂ 0.05-3, ℓ̂ 0.5-30, D/W 0-3, b ~ 0.05-20).
+
+=================  =================================  =====================
+parameter          domain                             why the edge
+=================  =================================  =====================
+m̂ (mass ratio)     1e-6 … 1e6                         masses are positive
+ℓ̂ (length)         1e-6 … 1e6                         lengths are positive
+D/W (drag/weight)  0 or 1e-6 … 1e6                    0 is Case II (exact)
+b (ballistic)      1e-6 … 1e6                         drags are positive
+=================  =================================  =====================
+"""
+from __future__ import annotations
+
+import math
+
+from .errors import InputError
+
+LOW, HIGH = 1e-6, 1e6
+#: parameter -> (lowest, highest, zero allowed)
+DOMAINS = {
+    "mass_ratio": (LOW, HIGH, False),
+    "length": (LOW, HIGH, False),
+    "drag_weight": (LOW, HIGH, True),
+    "ballistic_ratio": (LOW, HIGH, False),
+}
+SYMBOLS = {"mass_ratio": "m̂", "length": "ℓ̂", "drag_weight": "D/W", "ballistic_ratio": "b"}
+
+
+def describe(name: str) -> str:
+    lo, hi, zero = DOMAINS[name]
+    return f"{'0 or ' if zero else ''}from {lo:g} to {hi:g}"
+
+
+def problem(name: str, value) -> str | None:
+    """Why ``value`` is outside the domain of ``name`` (None when inside)."""
+    lo, hi, zero = DOMAINS[name]
+    x = float(value)
+    if (zero and x == 0.0) or (math.isfinite(x) and lo <= x <= hi):
+        return None
+    if math.isnan(x) or x < 0 or (x == 0 and not zero):
+        return f"must be {'>= 0' if zero else '> 0'} (got {x:g})"
+    return f"must be {describe(name)}, slingstab's domain for it (got {x:g})"
+
+
+def check(name: str, value, where: str) -> None:
+    """Refuse one value outside the domain with a one-line :class:`InputError`."""
+    why = problem(name, value)
+    if why is not None:
+        raise InputError(f"{where} {why}")
+
+
+def check_values(name: str, values, where: str) -> None:
+    """Refuse the first of ``values`` (iterable or array) outside the domain."""
+    try:
+        items = values.ravel().tolist()
+    except AttributeError:
+        items = list(values) if isinstance(values, (list, tuple)) else [values]
+    for x in items:
+        check(name, x, where)
