@@ -61,6 +61,8 @@ class Interrupted(BaseException):
 
 #: Set by the CLI's main() once it runs; before that (while modules load) nothing can need cleaning up.
 running = False
+_deferring = 0  # depth of blocked_signals() sections
+_pending = None  # a signal that arrived inside one
 
 
 def interrupted_message(signum: int) -> str:
@@ -69,6 +71,7 @@ def interrupted_message(signum: int) -> str:
 
 
 def _handler(signum, frame):
+    global _pending
     # Ignore further signals: the unwinding that removes temporary files must not be cut short.
     for s in SIGNALS:
         signal.signal(s, signal.SIG_IGN)
@@ -79,6 +82,9 @@ def _handler(signum, frame):
             os.write(2, (interrupted_message(signum) + "\n").encode())
         finally:
             os._exit(128 + signum)
+    if _deferring:
+        _pending = signum  # raised when the section ends
+        return
     raise Interrupted(signum)
 
 
@@ -106,13 +112,27 @@ def restore_signal_handlers(old: dict) -> None:
 
 
 class blocked_signals:
-    """Context manager: defer SIGINT/SIGTERM/SIGHUP (a commit of renames is not cut in half)."""
+    """Context manager: defer SIGINT/SIGTERM/SIGHUP to the end of the section.
+
+    Used where an exception between two statements would do harm: creating a
+    temporary file and recording it, renaming a set of files.  Python runs
+    signal handlers between bytecodes, even after ``pthread_sigmask`` blocks
+    the signal, so the handler itself defers while a section is open; the
+    mask in addition keeps system calls from being interrupted.
+    """
 
     def __enter__(self):
+        global _deferring
+        _deferring += 1
         self._old = signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS) if hasattr(signal, "pthread_sigmask") else None
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, typ, exc, tb):
+        global _deferring, _pending
         if self._old is not None:
-            signal.pthread_sigmask(signal.SIG_SETMASK, self._old)  # a pending signal is delivered here
+            signal.pthread_sigmask(signal.SIG_SETMASK, self._old)  # an OS-pending signal is handled now
+        _deferring -= 1
+        if _deferring == 0 and _pending is not None and typ is None:
+            signum, _pending = _pending, None
+            raise Interrupted(signum)
         return False
