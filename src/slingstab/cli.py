@@ -388,7 +388,7 @@ def simulate(
         "mass_ratio", "length", "drag_weight", "ballistic_ratio", "helicopter_mass", "load_mass", "speed", "tether",
         "load_drag_area", "helicopter_drag_area", "air_density", "ch54")}
     p, veh = resolve_point(**point)
-    from . import outputs, report, simulation
+    from . import outputs, report, simulation, simverdict
 
     pert = simulation.parse_perturbations(perturb)
     if not name or "/" in name or name.startswith("."):
@@ -435,7 +435,7 @@ def simulate(
         "predicted": head["predicted"],
         "predicted_mode": head["predicted_mode"],
         "relative_error": head["relative_error"],
-        "stable_in_simulation": None if res.fit.measured is None else bool(res.fit.measured.real < 0),
+        "stable_in_simulation": simverdict.stable_in_simulation(res),
         "subsystems": fits,
         "perturbation": res.perturbation,
         "duration": res.time[-1] * ts,
@@ -475,8 +475,7 @@ def simulate(
                   f"fit residual {f['fit_residual']:.2g}")
     print(f"tension T/(m g): min {res.tension_min:.4g}, max {res.tension_max:.4g}, trim {result['tension_trim']:.4g}"
           + ("  SLACK: the rigid-link model is invalid from there" if res.slack else ""))
-    verdict = result["stable_in_simulation"]
-    print(f"simulation: {'no measurable motion' if verdict is None else ('decays (stable)' if verdict else 'grows (unstable)')}")
+    print(f"simulation: {simverdict.verdict_text(result['stable_in_simulation'])}")
     for f_ in files:
         print(f"wrote {f_}")
 
