@@ -1,0 +1,121 @@
+"""Whole-command benchmark: what a user waits for, against the libraries' own start-up.
+
+    python benchmarks/bench_commands.py            # a table
+    python benchmarks/bench_commands.py --json     # one JSON object
+    python benchmarks/bench_commands.py -n 7       # best of 7 (default 5)
+
+Every entry is the best of N wall-clock times of a fresh subprocess (the
+installed ``slingstab`` console script, outputs into a temporary directory).
+Two references are measured in the same run: bare ``python -c pass`` and the
+*floor*, the import of what a plotting command cannot avoid
+(numpy, scipy.linalg, scipy.integrate, matplotlib with Agg and pyplot).
+Ratios measured in one run are the claim; absolute times move with the
+machine and its load.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+FLOOR = ("import numpy, scipy.linalg, scipy.integrate, matplotlib; matplotlib.use('Agg'); "
+         "import matplotlib.pyplot")
+MODES_DIMENSIONAL = ["modes", "--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--speed", "100kt",
+                     "--tether", "200ft", "--load-drag-area", "64ft^2", "--json"]
+SIMULATE = ["simulate", "--ch54", "--tether", "200ft", "--perturb", "delta=0.01,epsilon=0.01"]
+# (key, target description, target as (reference key, factor, offset [s]))
+TARGETS = {
+    "help_seconds": ("bare", 1.0, 0.10),
+    "ch54_seconds": ("bare", 1.0, 0.20),
+    "modes_dimensional_seconds": ("bare", 1.0, 0.30),
+    "chart_paper_seconds": ("floor", 1.8, 0.0),
+    "simulate_example_seconds": ("floor", 1.3, 0.0),
+}
+
+
+def slingstab_exe() -> str:
+    exe = Path(sys.executable).with_name("slingstab")
+    return str(exe) if exe.exists() else (shutil.which("slingstab") or "slingstab")
+
+
+def out_option(exe, command) -> str:
+    """The output-directory option a command accepts (``-o`` where it exists, else ``--out``)."""
+    text = subprocess.run([exe, command, "--help"], capture_output=True, text=True).stdout
+    return "-o" if any(tok.startswith("-o") for tok in text.replace(",", " ").split()) else "--out"
+
+
+def best_of(argv, n, cwd=None) -> float:
+    best = float("inf")
+    for _ in range(n):
+        t0 = time.perf_counter()
+        proc = subprocess.run(argv, capture_output=True, text=True, cwd=cwd)
+        dt = time.perf_counter() - t0
+        if proc.returncode != 0:
+            raise SystemExit(f"failed ({proc.returncode}): {' '.join(argv)}\n{proc.stderr}")
+        best = min(best, dt)
+    return best
+
+
+def measure(n: int) -> dict:
+    exe = slingstab_exe()
+    py = sys.executable
+    with tempfile.TemporaryDirectory() as tmp:
+        chart_out = out_option(exe, "chart")
+        sim_out = out_option(exe, "simulate")
+        res = {
+            "bare_seconds": best_of([py, "-c", "pass"], n),
+            "floor_seconds": best_of([py, "-c", FLOOR], n),
+            "help_seconds": best_of([exe, "--help"], n),
+            "ch54_seconds": best_of([exe, "critical-length", "--ch54"], n),
+            "modes_dimensional_seconds": best_of([exe, *MODES_DIMENSIONAL], n),
+            "chart_paper_seconds": best_of([exe, "chart", str(ROOT / "configs" / "paper.yaml"), chart_out,
+                                            str(Path(tmp) / "chart")], n),
+            "simulate_example_seconds": best_of([exe, *SIMULATE, sim_out, str(Path(tmp) / "sim")], n),
+        }
+    ratios, met = {}, {}
+    for key, (ref, factor, offset) in TARGETS.items():
+        base = res[f"{ref}_seconds"]
+        ratios[key.replace("_seconds", "_over_" + ref)] = res[key] / base
+        limit = factor * base + offset
+        met[key.replace("_seconds", "")] = {"seconds": res[key], "limit_seconds": limit, "met": res[key] <= limit}
+    res["ratios"] = ratios
+    res["targets"] = met
+    res["repeat"] = n
+    try:
+        load = os.getloadavg()
+    except OSError:  # pragma: no cover
+        load = None
+    res["machine"] = {"platform": platform.platform(), "machine": platform.machine(), "cpus": os.cpu_count(),
+                      "python": platform.python_version(), "loadavg": load}
+    return res
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("-n", "--repeat", type=int, default=5, help="best of N runs (default 5)")
+    args = ap.parse_args(argv)
+    res = measure(args.repeat)
+    if args.json:
+        print(json.dumps(res, indent=2))
+        return
+    print(f"best of {args.repeat}; bare python {res['bare_seconds']:.3f} s, floor {res['floor_seconds']:.3f} s; "
+          f"load {res['machine']['loadavg']}")
+    for key, (ref, factor, offset) in TARGETS.items():
+        t = res["targets"][key.replace("_seconds", "")]
+        rel = f"{res[key] / res[ref + '_seconds']:.2f} x {ref}" if ref == "floor" else \
+            f"{ref} + {res[key] - res['bare_seconds']:.3f} s"
+        goal = f"<= {factor:g} x floor" if ref == "floor" else f"<= bare + {offset:.2f} s"
+        print(f"{key:28s} {res[key]:7.3f} s  = {rel:18s} target {goal:18s} {'ok' if t['met'] else 'MISSED'}")
+
+
+if __name__ == "__main__":
+    main()
