@@ -64,24 +64,40 @@ def best_of(argv, n, cwd=None) -> float:
     return best
 
 
-def measure(n: int) -> dict:
-    exe = slingstab_exe()
+def commands(exe, tmp):
+    """key -> argv of every measured command."""
     py = sys.executable
+    return {
+        "bare_seconds": [py, "-c", "pass"],
+        "floor_seconds": [py, "-c", FLOOR],
+        "help_seconds": [exe, "--help"],
+        "ch54_seconds": [exe, "critical-length", "--ch54"],
+        "modes_dimensional_seconds": [exe, *MODES_DIMENSIONAL],
+        "chart_paper_seconds": [exe, "chart", str(ROOT / "configs" / "paper.yaml"), out_option(exe, "chart"),
+                                str(Path(tmp) / "chart")],
+        "simulate_example_seconds": [exe, *SIMULATE, out_option(exe, "simulate"), str(Path(tmp) / "sim")],
+    }
+
+
+def measure(n: int, only=None) -> dict:
+    """Best of ``n`` of every command (or of the references and ``only``), interleaved.
+
+    The rounds are interleaved (every command once, then again) so that a
+    change of the machine's load during the run hits all entries alike.
+    """
     with tempfile.TemporaryDirectory() as tmp:
-        chart_out = out_option(exe, "chart")
-        sim_out = out_option(exe, "simulate")
-        res = {
-            "bare_seconds": best_of([py, "-c", "pass"], n),
-            "floor_seconds": best_of([py, "-c", FLOOR], n),
-            "help_seconds": best_of([exe, "--help"], n),
-            "ch54_seconds": best_of([exe, "critical-length", "--ch54"], n),
-            "modes_dimensional_seconds": best_of([exe, *MODES_DIMENSIONAL], n),
-            "chart_paper_seconds": best_of([exe, "chart", str(ROOT / "configs" / "paper.yaml"), chart_out,
-                                            str(Path(tmp) / "chart")], n),
-            "simulate_example_seconds": best_of([exe, *SIMULATE, sim_out, str(Path(tmp) / "sim")], n),
-        }
+        argvs = commands(slingstab_exe(), tmp)
+        if only:
+            argvs = {k: v for k, v in argvs.items() if k in ("bare_seconds", "floor_seconds") or
+                     k.replace("_seconds", "") in only}
+        res = {k: float("inf") for k in argvs}
+        for _ in range(n):
+            for key, argv in argvs.items():
+                res[key] = min(res[key], best_of(argv, 1))
     ratios, met = {}, {}
     for key, (ref, factor, offset) in TARGETS.items():
+        if key not in res:
+            continue
         base = res[f"{ref}_seconds"]
         ratios[key.replace("_seconds", "_over_" + ref)] = res[key] / base
         limit = factor * base + offset
@@ -102,14 +118,17 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("-n", "--repeat", type=int, default=5, help="best of N runs (default 5)")
+    ap.add_argument("--only", default="", help="comma-separated entries (e.g. simulate_example), with the references")
     args = ap.parse_args(argv)
-    res = measure(args.repeat)
+    res = measure(args.repeat, [x for x in args.only.split(",") if x])
     if args.json:
         print(json.dumps(res, indent=2))
         return
     print(f"best of {args.repeat}; bare python {res['bare_seconds']:.3f} s, floor {res['floor_seconds']:.3f} s; "
           f"load {res['machine']['loadavg']}")
     for key, (ref, factor, offset) in TARGETS.items():
+        if key not in res:
+            continue
         t = res["targets"][key.replace("_seconds", "")]
         rel = f"{res[key] / res[ref + '_seconds']:.2f} x {ref}" if ref == "floor" else \
             f"{ref} + {res[key] - res['bare_seconds']:.3f} s"

@@ -482,6 +482,9 @@ def simulate(
 
 def main(argv=None):
     """Entry point: runs the app and turns every user error into one line."""
+    # slingstab's dense linear algebra is on small matrices, where a multi-threaded OpenBLAS only
+    # contends for the cores (20x slower on a loaded 2-core machine); set before numpy loads.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     try:  # typer >= 0.22 vendors its own click
         from typer._click import exceptions as click_exc
     except ImportError:  # pragma: no cover

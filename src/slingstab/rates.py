@@ -183,14 +183,21 @@ def measurement_window(limit, perturbation_size):
     return min(_WINDOW_LIMIT, max(limit, 10.0 * perturbation_size))
 
 
-def measure(time, states, sys, subsystem, mirror=None, linear_limit=None):
+def state_derivatives(states, sys):
+    """ẏ = :func:`slingstab.nonlinear.rhs` at every sample of ``states`` (7, N) → (7, N)."""
+    return np.array([nonlinear.rhs(0.0, states[:, i], sys) for i in range(states.shape[1])]).T
+
+
+def measure(time, states, sys, subsystem, mirror=None, linear_limit=None, derivatives=None):
     """Identify the non-structural exponents of one subsystem from the history.
 
     ``mirror``: the states of the run started from trim minus the
     perturbation, on the same time grid.  Half the difference of the two
     runs' derivatives cancels every even-order nonlinear term exactly
     (in particular the quadratic forcing of the rigid family), leaving the
-    linear response plus third-order terms.
+    linear response plus third-order terms.  ``derivatives``: optional
+    ``(ẏ, ẏ_mirror)`` already evaluated at every sample (see
+    :func:`state_derivatives`), shared between the subsystems.
     """
     rows = list(_SIGNALS[subsystem])
     # measure only while the response is small: stop where any angle or the
@@ -204,10 +211,12 @@ def measure(time, states, sys, subsystem, mirror=None, linear_limit=None):
         n = int(big[0])
         time, states = time[:n], states[:, :n]
         mirror = None if mirror is None else mirror[:, :n]
-    deriv = np.array([nonlinear.rhs(0.0, states[:, i], sys) for i in range(states.shape[1])]).T[rows]
+    n = states.shape[1]
+    if derivatives is None:
+        derivatives = (state_derivatives(states, sys), None if mirror is None else state_derivatives(mirror, sys))
+    deriv = derivatives[0][rows, :n]
     if mirror is not None:
-        deriv_m = np.array([nonlinear.rhs(0.0, mirror[:, i], sys) for i in range(mirror.shape[1])]).T[rows]
-        sig = 0.5 * (deriv - deriv_m)
+        sig = 0.5 * (deriv - derivatives[1][rows, :n])
     else:
         sig = deriv
     # normalise each signal so that none dominates the fit by its unit

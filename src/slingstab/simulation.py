@@ -26,7 +26,8 @@ import numpy as np
 from . import nonlinear, stability
 from .errors import InputError
 from .rates import (  # noqa: F401  (public names re-exported)
-    ModeFit, default_duration, linear_range, matrix_pencil, measure, measurement_window, upper_members,
+    ModeFit, default_duration, linear_range, matrix_pencil, measure, measurement_window, state_derivatives,
+    upper_members,
 )
 
 #: Perturbation names, what they mean and which subsystem they excite.
@@ -414,11 +415,15 @@ def simulate_response(
     tension = np.array([float(nonlinear.forces(sys, states[:, i])[2]) for i in range(states.shape[1])])
 
     fits = {}
+    n = t_eval.size if mirror is None else mirror.shape[1]
+    derivs = None
+    if t_eval.size >= 20:  # ẏ at every sample, once for all subsystems
+        derivs = (state_derivatives(states[:, :n], sys), None if mirror is None else state_derivatives(mirror, sys))
     for sub_name, (lam, mode, part, _) in predicted.items():
         if t_eval.size >= 20:
-            n = t_eval.size if mirror is None else mirror.shape[1]
             measured, ident, resid, rms = measure(t_eval[:n], states[:, :n], sys, sub_name, mirror,
-                                                  linear_limit=measurement_window(linear_range(mode.eigenvalue), size))
+                                                  linear_limit=measurement_window(linear_range(mode.eigenvalue), size),
+                                                  derivatives=derivs)
         else:
             measured, ident, resid, rms = None, [], math.nan, 0.0
         fits[sub_name] = ModeFit(

@@ -36,7 +36,7 @@ def response_figure(res, title=None):
     tunit = "s" if dim else "v/g"
     lunit = "ft" if dim else "v²/g"
 
-    fig = Figure(figsize=(11, 10), layout="constrained")
+    fig = Figure(figsize=_SIZE)
     FigureCanvasAgg(fig)
     axes = fig.subplots(4, 2, sharex=True)
     ax = axes.ravel()
@@ -88,5 +88,23 @@ def response_figure(res, title=None):
         lines.append(f"{fit.subsystem}: measured λ = {_fmt_lambda(meas, tunit)}, predicted ({fit.predicted_mode}) "
                      f"λ = {_fmt_lambda(fit.predicted / ts, tunit)}"
                      + ("" if math.isnan(fit.relative_error) else f", |Δλ|/|λ| = {fit.relative_error:.2g}"))
-    fig.suptitle("\n".join(lines), fontsize=10)
+    fig.suptitle("\n".join(lines), fontsize=10, y=1 - 0.08 / _SIZE[1], va="top")
+    _fixed_layout(fig, len(lines))
     return fig
+
+
+_SIZE = (11.0, 10.0)  # [in]
+
+
+def _fixed_layout(fig, title_lines):
+    """Margins in inches for this one fixed arrangement of panels.
+
+    A layout engine ("constrained") measures every tick label and redraws
+    the figure twice to place the panels; here the panels, labels and fonts
+    are always the same (tick labels are kept short by the axis offset text),
+    so fixed margins give the same picture in half the drawing time.
+    """
+    w, h = _SIZE
+    top = 0.08 + 0.19 * title_lines + 0.12  # suptitle lines of 10 pt, then a gap
+    fig.subplots_adjust(left=0.95 / w, right=1 - 0.12 / w, bottom=0.5 / h, top=1 - top / h,
+                        wspace=1.25 / (w / 2 - 0.55), hspace=0.28 / (h / 4 - 0.5))
