@@ -7,6 +7,7 @@ stripped so that the same input gives byte-identical PNG and SVG.
 from __future__ import annotations
 
 import contextlib
+import io
 from pathlib import Path
 
 import matplotlib
@@ -71,6 +72,14 @@ def save(fig: Figure, path) -> Path:
     fmt = path.suffix.lstrip(".").lower()
     with style():
         return outputs.save_figure(fig, path, metadata=_metadata(fmt))
+
+
+def render(fig: Figure, fmt: str) -> bytes:
+    """The bytes :func:`save` would write for format ``fmt`` (for drawing in worker processes)."""
+    buf = io.BytesIO()
+    with style():
+        fig.savefig(buf, format=fmt, metadata=_metadata(fmt))
+    return buf.getvalue()
 
 
 def _fmt(x) -> str:

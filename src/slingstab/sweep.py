@@ -160,9 +160,11 @@ def check_size(total: int, n_fields: int = 0, memory_limit: Optional[int] = None
 
 def _resolve_engine(engine, total):
     if engine == "auto":
+        if total < COMPILED_THRESHOLD:  # decided before importing numba (0.5 s) for small grids
+            return "hurwitz"
         from . import kernels
 
-        return "compiled" if kernels.available() and total >= COMPILED_THRESHOLD else "hurwitz"
+        return "compiled" if kernels.available() else "hurwitz"
     if engine == "compiled":
         from . import kernels
 
