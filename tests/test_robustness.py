@@ -187,6 +187,7 @@ def test_case2_drag_weight_zero_is_exact(run_cli):
 # Outputs
 # --------------------------------------------------------------------------
 def test_failed_chart_run_keeps_previous_outputs(tmp_path, run_cli, monkeypatch):
+    monkeypatch.setenv("SLINGSTAB_JOBS", "1")  # charts drawn in order in this process (workers: test_parallel_charts)
     cfg = tmp_path / "good.yaml"
     cfg.write_text(GOOD)
     out = tmp_path / "out"

@@ -89,34 +89,39 @@ def write_csv(path, chart, data, fileset=None) -> Path:
         files = fileset if fileset is not None else stack.enter_context(outputs.FileSet())
         tmp = stack.enter_context(files.writing(path))
         fh = stack.enter_context(open(tmp, "w", encoding="utf-8", newline=""))
-        if isinstance(chart, cfg.GridChart):
-            extra = () if chart.kind == "stability-region" else (GROWTH_FIELD[chart.subsystem],)
-            sweep.write_grid_csv(fh, data, fields=extra)
-        elif isinstance(chart, cfg.CriticalLengthChart):
-            k, n = data.lateral.shape
-            sweep.write_rows_csv(fh, {
-                "drag_weight": np.tile(data.drag_weight, k),
-                "mass_ratio": np.repeat(data.mass_ratio, n),
-                "ballistic_ratio": np.repeat(data.ballistic_ratio, n),
-                "critical_length_lateral": data.lateral.ravel(),
-                "critical_length_longitudinal": data.longitudinal.ravel(),
-            })
-        else:
-            from .vehicle import FOOT, KNOT
-
-            n = data.speed.size
-            sweep.write_rows_csv(fh, {
-                "speed_kt": data.speed / KNOT,
-                "speed_m_s": data.speed,
-                "drag_weight": data.drag_weight,
-                "ballistic_ratio": np.full(n, data.ballistic_ratio),
-                "critical_length_lateral_ft": data.lateral / FOOT,
-                "critical_length_longitudinal_ft": data.longitudinal / FOOT,
-                "critical_length_lateral_m": data.lateral,
-                "critical_length_longitudinal_m": data.longitudinal,
-                "asymptote_ft": np.full(n, data.asymptote / FOOT),
-            })
+        csv_to(fh, chart, data)
     return Path(path)
+
+
+def csv_to(fh, chart, data) -> None:
+    """Write the plotted data of one chart as CSV to the text stream ``fh`` (no newline translation)."""
+    if isinstance(chart, cfg.GridChart):
+        extra = () if chart.kind == "stability-region" else (GROWTH_FIELD[chart.subsystem],)
+        sweep.write_grid_csv(fh, data, fields=extra)
+    elif isinstance(chart, cfg.CriticalLengthChart):
+        k, n = data.lateral.shape
+        sweep.write_rows_csv(fh, {
+            "drag_weight": np.tile(data.drag_weight, k),
+            "mass_ratio": np.repeat(data.mass_ratio, n),
+            "ballistic_ratio": np.repeat(data.ballistic_ratio, n),
+            "critical_length_lateral": data.lateral.ravel(),
+            "critical_length_longitudinal": data.longitudinal.ravel(),
+        })
+    else:
+        from .vehicle import FOOT, KNOT
+
+        n = data.speed.size
+        sweep.write_rows_csv(fh, {
+            "speed_kt": data.speed / KNOT,
+            "speed_m_s": data.speed,
+            "drag_weight": data.drag_weight,
+            "ballistic_ratio": np.full(n, data.ballistic_ratio),
+            "critical_length_lateral_ft": data.lateral / FOOT,
+            "critical_length_longitudinal_ft": data.longitudinal / FOOT,
+            "critical_length_lateral_m": data.lateral,
+            "critical_length_longitudinal_m": data.longitudinal,
+            "asymptote_ft": np.full(n, data.asymptote / FOOT),
+        })
 
 
 def check_sizes(config: cfg.Config) -> None:
@@ -160,7 +165,7 @@ def check_targets(config: cfg.Config, out_dir, protected=()) -> None:
                                      f"choose another --out or chart name")
 
 
-def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=()) -> list[Path]:
+def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(), jobs=None) -> list[Path]:
     """Compute and write every chart of an already validated config.
 
     Each chart's files are a set: all are written to temporary files, then
@@ -174,14 +179,29 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=())
         Told about each file written.
     protected : iterable of paths
         Files never to write over (the input config).
+    jobs : int, optional
+        Worker processes that draw small charts side by side (see
+        :func:`parallel_jobs`; default: environment ``SLINGSTAB_JOBS``, else
+        one per core up to the number of charts).  The workers only compute
+        and render into memory; every file is written here, in chart order.
     """
-    from . import charts
-
     check_sizes(config)
     check_targets(config, out_dir, protected)
     out = outputs.ensure_directory(out_dir)
+    all_files = chart_files(config, out)
+    n_jobs = parallel_jobs(config, jobs)
     written = []
-    for i, (chart, files) in enumerate(zip(config.charts, chart_files(config, out))):
+    if n_jobs > 1:
+        for i, contents in _render_in_workers(config, raw, n_jobs):
+            with outputs.FileSet() as fileset:
+                for f, content in zip(all_files[i], contents):
+                    with fileset.writing(f) as tmp, open(tmp, "wb") as fh:
+                        fh.write(content)
+            _done(i, all_files[i], written, progress, log, grid_size(config.charts[i]))
+        return written
+    from . import charts
+
+    for i, (chart, files) in enumerate(zip(config.charts, all_files)):
         cb = None if progress is None else (lambda done, total, i=i: progress(i, done, total))
         data = compute(chart, progress=cb)
         fig = figure(chart, data)
@@ -190,8 +210,142 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=())
                 charts.save(fig, f, fileset=fileset)
             write_csv(files[-2], chart, data, fileset=fileset)
             fileset.write_text(files[-1], cfg.chart_yaml(raw, i))
-        written.extend(files)
-        if log is not None:
-            for p in files:
-                log(str(p))
+        _done(i, files, written, None, log, 0)
     return written
+
+
+def _done(i, files, written, progress, log, size):
+    written.extend(files)
+    if progress is not None and size:
+        progress(i, size, size)
+    if log is not None:
+        for p in files:
+            log(str(p))
+
+
+#: Grids up to this many points are drawn in worker processes: there the figure, not
+#: the sweep, is the work, and results travel between processes as bytes in memory.
+PARALLEL_MAX_POINTS = 250_000
+
+
+def parallel_jobs(config: cfg.Config, jobs=None) -> int:
+    """How many worker processes :func:`run` uses (1: draw in this process).
+
+    More than one only where it pays and is safe: several charts, all of them
+    small grids (large ones use every core in the compiled kernel already),
+    more than one core, and the ``fork`` start method (the workers inherit the
+    imported libraries instead of importing them again).
+    """
+    import multiprocessing
+    import os
+
+    if jobs is None:
+        env = os.environ.get("SLINGSTAB_JOBS", "").strip()
+        jobs = int(env) if env.isdigit() else None
+    if jobs is None:
+        try:
+            jobs = len(os.sched_getaffinity(0))
+        except (AttributeError, OSError):  # pragma: no cover - not Linux
+            jobs = os.cpu_count() or 1
+    jobs = min(int(jobs), len(config.charts))
+    if jobs <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+        return 1
+    if any(grid_size(c) > PARALLEL_MAX_POINTS for c in config.charts):
+        return 1
+    return jobs
+
+
+def _worker(conn, config, raw):
+    """Body of a forked drawing process: render the chart indices it is sent until it gets None."""
+    import signal
+
+    # the parent handles Ctrl-C and hang-ups and then ends the workers with SIGTERM
+    for name in ("SIGINT", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    while (i := conn.recv()) is not None:
+        try:
+            conn.send((i, _render(config, raw, i), None))
+        except BaseException as exc:  # noqa: B036 -- every failure goes back to the parent to be reported
+            conn.send((i, None, _portable(exc)))
+    conn.close()
+
+
+def _portable(exc):
+    """``exc`` if it survives pickling (to cross to the parent), else a RuntimeError saying what it was."""
+    import pickle
+
+    try:
+        pickle.loads(pickle.dumps(exc))
+        return exc
+    except Exception:  # noqa: BLE001
+        return RuntimeError(f"{type(exc).__name__}: {exc}")
+
+
+def _render(config, raw, i):
+    """Chart ``i`` of the config as bytes: each figure format, the CSV, the config copy."""
+    import io
+
+    from . import charts
+
+    chart = config.charts[i]
+    data = compute(chart)
+    fig = figure(chart, data)
+    with charts.closing(fig):
+        contents = [charts.render(fig, fmt.lower()) for fmt in chart.formats]
+    buf = io.StringIO(newline="")
+    csv_to(buf, chart, data)
+    contents.append(buf.getvalue().encode("utf-8"))
+    contents.append(cfg.chart_yaml(raw, i).encode("utf-8"))
+    return contents
+
+
+def _render_in_workers(config, raw, n_jobs):
+    """Yield (chart index, contents) in chart order, drawn by ``n_jobs`` forked processes.
+
+    Each worker is handed the next chart as soon as it is done with one.  A
+    failure in a worker is raised here; a worker that dies is an error, not a
+    hang; on any exit the workers are ended.
+    """
+    import multiprocessing
+    from multiprocessing.connection import wait
+
+    from . import charts  # noqa: F401  (imported once here, inherited by the workers)
+
+    ctx = multiprocessing.get_context("fork")
+    todo = iter(range(len(config.charts)))
+    procs, conns, done, ready = [], [], {}, 0
+    try:
+        for _ in range(n_jobs):
+            parent, child = ctx.Pipe()
+            proc = ctx.Process(target=_worker, args=(child, config, raw), daemon=True)
+            proc.start()
+            child.close()
+            procs.append(proc)
+            conns.append(parent)
+            parent.send(next(todo, None))
+        busy = set(conns)
+        while ready < len(config.charts):
+            for conn in wait(list(busy)):
+                try:
+                    i, contents, exc = conn.recv()
+                except EOFError:
+                    raise RuntimeError("a chart-drawing worker process died") from None
+                if exc is not None:
+                    raise exc
+                done[i] = contents
+                nxt = next(todo, None)
+                conn.send(nxt)
+                if nxt is None:
+                    busy.discard(conn)
+            while ready in done:
+                yield ready, done.pop(ready)
+                ready += 1
+    finally:
+        for proc in procs:
+            if proc.is_alive():
+                proc.terminate()
+        for proc, conn in zip(procs, conns):
+            proc.join()
+            conn.close()
