@@ -218,3 +218,58 @@ def test_cli_dimensional_units(capsys, tmp_path):
     assert data["measured"]["frequency"] == pytest.approx(lam.imag, rel=TOL)
     header = (tmp_path / "simulate.csv").read_text().splitlines()[0]
     assert "time_s" in header and "load_x_rel_ft" in header
+
+
+# --------------------------------------------------------------------------
+# Honest verdicts (issue 12): a fit outside the linear range is not an eigenvalue
+# --------------------------------------------------------------------------
+ISSUE12 = ["--mass-ratio", "0.3", "--length", "1.5", "--drag-weight", "0.8", "-b", "0.6", "--perturb",
+           "u=0.05,gamma=0.03,phi=-0.02,delta=0.15,epsilon=0.2,q=0.1,r=-0.1", "--duration", "12"]
+
+
+def test_nonlinear_climb_at_a_stable_point_is_not_reported_as_growth(tmp_path):
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    exe = Path(sys.executable).with_name("slingstab")
+    exe = str(exe) if exe.exists() else shutil.which("slingstab")
+    lon, lat = stability.modes(0.3, 1.5, 0.8, 0.6)
+    assert lon.stable and lat.stable  # the linear model: nothing grows here
+    proc = subprocess.run([exe, "simulate", *ISSUE12, "--out", str(tmp_path), "--json"], capture_output=True,
+                          text=True)
+    assert proc.returncode == 0, proc.stderr
+    d = json.loads(proc.stdout)
+    v = d["verdict"]
+    assert v["kind"] == "nonlinear" and v["linear_model_stable"] is True
+    assert v["departure"]["state"] == "gamma" and v["departure"]["value"] > 1.0  # γ pulls up towards 90°
+    assert "nonlinear climb" in v["text"] and "not an instability of the linear model" in v["text"]
+    # no fitted rate passed off as an eigenvalue
+    assert d["measured"] == {"rate": None, "frequency": None} and d["relative_error"] is None
+    assert d["stable_in_simulation"] is None
+    for sub in ("longitudinal", "lateral"):
+        assert d["subsystems"][sub]["measured"] is None and d["subsystems"][sub]["identified"] == []
+        assert "not an eigenvalue" in d["subsystems"][sub]["fit_discarded"]
+    text = subprocess.run([exe, "simulate", *ISSUE12, "--out", str(tmp_path)], capture_output=True, text=True)
+    assert text.returncode == 0, text.stderr
+    last = [line for line in text.stdout.splitlines() if line.startswith("simulation:")]
+    assert last and "flight-path angle drifts beyond the linear range" in last[0] and "grows" not in last[0]
+
+
+def test_large_perturbation_at_an_unstable_point_names_the_growing_mode():
+    params = (0.5, 6.0, 1.0, 1.0)  # lateral static divergence (ℓ̂ > ℓ̂c = 4.24)
+    res = simulation.simulate_response(params, {"epsilon": 0.3})
+    assert res.verdict.kind == "nonlinear" and not res.verdict.linear_model_stable
+    assert res.verdict.departure.state == "swing"
+    assert res.fit.measured is None and res.fit.fitted is not None
+    assert "grows here" in res.verdict.text and "not an eigenvalue" in res.verdict.text
+    small = simulation.simulate_response(params, {"epsilon": 1e-3})  # inside the linear range: measured
+    assert small.verdict.kind == "grows" and small.verdict.departure is None
+    check(small, "lateral", params)
+
+
+def test_linear_response_keeps_its_measurement():
+    res = simulation.simulate_response((0.5, 2.0, 1.0, 0.7), {"delta": 1e-3})
+    assert res.verdict.kind == "decays" and res.verdict.stable is True and res.fit.discarded is None
+    assert res.verdict.departure is None

@@ -446,6 +446,7 @@ def simulate(
             "predicted_all": [lam(z) for z in f.predicted_all],
             "fit_residual": report._num(f.residual),
             "excitation_share": report._num(f.participation),
+            "fit_discarded": f.discarded,
         }
     head = fits[res.dominant]
     result = {
@@ -457,6 +458,7 @@ def simulate(
         "predicted_mode": head["predicted_mode"],
         "relative_error": head["relative_error"],
         "stable_in_simulation": simverdict.stable_in_simulation(res),
+        "verdict": res.verdict.as_dict(),
         "subsystems": fits,
         "perturbation": res.perturbation,
         "duration": res.time[-1] * ts,
@@ -485,7 +487,9 @@ def simulate(
         print(f"{sub}:")
         print(f"  predicted  ({f['predicted_mode']}): rate {pr['real']:+.6g} 1/{unit}, "
               f"frequency {pr['imag']:.6g} rad/{unit}")
-        if f["measured"] is None:
+        if f["fit_discarded"]:
+            print(f"  measured   : none ({f['fit_discarded']})")
+        elif f["measured"] is None:
             print("  measured   : none (no non-structural motion)")
         else:
             me = f["measured"]
@@ -496,7 +500,7 @@ def simulate(
                   f"fit residual {f['fit_residual']:.2g}")
     print(f"tension T/(m g): min {res.tension_min:.4g}, max {res.tension_max:.4g}, trim {result['tension_trim']:.4g}"
           + ("  SLACK: the rigid-link model is invalid from there" if res.slack else ""))
-    print(f"simulation: {simverdict.verdict_text(result['stable_in_simulation'])}")
+    print(f"simulation: {simverdict.verdict_text(res)}")
     for f_ in files:
         print(f"wrote {f_}")
 

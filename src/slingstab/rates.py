@@ -82,6 +82,13 @@ class ModeFit:
         perturbation hardly excites the dominant mode.
     signal_rms : float
         RMS of the (normalised) derivative signals; 0 for a rigid motion.
+    fitted : complex or None
+        The dominant exponent the fit found, kept when ``measured`` is
+        withdrawn (see ``discarded``).
+    discarded : str or None
+        Why the fit is not a measurement of an eigenvalue (the response left
+        the linear range for another reason than a growing linear mode);
+        ``measured`` is None then.
     """
 
     subsystem: str
@@ -93,6 +100,13 @@ class ModeFit:
     residual: float = math.nan
     participation: float = math.nan
     signal_rms: float = 0.0
+    fitted: complex | None = None
+    discarded: str | None = None
+
+    def discard(self, reason: str) -> None:
+        """Withdraw the measurement: the fitted exponent is not an eigenvalue (``reason`` says why)."""
+        self.fitted, self.measured, self.discarded = self.measured, None, reason
+        self.identified = []  # nor are the other fitted exponents
 
     @property
     def relative_error(self) -> float:

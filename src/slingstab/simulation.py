@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import nonlinear, stability
+from . import nonlinear, simverdict, stability
 from .errors import InputError
 from .rates import (  # noqa: F401  (public names re-exported)
     ModeFit, default_duration, linear_range, matrix_pencil, measure, measurement_window, state_derivatives,
@@ -141,6 +141,7 @@ class SimulationResult:
     length_scale: float = 1.0
     nfev: int = 0
     warnings: list = field(default_factory=list)
+    verdict: object = None  # simverdict.Verdict: what the run showed
 
     # headline numbers, in the user's units ------------------------------
     @property
@@ -483,7 +484,7 @@ def simulate_response(
             warnings.append(f"{sub_name}: too few samples before the run stopped to measure the response")
     dominant = max(fits, key=lambda k: fits[k].predicted.real)
 
-    return SimulationResult(
+    res = SimulationResult(
         params=(m, ell, dw, b), perturbation=perturbation, time=t_eval, states=states,
         helicopter_position=heli, load_position=rel, tension=tension, trim=trim,
         trim_tension=float(nonlinear.forces(sys, trim)[2]), load_weight=m * sys.gravity,
@@ -491,6 +492,8 @@ def simulate_response(
         slack=is_slack, slack_time=slack_time, stop_reason=stop, dimensional=dimensional,
         time_scale=time_scale, length_scale=length_scale, nfev=nfev, warnings=warnings,
     )
+    res.verdict = simverdict.judge(res)  # withdraws fits that are no eigenvalue measurements
+    return res
 
 
 def history_table(res: SimulationResult) -> tuple[list[str], np.ndarray]:

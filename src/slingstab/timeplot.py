@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import textwrap
 
 
 def _fmt_lambda(z, unit):
@@ -85,9 +86,16 @@ def response_figure(res, title=None):
     lines = [head, f"m̂={m:.4g}, ℓ̂={ell:.4g}, D/W={dw:.4g}, b={b:.4g}; perturbation {pert}; {res.method}"]
     for fit in res.fits.values():
         meas = None if fit.measured is None else fit.measured / ts
+        if fit.discarded:
+            lines.append(f"{fit.subsystem}: no eigenvalue measured (the response left the linear range), predicted "
+                         f"({fit.predicted_mode}) λ = {_fmt_lambda(fit.predicted / ts, tunit)}")
+            continue
         lines.append(f"{fit.subsystem}: measured λ = {_fmt_lambda(meas, tunit)}, predicted ({fit.predicted_mode}) "
                      f"λ = {_fmt_lambda(fit.predicted / ts, tunit)}"
                      + ("" if math.isnan(fit.relative_error) else f", |Δλ|/|λ| = {fit.relative_error:.2g}"))
+    verdict = getattr(res, "verdict", None)
+    if verdict is not None and verdict.kind == "nonlinear":
+        lines.extend(textwrap.wrap(f"simulation: {verdict.text}", 120))
     fig.suptitle("\n".join(lines), fontsize=10, y=1 - 0.08 / _SIZE[1], va="top")
     _fixed_layout(fig, len(lines))
     return fig
