@@ -2,6 +2,7 @@
 
     python benchmarks/bench_sweep.py           # a table
     python benchmarks/bench_sweep.py --json    # one JSON object
+    python benchmarks/bench_sweep.py --no-numba   # as if numba were not installed (numpy engine)
 
 All engines classify the same grid of points (both subsystems, with the kind
 of instability).  The compiled reference is a plain C loop
@@ -29,7 +30,27 @@ HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(ROOT / "src"))
 
+
+def hide_numba() -> str:
+    """Make ``import numba`` fail here and in child processes (the numpy-only figures); returns the shim dir."""
+    shim = Path(tempfile.mkdtemp()) / "numba"
+    shim.mkdir()
+    (shim / "__init__.py").write_text('raise ImportError("numba hidden by bench_sweep.py --no-numba")\n')
+    sys.path.insert(0, str(shim.parent))
+    os.environ["PYTHONPATH"] = os.pathsep.join(filter(None, [str(shim.parent), os.environ.get("PYTHONPATH")]))
+    return str(shim.parent)
+
+
+if "--no-numba" in sys.argv:
+    hide_numba()
+
 from slingstab import kernels, stability  # noqa: E402
+
+
+def child_env():
+    """Environment of the child processes: this checkout's sources first, an inherited PYTHONPATH kept."""
+    return {**os.environ, "PYTHONPATH": os.pathsep.join(filter(None, [os.environ.get("PYTHONPATH"),
+                                                                       str(ROOT / "src")]))}
 
 
 def best_of(fn, repeat):
@@ -68,7 +89,7 @@ def reference_classify(lib, axes, lon, lat, both):
 def cli_seconds(args, repeat=5):
     exe = shutil.which("slingstab")
     cmd = [exe] if exe else [sys.executable, "-m", "slingstab.cli"]
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    env = child_env()
     return best_of(lambda: subprocess.run(cmd + args, check=True, capture_output=True, env=env), repeat)
 
 
@@ -85,9 +106,9 @@ print(dt, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0)
 """
 
 
-def sweep_4d(n=100):
-    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-    code = SWEEP_4D.format(n=n)
+def sweep_4d(n=100, engine="compiled"):
+    env = child_env()
+    code = SWEEP_4D.format(n=n).replace('engine="compiled"', f'engine="{engine}"')
     subprocess.run([sys.executable, "-c", code.replace(f"{n}", "5")], check=True, env=env,
                    capture_output=True)  # warm the JIT cache
     best = None
@@ -102,7 +123,10 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("--quick", action="store_true", help="smaller grids, fewer repeats")
+    ap.add_argument("--no-numba", action="store_true",
+                    help="as if numba were not installed: the numpy engine stands in for the compiled kernel")
     args = ap.parse_args()
+    fast = kernels.classify_grid if kernels.available() else None
     rep = 2 if args.quick else 5
 
     axes = grid_axes(60, 50, 20, 4) if not args.quick else grid_axes(30, 25, 10, 4)
@@ -113,18 +137,24 @@ def main():
 
     t_eig = best_of(lambda: stability.eig_verdicts(*mesh), max(1, rep // 2))
     t_np = best_of(lambda: stability.hurwitz_verdicts(*mesh), rep)
-    kernels.classify_grid(*axes, out=(lon, lat, both))  # compile or load from cache
-    t_fast = best_of(lambda: kernels.classify_grid(*axes, out=(lon, lat, both)), rep * 4)
+    if fast is not None:
+        fast(*axes, out=(lon, lat, both))  # compile or load from cache
+        t_fast = best_of(lambda: fast(*axes, out=(lon, lat, both)), rep * 4)
+    else:  # without numba the sweep's fastest engine is the numpy closed form
+        t_fast = t_np
+        lon, lat, both = (np.ascontiguousarray(np.moveaxis(v, (2, 3), (0, 1))).astype(np.uint8)
+                          for v in stability.verdicts(*mesh))
     lib = build_reference()
     ref = [np.empty_like(lon) for _ in range(3)]
     t_c = best_of(lambda: reference_classify(lib, axes, *ref), rep * 4) if lib else float("nan")
     if lib:  # same test, same answers
         assert all(np.array_equal(r, a) for r, a in zip(ref, (lon, lat, both)))
 
-    s4, peak = sweep_4d(30 if args.quick else 100)
+    s4, peak = sweep_4d(30 if args.quick else 100, "compiled" if fast is not None else "auto")
     res = {
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
                    f"numpy {np.__version__}",
+        "numba": fast is not None,
         "points": n,
         "eig_points_per_s": n / t_eig,
         "numpy_closed_form_points_per_s": n / t_np,
@@ -142,17 +172,18 @@ def main():
     }
     if (ROOT / "configs" / "paper.yaml").exists():
         with tempfile.TemporaryDirectory() as tmp:
-            res["chart_paper_seconds"] = cli_seconds(["chart", str(ROOT / "configs" / "paper.yaml"), "--out", tmp],
+            res["chart_paper_seconds"] = cli_seconds(["chart", str(ROOT / "configs" / "paper.yaml"), "-o", tmp],
                                                      max(1, rep // 2))
     if args.json:
         print(json.dumps(res, indent=2))
         return
-    print(f"machine: {res['machine']}")
+    print(f"machine: {res['machine']}; numba {'used' if res['numba'] else 'not available: numpy engine'}")
     print(f"grid of {n} points, both subsystems with the kind of instability")
     rows = [
         ("numpy.linalg.eigvals (batched, deflated)", res["eig_points_per_s"]),
         ("numpy closed form (Routh-Hurwitz)", res["numpy_closed_form_points_per_s"]),
-        ("slingstab compiled grid kernel", res["fast_points_per_s"]),
+        ("slingstab compiled grid kernel" if res["numba"] else "slingstab fastest engine (numpy, no numba)",
+         res["fast_points_per_s"]),
         ("C scalar loop, gcc -O2 (reference)", res["compiled_points_per_s"]),
     ]
     for name, pps in rows:
