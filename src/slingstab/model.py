@@ -350,3 +350,204 @@ def lateral_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
     m, l, t, b = _broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
     s, c, t = _trig(t)
     return t * (1.0 - m), (1.0 + m) / (l * c) - m * t * t
+
+
+# --------------------------------------------------------------------------
+# Thrust lag (not in the paper): the thrust axes follow the flight path with
+# a first-order lag, dγ_T/dt = (γ - γ_T)/τ̂, dψ_T/dt = (ψ - ψ_T)/τ̂.
+# --------------------------------------------------------------------------
+def lag_rate(thrust_lag):
+    """κ = 1/τ̂ [g/v]: 0 for τ̂ = inf (thrust fixed in inertial axes), inf for τ̂ = 0 (the paper)."""
+    tau = np.asarray(thrust_lag, dtype=float)
+    with np.errstate(divide="ignore"):
+        return 1.0 / tau
+
+
+def thrust_rotation_response(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """State derivatives per radian of thrust rotation relative to the flight path.
+
+    Rotating the trim thrust (F_t, F_n) = ((b+m̂) D/W, 1+m̂) by Δ = γ_T - γ in
+    pitch adds ΔF = Δ (-F_n e_t + F_t e_n) on the helicopter; the tether
+    tension changes by -m̂/(1+m̂) e_r·ΔF.  By Δψ = ψ_T - ψ in heading it adds
+    ΔF = Δψ F_t e_o and leaves the tension unchanged.
+
+    Returns
+    -------
+    B_lon : ndarray, shape (..., 4)
+        d[u̇, γ̇, q̇, δ̇]/dΔ [g/v per rad].
+    B_lat : ndarray, shape (..., 3)
+        d[φ̇, ṙ, ε̇]/dΔψ [g/v per rad].
+    """
+    m, l, t, b = _broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
+    s, c, t = _trig(t)
+    opm = 1.0 + m
+    B_lon = np.zeros(m.shape + (4,))
+    B_lon[..., 0] = -opm + m * s * s * (1.0 - b) / opm
+    B_lon[..., 1] = (b + m) * t + m * s * c * (1.0 - b) / opm
+    B_lon[..., 2] = -(opm * c * c + (b + m) * s * s) / (l * c)
+    B_lat = np.zeros(m.shape + (3,))
+    B_lat[..., 0] = (b + m) * t
+    B_lat[..., 1] = (b + m) / (l * c)
+    return B_lon, B_lat
+
+
+def _with_lag(A, B, col, kappa):
+    """Append the lag state to A: thrust rotation (x_T - x[col]) and its lag law."""
+    n = A.shape[-1]
+    out = np.zeros(A.shape[:-2] + (n + 1, n + 1))
+    out[..., :n, :n] = A
+    out[..., :n, col] -= B
+    out[..., :n, n] = B
+    out[..., n, col] = kappa
+    out[..., n, n] = -kappa
+    return out
+
+
+def longitudinal_matrix_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=np.inf):
+    """Longitudinal matrix with a thrust lag, x = [u, γ, q, δ, γ_T].
+
+    γ_T is the thrust pitch in inertial axes: gravity breaks the symmetry in
+    pitch, so γ itself stays a state and the lag adds one.  The structural
+    zero (rigid speed/descent change with the thrust aligned,
+    :func:`longitudinal_rigid_mode_lag`) remains for every τ̂, so four
+    non-structural eigenvalues.  For τ̂ = inf the last row vanishes: γ_T is a
+    constant and the deflated system is exactly the 4-state model with thrust
+    fixed in inertial axes.  τ̂ = 0 is :func:`longitudinal_matrix` (no extra
+    state; not this function).
+
+    Parameters
+    ----------
+    mass_ratio, length, drag_weight, ballistic_ratio : array_like
+        m̂, ℓ̂, D/W, b [-].
+    thrust_lag : array_like
+        τ̂ = τ g/v > 0 [-], inf allowed.
+
+    Returns
+    -------
+    A : ndarray, shape (..., 5, 5)
+    """
+    A = longitudinal_matrix(mass_ratio, length, drag_weight, ballistic_ratio)
+    B = thrust_rotation_response(mass_ratio, length, drag_weight, ballistic_ratio)[0]
+    kappa = lag_rate(thrust_lag)
+    A, B, kappa = np.broadcast_to(A, np.broadcast_shapes(A.shape, kappa.shape + (1, 1))), B, kappa
+    return _with_lag(A, np.broadcast_to(B, A.shape[:-1]), 1, np.broadcast_to(kappa, A.shape[:-2]))
+
+
+def lateral_matrix_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=np.inf):
+    """Lateral matrix with a thrust lag, x = [φ, r, ε, ψ_T] (φ: the paper's heading ψ).
+
+    Only differences of headings matter (rotating everything about the
+    vertical is a symmetry), so the fewest exact states are the three
+    relative ones [r, ε - φ, ψ_T - φ].  They are kept in inertial form here so
+    that τ̂ = 0 stays the paper's [φ, r, ε]: the rigid rotation
+    [1, 0, 1, 1] (:func:`lateral_rigid_mode_lag`) is the structural zero for
+    every τ̂, and :func:`deflate` with it yields exactly the relative-angle
+    system.  For τ̂ = inf the last row vanishes (ψ_T constant).
+
+    Returns
+    -------
+    A : ndarray, shape (..., 4, 4)
+    """
+    L = lateral_matrix(mass_ratio, length, drag_weight, ballistic_ratio)
+    B = thrust_rotation_response(mass_ratio, length, drag_weight, ballistic_ratio)[1]
+    kappa = lag_rate(thrust_lag)
+    L = np.broadcast_to(L, np.broadcast_shapes(L.shape, kappa.shape + (1, 1)))
+    return _with_lag(L, np.broadcast_to(B, L.shape[:-1]), 0, np.broadcast_to(kappa, L.shape[:-2]))
+
+
+def longitudinal_rigid_mode_lag(mass_ratio, drag_weight, ballistic_ratio=1.0):
+    """Null vector of :func:`longitudinal_matrix_lag`: the rigid mode with γ_T = γ, shape (..., 5)."""
+    v0 = longitudinal_rigid_mode(mass_ratio, drag_weight, ballistic_ratio)
+    return np.concatenate([v0, v0[..., 1:2]], axis=-1)
+
+
+def lateral_rigid_mode_lag(shape=()):
+    """Null vector of :func:`lateral_matrix_lag`: rigid rotation [1, 0, 1, 1]."""
+    v0 = np.ones(tuple(shape) + (4,))
+    v0[..., 1] = 0.0
+    return v0
+
+
+def inertial_thrust_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """Characteristic polynomials with thrust fixed in inertial axes (τ̂ = inf).
+
+    Longitudinal: det(sI - A∞) = s⁴ + e₃s³ + e₂s² + e₁s + e₀ with
+    A∞ = A - B eγᵀ (:func:`thrust_rotation_response`), from the sums of
+    principal minors (A∞'s last row is [0, 0, 1, 0]).  Lateral, in closed form:
+    s³ + (1+b) tan θe s² + (b tan²θe + w²) s + (b+m̂) tan θe/(ℓ̂ cos θe),
+    w² = (1+m̂)/(ℓ̂ cos θe): every coefficient and the Hurwitz determinant
+    tan θe [(1+b) b tan²θe + (1+b m̂)/(ℓ̂ cos θe)] are positive, so the lateral
+    set is stable for every parameter set.
+
+    Returns
+    -------
+    lon : tuple of 4 ndarrays
+        e₃, e₂, e₁, e₀.
+    lon_abs : tuple of 4 ndarrays
+        Sums of the magnitudes of the terms summed into each (round-off bands).
+    lat : tuple of 3 ndarrays
+        The lateral cubic's s², s¹, s⁰ coefficients.
+    """
+    m, l, t, b = _broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
+    A = longitudinal_matrix(m, l, t, b)
+    A[..., :, 1] -= thrust_rotation_response(m, l, t, b)[0]
+    a = [[A[..., i, j] for j in range(4)] for i in range(4)]
+
+    def pm(*terms):  # value and magnitude of a signed sum of products
+        val = sum(sg * np.prod(f, axis=0) for sg, *f in terms)
+        mag = sum(np.abs(np.prod(f, axis=0)) for _, *f in terms)
+        return val, mag
+
+    e1_ = pm((1, a[0][0]), (1, a[1][1]), (1, a[2][2]))
+    e2_ = pm((1, a[0][0], a[1][1]), (-1, a[0][1], a[1][0]), (1, a[0][0], a[2][2]), (-1, a[0][2], a[2][0]),
+             (1, a[1][1], a[2][2]), (-1, a[1][2], a[2][1]), (-1, a[2][3]))
+    # principal 3x3 minors: {0,1,2} by Sarrus, {0,2,3} and {1,2,3} from the sparse last row
+    e3_ = pm((1, a[0][0], a[1][1], a[2][2]), (1, a[0][1], a[1][2], a[2][0]), (1, a[0][2], a[1][0], a[2][1]),
+             (-1, a[0][2], a[1][1], a[2][0]), (-1, a[0][1], a[1][0], a[2][2]), (-1, a[0][0], a[1][2], a[2][1]),
+             (-1, a[0][0], a[2][3]), (1, a[0][3], a[2][0]), (-1, a[1][1], a[2][3]), (1, a[1][3], a[2][1]))
+    # det A∞ = -det of rows 0-2, columns {0, 1, 3}
+    e4_ = pm((-1, a[0][0], a[1][1], a[2][3]), (-1, a[0][1], a[1][3], a[2][0]), (-1, a[0][3], a[1][0], a[2][1]),
+             (1, a[0][3], a[1][1], a[2][0]), (1, a[0][1], a[1][0], a[2][3]), (1, a[0][0], a[1][3], a[2][1]))
+    lon = (-e1_[0], e2_[0], -e3_[0], e4_[0])
+    lon_abs = (e1_[1], e2_[1], e3_[1], e4_[1])
+    s, c, t = _trig(t)
+    w2 = (1.0 + m) / (l * c)
+    lat = (t * (1.0 + b), b * t * t + w2, t * (b + m) / (l * c))
+    return lon, lon_abs, lat
+
+
+def lag_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=np.inf):
+    """Deflated characteristic polynomials with a thrust lag τ̂ > 0.
+
+    With κ = 1/τ̂ the Schur complement of the lag state and the matrix
+    determinant lemma give, for both subsystems,
+
+        P(s) = Q∞(s) + κ C(s),
+
+    Q∞ the polynomial with thrust fixed in inertial axes
+    (:func:`inertial_thrust_coefficients`), C the paper's deflated polynomial
+    (:func:`longitudinal_coefficients`, :func:`lateral_coefficients`):
+    a quartic s⁴ + a₃s³ + a₂s² + a₁s + a₀ and a cubic s³ + c₂s² + c₁s + c₀.
+    P/κ → C as τ̂ → 0 and P = Q∞ at τ̂ = inf.
+
+    Returns
+    -------
+    lon : tuple (a3, a2, a1, a0)
+    lon_abs : tuple
+        Magnitudes of the summed terms (round-off bands).
+    lat : tuple (c2, c1, c0)
+    lat_abs : tuple
+    """
+    m, l, t, b, tau = np.broadcast_arrays(*_broadcast(mass_ratio, length, drag_weight, ballistic_ratio),
+                                          np.asarray(thrust_lag, dtype=float))
+    k = lag_rate(tau)
+    (e3, e2, e1, e0), (m3, m2, m1, m0), (q2, q1, q0) = inertial_thrust_coefficients(m, l, t, b)
+    a2, a1, a0 = longitudinal_coefficients(m, l, t, b)
+    c1, c0 = lateral_coefficients(m, l, t, b)
+    s, c, tt = _trig(t)
+    w2 = (1.0 + m) / (l * c)
+    lon = (e3 + k, e2 + k * a2, e1 + k * a1, e0 + k * a0)
+    lon_abs = (m3 + k, m2 + k * np.abs(a2), m1 + k * np.abs(a1), m0 + k * np.abs(a0))
+    lat = (q2 + k, q1 + k * c1, q0 + k * c0)
+    lat_abs = (q2 + k, q1 + k * tt * (1.0 + m), q0 + k * (w2 + m * tt * tt))
+    return lon, lon_abs, lat, lat_abs

@@ -183,7 +183,129 @@ def hurwitz_verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
 ENGINES = {"hurwitz": hurwitz_verdicts, "eig": eig_verdicts}
 
 
-def verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0, engine="hurwitz"):
+# --------------------------------------------------------------------------
+# Thrust lag τ̂ > 0: deflated quartic (longitudinal) and cubic (lateral)
+# --------------------------------------------------------------------------
+def deflated_matrices_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=np.inf):
+    """Deflated longitudinal (..., 4, 4) and lateral (..., 3, 3) matrices with a thrust lag τ̂ > 0."""
+    A = model.longitudinal_matrix_lag(mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag)
+    L = model.lateral_matrix_lag(mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag)
+    v_lon = model.longitudinal_rigid_mode_lag(mass_ratio, drag_weight, ballistic_ratio)
+    v_lat = model.lateral_rigid_mode_lag(L.shape[:-2])
+    return model.deflate(A, np.broadcast_to(v_lon, A.shape[:-1])), model.deflate(L, v_lat)
+
+
+def _rem(P, Q):
+    """Remainder of P (degree n, highest first) by Q (degree n-1), lists of arrays."""
+    r = list(P)
+    for k in range(2):  # quotient of degree 1: two elimination steps
+        f = r[k] / Q[0]
+        for j in range(len(Q)):
+            r[k + j] = r[k + j] - f * Q[j]
+    return r[2:]
+
+
+def positive_real_roots(coeffs):
+    """Number of distinct real roots in (0, ∞) by a Sturm sequence (exact in exact arithmetic).
+
+    Parameters
+    ----------
+    coeffs : list of ndarrays
+        Polynomial coefficients, highest first, leading one > 0.
+    """
+    n = len(coeffs) - 1
+    seq = [list(coeffs), [(n - i) * coeffs[i] for i in range(n)]]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        while len(seq[-1]) > 1:
+            seq.append([-x for x in _rem(seq[-2], seq[-1])])
+
+    def changes(values):
+        count = np.zeros(np.shape(values[0]), dtype=np.int8)
+        last = np.zeros(np.shape(values[0]), dtype=np.int8)
+        for v in values:
+            sg = np.sign(np.nan_to_num(v)).astype(np.int8)
+            count += (sg != 0) & (last != 0) & (sg != last)
+            last = np.where(sg != 0, sg, last)
+        return count
+
+    return changes([p[-1] for p in seq]) - changes([p[0] for p in seq])
+
+
+def quartic_verdict(a3, a2, a1, a0, tol3, tol2, tol1, tol0) -> np.ndarray:
+    """Verdict for the roots of s⁴ + a₃s³ + a₂s² + a₁s + a₀ (real coefficients).
+
+    Routh's theorem counts the roots with Re > 0 from the signs of the Hurwitz
+    determinants H₁ = a₃, H₂ = a₃a₂ - a₁, H₃ = a₁H₂ - a₃²a₀, H₄ = a₀H₃; a Sturm
+    sequence counts the real positive ones (static).  Any other root with
+    Re > 0 belongs to a growing complex pair (dynamic).  A determinant within
+    round-off of zero is marginal when nothing else grows (a root at 0 for
+    a₀, an imaginary pair for H₃), exactly as for the cubic.
+    """
+    h2 = a3 * a2 - a1
+    t2 = np.abs(a3) * tol2 + np.abs(a2) * tol3 + tol1 + _ROUNDOFF * (np.abs(a3 * a2) + np.abs(a1))
+    h3 = a1 * h2 - a3 * a3 * a0
+    t3 = (np.abs(a1) * t2 + np.abs(h2) * tol1 + 2.0 * np.abs(a3 * a0) * tol3 + a3 * a3 * tol0
+          + _ROUNDOFF * (np.abs(a1 * h2) + np.abs(a3 * a3 * a0)))
+    signs = [np.ones(np.shape(a0), np.int8), _sign(a3, tol3), _sign(h2, t2), _sign(h3, t3), _sign(a0, tol0)]
+    # Routh's first column: H₁, H₂/H₁, H₃/H₂, H₄/H₃ = a₀
+    column = [signs[0], signs[1], signs[2] * signs[1], signs[3] * signs[2], signs[4]]
+    degenerate = np.any(np.array(signs) == 0, axis=0)
+    rhp = sum((column[i] * column[i + 1] < 0).astype(np.int8) for i in range(4))
+    real_pos = positive_real_roots([np.ones_like(a0), a3, a2, a1, a0])
+    s0 = signs[4]
+    static = (real_pos > 0) & (s0 != 0) | (s0 < 0)
+    dynamic = ~degenerate & (rhp > real_pos)
+    # a zero in Routh's column with nonzero a₀: decide the pairs from the eigenvalues of the companion
+    if np.any(degenerate & (s0 != 0)):
+        idx = np.nonzero(degenerate & (s0 != 0))
+        comp = np.zeros(idx[0].shape + (4, 4))
+        comp[:, 0, :] = -np.stack([a3[idx], a2[idx], a1[idx], a0[idx]], axis=-1)
+        comp[:, 1, 0] = comp[:, 2, 1] = comp[:, 3, 2] = 1.0
+        v = classify_eigenvalues(np.linalg.eigvals(comp), np.abs(comp).max(axis=(-2, -1)))
+        dynamic[idx] = (v & DYNAMIC) != 0
+    marginal = ~(static | dynamic) & ((s0 == 0) | (signs[3] == 0))
+    return (static * STATIC | dynamic * DYNAMIC | marginal * MARGINAL).astype(np.uint8)
+
+
+def hurwitz_verdicts_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=np.inf):
+    """Closed-form verdicts with a thrust lag τ̂ > 0 (quartic and cubic of :func:`model.lag_coefficients`)."""
+    lon, lon_abs, lat, lat_abs = model.lag_coefficients(mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag)
+    a3, a2, a1, a0 = (np.asarray(x, dtype=float) for x in lon)
+    v_lon = quartic_verdict(a3, a2, a1, a0, *(_ROUNDOFF * x for x in lon_abs))
+    v_lat = cubic_verdict(*lat, *(_ROUNDOFF * x for x in lat_abs))
+    return v_lon, v_lat
+
+
+def eig_verdicts_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=np.inf):
+    """Verdicts by eigenvalues of the deflated lag matrices (τ̂ > 0)."""
+    B_lon, B_lat = deflated_matrices_lag(mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag)
+    lon = classify_eigenvalues(np.linalg.eigvals(B_lon), np.abs(B_lon).max(axis=(-2, -1)))
+    lat = classify_eigenvalues(np.linalg.eigvals(B_lat), np.abs(B_lat).max(axis=(-2, -1)))
+    return lon, lat
+
+
+LAG_ENGINES = {"hurwitz": hurwitz_verdicts_lag, "eig": eig_verdicts_lag}
+
+
+def _split_by_lag(paper, lagged, mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag):
+    """Evaluate ``paper`` where τ̂ = 0 and ``lagged`` where τ̂ > 0; results in the broadcast shape."""
+    m, l, t, b, tau = np.broadcast_arrays(*model._broadcast(mass_ratio, length, drag_weight, ballistic_ratio),
+                                          np.asarray(thrust_lag, dtype=float))
+    zero = tau == 0
+    if zero.all():
+        return paper(m, l, t, b)
+    if not zero.any():
+        return lagged(m, l, t, b, tau)
+    out0, out1 = paper(m[zero], l[zero], t[zero], b[zero]), lagged(*(x[~zero] for x in (m, l, t, b, tau)))
+    result = []
+    for r0, r1 in zip(out0, out1):
+        r = np.empty(m.shape, dtype=np.result_type(r0, r1))
+        r[zero], r[~zero] = r0, r1
+        result.append(r)
+    return tuple(result)
+
+
+def verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0, engine="hurwitz", thrust_lag=0.0):
     """Longitudinal, lateral and combined verdicts for arrays of parameters.
 
     Parameters
@@ -191,23 +313,41 @@ def verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0, engine="hurwi
     mass_ratio, length, drag_weight, ballistic_ratio : array_like
         m̂ > 0, ℓ̂ > 0, D/W ≥ 0, b > 0 [-], broadcast together.
     engine : {"hurwitz", "eig"}
+    thrust_lag : array_like
+        τ̂ = τ g/v ≥ 0 [-], inf allowed; 0 (default) is the paper, computed
+        exactly as without a lag.
 
     Returns
     -------
     longitudinal, lateral, combined : ndarray of uint8
     """
-    lon, lat = ENGINES[engine](mass_ratio, length, drag_weight, ballistic_ratio)
+    if np.all(np.asarray(thrust_lag) == 0):
+        lon, lat = ENGINES[engine](mass_ratio, length, drag_weight, ballistic_ratio)
+    else:
+        lon, lat = _split_by_lag(ENGINES[engine], LAG_ENGINES[engine], mass_ratio, length, drag_weight,
+                                 ballistic_ratio, thrust_lag)
     return lon, lat, combine(lon, lat)
 
 
-def growth_rate(mass_ratio, length, drag_weight, ballistic_ratio=1.0, subsystem="both"):
+def growth_rate(mass_ratio, length, drag_weight, ballistic_ratio=1.0, subsystem="both", thrust_lag=0.0):
     """Largest real part of the non-structural eigenvalues [g/v].
 
     Parameters
     ----------
     subsystem : {"longitudinal", "lateral", "both"}
+    thrust_lag : array_like
+        τ̂ ≥ 0 [-].
     """
-    B_lon, B_lat = deflated_matrices(mass_ratio, length, drag_weight, ballistic_ratio)
+    if np.all(np.asarray(thrust_lag) == 0):
+        B_lon, B_lat = deflated_matrices(mass_ratio, length, drag_weight, ballistic_ratio)
+    else:
+        def rates(*args):
+            return tuple(np.linalg.eigvals(B).real.max(axis=-1) for B in args)
+        lon, lat = _split_by_lag(lambda *p: rates(*deflated_matrices(*p)), lambda *p: rates(*deflated_matrices_lag(*p)),
+                                 mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag)
+        if subsystem == "longitudinal":
+            return lon
+        return lat if subsystem == "lateral" else np.maximum(lon, lat)
     rates = []
     if subsystem in ("longitudinal", "both"):
         rates.append(np.linalg.eigvals(B_lon).real.max(axis=-1))
