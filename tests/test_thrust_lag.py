@@ -75,7 +75,7 @@ def test_deflated_polynomials_are_q_inf_plus_kappa_c(rng):
     for k, p in enumerate(zip(m, l, t, b)):
         tau = LAGS[k % len(LAGS)]
         B_lon, B_lat = stability.deflated_matrices_lag(*p, tau)
-        lon, _, lat, _ = model.lag_coefficients(*p, tau)
+        lon, lat = model.lag_coefficients(*p, tau)
         np.testing.assert_allclose(np.poly(B_lon)[1:], lon, rtol=1e-10, atol=1e-10 * np.abs(lon).max())
         np.testing.assert_allclose(np.poly(B_lat)[1:], lat, rtol=1e-10, atol=1e-10 * np.abs(lat).max())
         # and the full 5x5 / 4x4 have the extra zero only once (the rigid mode)
@@ -86,13 +86,23 @@ def test_inertial_thrust_is_the_limit_of_a_long_lag(rng):
     m, l, t, b = random_parameters(rng, 50)
     inf = model.lag_coefficients(m, l, t, b, np.inf)
     big = model.lag_coefficients(m, l, t, b, 1e12)
-    for x, y in zip(inf[0] + inf[2], big[0] + big[2]):
+    for x, y in zip(inf[0] + inf[1], big[0] + big[1]):
         np.testing.assert_allclose(x, y, rtol=1e-9, atol=1e-9)
     # and a short lag tends to the paper: P/κ → C
-    lon, _, lat, _ = model.lag_coefficients(m, l, t, b, 1e-12)
+    lon, lat = model.lag_coefficients(m, l, t, b, 1e-12)
     for got, ref in ((lon[1:], model.longitudinal_coefficients(m, l, t, b)), (lat[1:], model.lateral_coefficients(m, l, t, b))):
         ref = np.array(ref)
         np.testing.assert_allclose(np.array(got) * 1e-12, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+
+
+def test_inertial_thrust_closed_forms_equal_the_matrix(rng):
+    m, l, t, b = random_parameters(rng, 200)
+    A = model.longitudinal_matrix(m, l, t, b)
+    A[..., :, 1] -= model.thrust_rotation_response(m, l, t, b)[0]
+    lon, lat = model.inertial_thrust_coefficients(m, l, t, b)
+    for k in range(200):
+        np.testing.assert_allclose(np.poly(A[k])[1:], [x[k] for x in lon], rtol=1e-11)
+    assert all(np.all(x > 0) for x in lon + lat)
 
 
 def _issue_points(n=400, seed=12):

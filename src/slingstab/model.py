@@ -471,49 +471,45 @@ def lateral_rigid_mode_lag(shape=()):
 def inertial_thrust_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
     """Characteristic polynomials with thrust fixed in inertial axes (τ̂ = inf).
 
-    Longitudinal: det(sI - A∞) = s⁴ + e₃s³ + e₂s² + e₁s + e₀ with
-    A∞ = A - B eγᵀ (:func:`thrust_rotation_response`), from the sums of
-    principal minors (A∞'s last row is [0, 0, 1, 0]).  Lateral, in closed form:
-    s³ + (1+b) tan θe s² + (b tan²θe + w²) s + (b+m̂) tan θe/(ℓ̂ cos θe),
-    w² = (1+m̂)/(ℓ̂ cos θe): every coefficient and the Hurwitz determinant
-    tan θe [(1+b) b tan²θe + (1+b m̂)/(ℓ̂ cos θe)] are positive, so the lateral
-    set is stable for every parameter set.
+    Longitudinal: det(sI - A∞), A∞ = A - B eγᵀ (:func:`thrust_rotation_response`),
+    derived symbolically (sympy, sums of principal minors) and checked
+    against ``numpy.poly`` in the tests; with w² = (1+m̂)/(ℓ̂ cos θe), t = tan θe,
+    c = cos θe:
+
+        s⁴ + e₃s³ + e₂s² + e₁s + e₀,
+        e₃ = t [b (m̂(1+c²) + 3) + c² + 3m̂ + 1] / (1+m̂),
+        e₂ = t² [2(b² + m̂) + 3b(1+m̂)(1+c²)] / (1+m̂) + w²,
+        e₁ = (b+m̂) [2b t³ (1+c²)/(1+m̂) + 3t/(ℓ̂ c)],
+        e₀ = 2 (b+m̂)² t² / ((1+m̂) ℓ̂ c).
+
+    Lateral: s³ + (1+b) t s² + (b t² + w²) s + (b+m̂) t/(ℓ̂ c); its Hurwitz
+    determinant t [(1+b) b t² + (1+b m̂)/(ℓ̂ c)] is positive, so the lateral
+    set is stable for every parameter set.  Every term summed is positive,
+    so each coefficient is its own round-off scale.
 
     Returns
     -------
     lon : tuple of 4 ndarrays
         e₃, e₂, e₁, e₀.
-    lon_abs : tuple of 4 ndarrays
-        Sums of the magnitudes of the terms summed into each (round-off bands).
     lat : tuple of 3 ndarrays
         The lateral cubic's s², s¹, s⁰ coefficients.
     """
     m, l, t, b = _broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
-    A = longitudinal_matrix(m, l, t, b)
-    A[..., :, 1] -= thrust_rotation_response(m, l, t, b)[0]
-    a = [[A[..., i, j] for j in range(4)] for i in range(4)]
-
-    def pm(*terms):  # value and magnitude of a signed sum of products
-        val = sum(sg * np.prod(f, axis=0) for sg, *f in terms)
-        mag = sum(np.abs(np.prod(f, axis=0)) for _, *f in terms)
-        return val, mag
-
-    e1_ = pm((1, a[0][0]), (1, a[1][1]), (1, a[2][2]))
-    e2_ = pm((1, a[0][0], a[1][1]), (-1, a[0][1], a[1][0]), (1, a[0][0], a[2][2]), (-1, a[0][2], a[2][0]),
-             (1, a[1][1], a[2][2]), (-1, a[1][2], a[2][1]), (-1, a[2][3]))
-    # principal 3x3 minors: {0,1,2} by Sarrus, {0,2,3} and {1,2,3} from the sparse last row
-    e3_ = pm((1, a[0][0], a[1][1], a[2][2]), (1, a[0][1], a[1][2], a[2][0]), (1, a[0][2], a[1][0], a[2][1]),
-             (-1, a[0][2], a[1][1], a[2][0]), (-1, a[0][1], a[1][0], a[2][2]), (-1, a[0][0], a[1][2], a[2][1]),
-             (-1, a[0][0], a[2][3]), (1, a[0][3], a[2][0]), (-1, a[1][1], a[2][3]), (1, a[1][3], a[2][1]))
-    # det A∞ = -det of rows 0-2, columns {0, 1, 3}
-    e4_ = pm((-1, a[0][0], a[1][1], a[2][3]), (-1, a[0][1], a[1][3], a[2][0]), (-1, a[0][3], a[1][0], a[2][1]),
-             (1, a[0][3], a[1][1], a[2][0]), (1, a[0][1], a[1][0], a[2][3]), (1, a[0][0], a[1][3], a[2][1]))
-    lon = (-e1_[0], e2_[0], -e3_[0], e4_[0])
-    lon_abs = (e1_[1], e2_[1], e3_[1], e4_[1])
     s, c, t = _trig(t)
-    w2 = (1.0 + m) / (l * c)
-    lat = (t * (1.0 + b), b * t * t + w2, t * (b + m) / (l * c))
-    return lon, lon_abs, lat
+    opm = 1.0 + m
+    c2 = c * c
+    t2 = t * t
+    lc = l * c
+    w2 = opm / lc
+    bm = b + m
+    lon = (
+        t * (b * (m * (1.0 + c2) + 3.0) + c2 + 3.0 * m + 1.0) / opm,
+        t2 * (2.0 * (b * b + m) + 3.0 * b * opm * (1.0 + c2)) / opm + w2,
+        bm * (2.0 * b * t2 * t * (1.0 + c2) / opm + 3.0 * t / lc),
+        2.0 * bm * bm * t2 / (opm * lc),
+    )
+    lat = (t * (1.0 + b), b * t2 + w2, t * bm / lc)
+    return lon, lat
 
 
 def lag_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=np.inf):
@@ -533,21 +529,12 @@ def lag_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrus
     Returns
     -------
     lon : tuple (a3, a2, a1, a0)
-    lon_abs : tuple
-        Magnitudes of the summed terms (round-off bands).
     lat : tuple (c2, c1, c0)
-    lat_abs : tuple
     """
     m, l, t, b, tau = np.broadcast_arrays(*_broadcast(mass_ratio, length, drag_weight, ballistic_ratio),
                                           np.asarray(thrust_lag, dtype=float))
     k = lag_rate(tau)
-    (e3, e2, e1, e0), (m3, m2, m1, m0), (q2, q1, q0) = inertial_thrust_coefficients(m, l, t, b)
+    (e3, e2, e1, e0), (q2, q1, q0) = inertial_thrust_coefficients(m, l, t, b)
     a2, a1, a0 = longitudinal_coefficients(m, l, t, b)
     c1, c0 = lateral_coefficients(m, l, t, b)
-    s, c, tt = _trig(t)
-    w2 = (1.0 + m) / (l * c)
-    lon = (e3 + k, e2 + k * a2, e1 + k * a1, e0 + k * a0)
-    lon_abs = (m3 + k, m2 + k * np.abs(a2), m1 + k * np.abs(a1), m0 + k * np.abs(a0))
-    lat = (q2 + k, q1 + k * c1, q0 + k * c0)
-    lat_abs = (q2 + k, q1 + k * tt * (1.0 + m), q0 + k * (w2 + m * tt * tt))
-    return lon, lon_abs, lat, lat_abs
+    return (e3 + k, e2 + k * a2, e1 + k * a1, e0 + k * a0), (q2 + k, q1 + k * c1, q0 + k * c0)

@@ -168,16 +168,21 @@ def hurwitz_verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
     m, l, t, b = model._broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
     a2, a1, a0 = model.longitudinal_coefficients(m, l, t, b)
     c1, c0 = model.lateral_coefficients(m, l, t, b)
-    # round-off bands from the magnitudes of the terms that were summed
+    tol2, tol1, tol0, tolc1, tolc0 = _paper_bands(m, l, t, b)
+    lon = cubic_verdict(a2, a1, a0, tol2, tol1, tol0)
+    lat = quadratic_verdict(c1, c0, tolc1, tolc0)
+    return lon, lat
+
+
+def _paper_bands(m, l, t, b):
+    """Round-off bands of a₂, a₁, a₀, c₁, c₀ from the magnitudes of the terms summed."""
     s, c, t = model._trig(t)
     opm = 1.0 + m
     w2 = opm / (l * c)
     tol2 = _ROUNDOFF * (2.0 * t * (b + m * (s * s + b * c * c)) / opm + m * t + t * (1.0 + c * c))
     tol1 = _ROUNDOFF * (w2 + (s * s * (4.0 * b * opm + 2.0 * b * t * t * np.abs(m - 1.0) + m * (3.0 + t * t)) + 3.0 * m * m * t * t) / opm)
     tol0 = _ROUNDOFF * 2.0 * t * ((b + m) * w2 + m * s * s * (1.0 + b * t * t) + m * m * t * t) / opm
-    lon = cubic_verdict(a2, a1, a0, tol2, tol1, tol0)
-    lat = quadratic_verdict(c1, c0, _ROUNDOFF * t * (1.0 + m), _ROUNDOFF * (w2 + m * t * t))
-    return lon, lat
+    return tol2, tol1, tol0, _ROUNDOFF * t * (1.0 + m), _ROUNDOFF * (w2 + m * t * t)
 
 
 ENGINES = {"hurwitz": hurwitz_verdicts, "eig": eig_verdicts}
@@ -269,10 +274,16 @@ def quartic_verdict(a3, a2, a1, a0, tol3, tol2, tol1, tol0) -> np.ndarray:
 
 def hurwitz_verdicts_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=np.inf):
     """Closed-form verdicts with a thrust lag τ̂ > 0 (quartic and cubic of :func:`model.lag_coefficients`)."""
-    lon, lon_abs, lat, lat_abs = model.lag_coefficients(mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag)
-    a3, a2, a1, a0 = (np.asarray(x, dtype=float) for x in lon)
-    v_lon = quartic_verdict(a3, a2, a1, a0, *(_ROUNDOFF * x for x in lon_abs))
-    v_lat = cubic_verdict(*lat, *(_ROUNDOFF * x for x in lat_abs))
+    m, l, t, b, tau = np.broadcast_arrays(*model._broadcast(mass_ratio, length, drag_weight, ballistic_ratio),
+                                          np.asarray(thrust_lag, dtype=float))
+    (a3, a2, a1, a0), lat = model.lag_coefficients(m, l, t, b, tau)
+    k = model.lag_rate(tau)
+    # bands: Q∞'s terms are all positive (own scale); κ times the paper's bands
+    (e3, e2, e1, e0), (q2, q1, q0) = model.inertial_thrust_coefficients(m, l, t, b)
+    tol2, tol1, tol0, tolc1, tolc0 = _paper_bands(m, l, t, b)
+    R = _ROUNDOFF
+    v_lon = quartic_verdict(a3, a2, a1, a0, R * (e3 + k), R * e2 + k * tol2, R * e1 + k * tol1, R * e0 + k * tol0)
+    v_lat = cubic_verdict(*lat, R * (q2 + k), R * q1 + k * tolc1, R * q0 + k * tolc0)
     return v_lon, v_lat
 
 
