@@ -247,10 +247,42 @@ MAX_NAME_LENGTH = 200
 Format = Literal["png", "svg", "pdf"]
 
 
+#: Longest title: one line above a figure (a 900 000-character title took minutes to lay out).
+MAX_TITLE_LENGTH = 200
+
+
+def check_mathtext(text: str) -> None:
+    """Raise ValueError if matplotlib would fail to draw ``text`` (a ``$…$`` that is not valid mathtext)."""
+    unescaped = re.sub(r"\\\$", "", text)
+    if unescaped.count("$") < 2:
+        return  # plain text: matplotlib draws a lone $ as is
+    from matplotlib.mathtext import MathTextParser
+
+    parts = unescaped.split("$")
+    if len(parts) % 2 == 0:
+        return  # an odd number of '$': matplotlib draws the text as it is, no mathtext
+    parser = MathTextParser("path")
+    for math_part in parts[1::2]:
+        try:
+            parser.parse(f"${math_part}$")
+        except Exception as exc:  # matplotlib raises ValueError with a multi-line caret diagram
+            first = next((ln.strip() for ln in str(exc).splitlines() if ln.strip()), "")
+            raise ValueError(f"is not valid mathtext: ${math_part[:40]}$ ({first[:60]})") from None
+
+
 class ChartBase(Strict):
     name: str
-    title: Optional[str] = None
+    title: Optional[str] = Field(None, max_length=MAX_TITLE_LENGTH)
     formats: list[Format] = Field(default_factory=lambda: ["png"], min_length=1)
+
+    @field_validator("title")
+    @classmethod
+    def _title(cls, v):
+        if v is not None:
+            if any(ord(c) < 32 for c in v):
+                raise ValueError("must be one line of text (no control characters)")
+            check_mathtext(v)
+        return v
 
     @field_validator("name")
     @classmethod
@@ -292,6 +324,9 @@ class GridChart(ChartBase):
             raise PydanticCustomError(
                 "located", "exactly two parameters must be ranges (start/stop/num), got {n}{which}",
                 {"loc": ("grid",), "n": len(ranges), "which": f" ({', '.join(ranges)})" if ranges else ""})
+        if self.x is not None and self.x == self.y:
+            raise PydanticCustomError("located", "x and y are both '{name}'; give two different ranges",
+                                      {"loc": ("y",), "name": self.x})
         for axis in ("x", "y"):
             name = getattr(self, axis)
             if name is not None and name not in ranges:
@@ -370,8 +405,21 @@ class VehicleSpec(Strict):
     speed: Optional[str] = None
     load_drag_area: Optional[str] = None
     helicopter_drag_area: Optional[str] = None
-    drag_weight: Optional[float] = Field(None, ge=0)
+    drag_weight: Optional[float] = None
     air_density: Optional[str] = None
+
+    @field_validator("drag_weight")
+    @classmethod
+    def _drag_weight(cls, v):
+        from . import domain
+
+        if v is not None:
+            if v == 0:
+                raise ValueError("must be > 0: with no load drag there is no critical length (Case II)")
+            why = domain.problem("drag_weight", v)
+            if why is not None:
+                raise ValueError(why)
+        return v
 
     @field_validator("helicopter_mass", "load_mass", "speed", "load_drag_area", "helicopter_drag_area",
                      "air_density", mode="before")
@@ -466,6 +514,28 @@ class CriticalLengthSpeedChart(ChartBase):
     speed: SpeedRange
     overlay_analytic: bool = True
 
+    @model_validator(mode="after")
+    def _in_domain(self):
+        """m̂, D/W at both ends of the speed range and b inside their domains (what chart will compute)."""
+        from . import domain
+
+        try:
+            veh = self.vehicle.build()
+        except InputError as exc:
+            raise PydanticCustomError("located", "{msg}", {"loc": ("vehicle",), "msg": str(exc)}) from None
+        for end in ("start", "stop"):
+            from . import units
+
+            p = veh.at_speed(units.parse(getattr(self.speed, end), "speed", end)).nondimensional()
+            for name in ("mass_ratio", "drag_weight", "ballistic_ratio"):
+                why = domain.problem(name, getattr(p, name))
+                if why is not None:
+                    raise PydanticCustomError(
+                        "located", "{what} at {speed} is outside its domain: {why}",
+                        {"loc": ("speed", end), "what": name.replace("_", " "), "speed": getattr(self.speed, end),
+                         "why": why})
+        return self
+
 
 Chart = Annotated[
     Union[StabilityRegionChart, GrowthRateChart, CriticalLengthChart, CriticalLengthSpeedChart],
@@ -549,6 +619,12 @@ def _message(err) -> tuple[tuple, str]:
         return loc, "missing"
     if typ == "literal_error" and "expected" in ctx:
         return loc, f"must be {ctx['expected']} (got {err.get('input')!r})"
+    if typ.endswith("_type") and "input" in err:  # strict types: say what was there instead
+        shown = repr(err["input"])
+        msg = f"{msg} (got {shown if len(shown) <= 40 else shown[:37] + '...'}" + (
+            ", a boolean" if isinstance(err["input"], bool) else
+            ", a string: write numbers unquoted" if isinstance(err["input"], str) and typ in ("float_type", "int_type")
+            else "") + ")"
     msg = re.sub(r"^(Value error|Assertion failed), ", "", msg)
     if msg and msg[0].isupper() and not msg[:2].isupper():
         msg = msg[0].lower() + msg[1:]

@@ -539,5 +539,5 @@ def history_table(res: SimulationResult) -> tuple[list[str], np.ndarray]:
 def history_csv(res: SimulationResult) -> str:
     names, values = history_table(res)
     lines = [",".join(names)]
-    lines += [",".join(f"{x:.10g}" for x in row) for row in values]
+    lines += [",".join(f"{x:.10g}" if math.isfinite(x) else "" for x in row) for row in values]  # no NaN in CSV
     return "\n".join(lines) + "\n"

@@ -385,7 +385,9 @@ GRID_COLUMNS = PARAMETERS + ("longitudinal", "lateral", "combined")
 
 
 def _fmt(values) -> np.ndarray:
-    return np.array([f"{x:.10g}" for x in np.asarray(values, dtype=float)], dtype=object)
+    """Numbers as CSV text; NaN and ±inf (an undefined field, e.g. hurwitz without a complex pair) are empty."""
+    return np.array([f"{x:.10g}" if math.isfinite(x) else "" for x in np.asarray(values, dtype=float).tolist()],
+                    dtype=object)
 
 
 def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_rows: int = 200_000) -> int:
