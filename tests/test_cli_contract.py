@@ -7,6 +7,7 @@ untouched or replaced as a complete set; devices and FIFOs stay what they are.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import shutil
@@ -382,3 +383,230 @@ def test_simulate_duration_bound_in_seconds_with_dimensional_inputs(tmp_path):
     unit = 100 * 1852 / 3600 / 9.80665  # v/g at 100 kt [s]
     assert_refused(r, f"--duration must be between {1e-3 * unit:.4g} and {1e4 * unit:.4g} s")
     assert not (tmp_path / "o").exists()
+
+
+# --------------------------------------------------------------------------
+# 2, 7, 10. Configs: bombs, strictness, and "validate OK means chart runs"
+# --------------------------------------------------------------------------
+def _chart0(extra="", grid_extra="", name="lon"):
+    """A one-chart config; ``extra`` lines go into the chart, ``grid_extra`` into its grid."""
+    lines = ["version: 1", "charts:", f"  - name: {name}", "    kind: stability-region",
+             "    subsystem: longitudinal"]
+    lines += [f"    {ln}" for ln in extra.splitlines()]
+    lines += ["    grid:", "      mass_ratio: {start: 0.05, stop: 3, num: 11}",
+              "      length: {start: 0.5, stop: 20, num: 11}", "      drag_weight: 1.0"]
+    lines += [f"      {ln}" for ln in grid_extra.splitlines()]
+    return "\n".join(lines) + "\n"
+
+
+SPEED_CHART = textwrap.dedent("""\
+    version: 1
+    charts:
+      - name: s
+        kind: critical-length-speed
+        vehicle: {vehicle}
+        speed: {{start: 20kt, stop: {stop}}}
+    """)
+
+BAD_CONFIGS = {
+    # 2. bombs: each refused quickly, in one line
+    "self-alias": ("version: 1\ncharts: &a [*a]\n", "c.yaml:2: an alias refers to the node that contains it"),
+    "self-alias-map": ("version: 1\ncharts: [&a {x: *a}]\n", "c.yaml:2: an alias refers to the node"),
+    "deep-10000": ("version: 1\ncharts: " + "[" * 10000 + "]" * 10000 + "\n", "c.yaml: nested too deeply"),
+    "deep-100": ("version: 1\ncharts: " + "[" * 100 + "]" * 100 + "\n", "c.yaml:2: nested more than 64 levels"),
+    "power-tower": (SPEED_CHART.format(vehicle="{preset: ch54}", stop="'10**10**10 kt'"),
+                    "c.yaml:6: charts[0].speed.stop: cannot read '10**10**10 kt' as a speed"),
+    # 7. what used to pass validate and crash chart
+    "mathtext": (_chart0('title: "$\\\\foo{$"'), "c.yaml:6: charts[0].title: is not valid mathtext"),
+    "x-is-y": (_chart0("x: length\ny: length"), "c.yaml:7: charts[0].y: x and y are both 'length'"),
+    "long-name": (_chart0(name="a" * 245), "c.yaml:3: charts[0].name: must be at most 200 characters (got 245)"),
+    "log-overflow": (_chart0().replace("length: {start: 0.5, stop: 20, num: 11}",
+                                       "length: {start: 1e-300, stop: 1e300, spacing: log}"),
+                     "c.yaml:8: charts[0].grid.length: must be from 1e-06 to 1e+06"),
+    "vehicle-dw-0": (SPEED_CHART.format(vehicle="{preset: ch54, drag_weight: 0}", stop="150kt"),
+                     "c.yaml:5: charts[0].vehicle.drag_weight: must be > 0"),
+    "vehicle-dw-inf": (SPEED_CHART.format(vehicle="{preset: ch54, drag_weight: .inf}", stop="150kt"),
+                       "c.yaml:5: charts[0].vehicle.drag_weight: must be 0 or from 1e-06 to 1e+06"),
+    "speed-out-of-domain": (SPEED_CHART.format(vehicle="{preset: ch54}", stop="1e9kt"),
+                            "c.yaml:6: charts[0].speed.stop: drag weight at 1e9kt is outside its domain"),
+    "huge-title": (_chart0("title: " + "x" * 900_000), "c.yaml:6: charts[0].title: string should have at most 200"),
+    # 10. strictness
+    "bool-number": (_chart0().replace("drag_weight: 1.0", "drag_weight: true"),
+                    "c.yaml:9: charts[0].grid.drag_weight: input should be a valid number (got True, a boolean)"),
+    "sexagesimal": (_chart0().replace("drag_weight: 1.0", "drag_weight: 1:30"),
+                    "charts[0].grid.drag_weight: input should be a valid number (got '1:30'"),
+    "numeric-string": (_chart0().replace("drag_weight: 1.0", "drag_weight: '1e3'"),
+                       "(got '1e3', a string: write numbers unquoted)"),
+    "name-newline": (_chart0(name='"c1\\n"'), "c.yaml:3: charts[0].name: must be a file-name stem"),
+    "version-5000-digits": ("version: " + "9" * 5000 + "\ncharts: []\n",
+                            "c.yaml:1: invalid YAML: an integer of 5000 digits is too long"),
+    "version-big": ("version: 123456789012\ncharts: []\n", "c.yaml:1: version: a number is newer than this"),
+    "merge-then-duplicate": (_chart0(grid_extra="<<: {ballistic_ratio: 2}\nballistic_ratio: 3\nballistic_ratio: 4"),
+                             "c.yaml:12: duplicate key 'ballistic_ratio'"),
+    "merge-bad-value": ("version: 1\nx-base: &g {ballistic_ratio: -1}\n" + _chart0(grid_extra="<<: *g")[11:],
+                        "c.yaml:2: charts[0].grid.ballistic_ratio: must be > 0 (got -1)"),
+    "unknown-top-level": ("version: 1\nbase: 1\n" + _chart0()[11:], "c.yaml:2: base: unknown key"),
+}
+
+
+@pytest.mark.parametrize("case", list(BAD_CONFIGS))
+def test_bad_config_is_one_line_for_validate(tmp_path, case):
+    text, fragment = BAD_CONFIGS[case]
+    path = tmp_path / "c.yaml"
+    path.write_text(text)
+    r = run("validate", path, timeout=30)
+    assert_refused(r, "slingstab: error: " + fragment if fragment.startswith("c.yaml") else fragment)
+
+
+@pytest.mark.parametrize("case", ["self-alias", "mathtext", "vehicle-dw-0", "long-name"])
+def test_chart_refuses_what_validate_refuses_and_writes_nothing(tmp_path, case):
+    text, fragment = BAD_CONFIGS[case]
+    path = tmp_path / "c.yaml"
+    path.write_text(text)
+    r = run("chart", path, out_dir_option(), tmp_path / "out", timeout=30)
+    assert_refused(r, fragment)
+    assert not (tmp_path / "out").exists()
+
+
+def test_merge_keys_reuse_a_grid_and_the_chart_runs(tmp_path):
+    text = textwrap.dedent("""\
+        version: 1
+        grids:
+        charts:
+          - name: a
+            kind: stability-region
+            grid: &g
+              mass_ratio: {start: 0.05, stop: 3, num: 5}
+              length: {start: 0.5, stop: 20, num: 5}
+              drag_weight: 1.0
+          - name: b
+            kind: stability-region
+            grid:
+              <<: *g
+              drag_weight: 2.0
+              ballistic_ratio: 0
+        """).replace("grids:\n", "")
+    path = tmp_path / "m.yaml"
+    path.write_text(text)
+    # the error in the merged mapping names its own line
+    assert_refused(run("validate", path), "m.yaml:14: charts[1].grid.ballistic_ratio: must be > 0 (got 0)")
+    path.write_text(text.replace("      ballistic_ratio: 0\n", ""))
+    r = run("validate", path)
+    assert r.returncode == 0 and r.stderr == "", r.stderr
+    out = tmp_path / "out"
+    r = run("chart", path, out_dir_option(), out, "--quiet")
+    assert r.returncode == 0 and r.stderr == "", r.stderr
+    a = (out / "a.csv").read_text().splitlines()
+    b = (out / "b.csv").read_text().splitlines()
+    assert len(a) == len(b) == 26
+    assert {row.split(",")[2] for row in b[1:]} == {"2"}  # D/W overridden, the rest merged
+
+
+@pytest.mark.parametrize("special", ["/dev/zero", "fifo"])
+def test_config_from_an_endless_source_reads_at_most_the_limit(tmp_path, special):
+    if special == "fifo":
+        path = tmp_path / "c.yaml"
+        os.mkfifo(path)
+
+        def feed():
+            with contextlib.suppress(BrokenPipeError), open(path, "wb") as fh:
+                for _ in range(64):
+                    fh.write(b"# " + b"x" * 65534 + b"\n")
+
+        threading.Thread(target=feed, daemon=True).start()
+    else:
+        path = Path(special)
+    r = run("validate", path, timeout=30)
+    assert_refused(r, "more than 1 MiB, too large for a config")
+
+
+# --------------------------------------------------------------------------
+# 2, 4, 8, 10. Command-line numbers: sizes, domains, digits
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize("args, fragment", [
+    (sweep_args("1:2:1000000000"), "--mass-ratio: num must be from 1 to 1,000,000 (got 1,000,000,000)"),
+    (sweep_args("0.1:2:65536", "1:5:65536", "0.1:1:65536", None, "-b", "0.5:2:65536"),
+     "a grid of 18,446,744,073,709,551,616 points needs"),
+    (sweep_args("1e308:-1e308:3"), "--mass-ratio must be from 1e-06 to 1e+06, slingstab's domain for it (got 1e+308)"),
+    (sweep_args("٣"), "--mass-ratio: cannot read '٣'; give a number or start:stop:num[:log] in digits 0-9"),
+    (sweep_args("1_000"), "--mass-ratio: cannot read '1_000'"),
+    (sweep_args("0.5", "2", "1e200"), "--drag-weight must be 0 or from 1e-06 to 1e+06"),
+    (sweep_args("0.5", "2", "1e-7"), "--drag-weight must be 0 or from 1e-06 to 1e+06"),
+])
+def test_sweep_refuses_before_allocating(tmp_path, args, fragment):
+    out = tmp_path / "g.csv"
+    r = run("sweep", *args, "--out", out, timeout=30)
+    assert_refused(r, fragment)
+    assert not out.exists()
+
+
+def test_too_large_second_chart_is_refused_before_the_first_is_written(tmp_path):
+    big = _chart0(name="small") + textwrap.dedent("""\
+          - name: big
+            kind: growth-rate
+            grid:
+              mass_ratio: {start: 0.05, stop: 3, num: 4000}
+              length: {start: 0.5, stop: 20, num: 4000}
+              drag_weight: [0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4, 4.5, 5, 5.5, 6]
+              ballistic_ratio: 1
+        """)
+    path = tmp_path / "c.yaml"
+    path.write_text(big)
+    limit_gib = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**31
+    if 4000 * 4000 * 12 * 11 / 2**30 <= limit_gib:
+        pytest.skip("this machine has the memory for the big chart")
+    for command in ("validate", "chart"):
+        r = run(command, path, out_dir_option(), tmp_path / "out") if command == "chart" else run(command, path)
+        assert_refused(r, "a grid of 192,000,000 points needs")
+    assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize("m, dw", [(1e-6, 1e-6), (1e-6, 1e6), (1e6, 1e-6), (1e6, 1e6)])
+def test_critical_length_at_the_domain_corners_matches_eq13(m, dw):
+    r = run("critical-length", "--mass-ratio", m, "--drag-weight", dw, "--ballistic-ratio", "1", "--json")
+    assert r.returncode == 0 and r.stderr == "", r.stderr
+    d = json.loads(r.stdout)  # strict JSON: no NaN or Infinity anywhere
+    sin, tan = dw / (1 + dw * dw) ** 0.5, dw
+    assert d["critical_length"] == pytest.approx((1 + m) / (m * sin * tan), rel=1e-12)  # Eq. (13)
+    assert d["critical_length_longitudinal"] == pytest.approx(d["critical_length"], rel=1e-12)  # b = 1
+    assert d["asymptote"] == pytest.approx((1 + m) / (m * dw), rel=1e-12)
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (("--mass-ratio", "0.5", "--drag-weight", "1e-308"), "--drag-weight must be 0 or from 1e-06 to 1e+06"),
+    (("--mass-ratio", "1e7", "--drag-weight", "1"), "--mass-ratio must be from 1e-06 to 1e+06"),
+    (("--helicopter-mass", "1kg", "--load-mass", "1e9kg", "--speed", "100kt", "--load-drag-area", "64ft^2"),
+     "the mass ratio m̂ from the dimensional inputs must be from 1e-06 to 1e+06"),
+    (("--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--speed", "10**10**10 kt"),
+     "--speed: cannot read '10**10**10 kt' as a speed"),
+    (("--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--speed", "٣ kt"),
+     "--speed: cannot read '٣ kt' as a speed: it does not start with a number (digits 0-9)"),
+])
+def test_point_commands_refuse_outside_the_domain(args, fragment):
+    assert_refused(run("critical-length", *args, "--json", timeout=30), fragment)
+
+
+def test_modes_at_a_domain_corner_is_clean_json():
+    r = run("modes", "--mass-ratio", "1e6", "--length", "1e-6", "--drag-weight", "1e6", "-b", "1e-6", "--json")
+    assert r.returncode == 0 and r.stderr == "", r.stderr  # no RuntimeWarning either
+    d = json.loads(r.stdout)
+    assert d["verdict"] in ("stable", "static", "dynamic", "static+dynamic", "marginal")
+
+
+def test_sweep_csv_has_no_nan_or_inf(tmp_path):
+    r = run("sweep", *sweep_args("1e-6:1e6:4:log", "1e-6:1e6:4:log", "0"), "--growth-rate", "--out", "-")
+    assert r.returncode == 0 and r.stderr == "", r.stderr
+    text = r.stdout.lower()
+    assert "nan" not in text and "inf" not in text and len(text.splitlines()) == 17
+
+
+def test_quantity_grammar_in_modes():
+    base = ("--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--tether", "200ft", "--load-drag-area")
+    ok = run("modes", *base, "64 ft²", "--speed", "(100) kt".replace("(100) ", "100 "), "--json")
+    assert ok.returncode == 0, ok.stderr
+    ref = run("modes", *base, "64ft^2", "--speed", "51.44444444444444m/s", "--json")
+    assert json.loads(ok.stdout)["parameters"] == pytest.approx(json.loads(ref.stdout)["parameters"], rel=1e-12)
+    for bad, fragment in [("100 kt^100", "an exponent must be an integer from -4 to 4"),
+                          ("100 ((((kt))))", "parentheses nested more than 2 deep"),
+                          ("100 kt" + "*kt/kt" * 30, "longer than 100 characters")]:
+        assert_refused(run("modes", *base, "64ft^2", "--speed", bad), fragment)

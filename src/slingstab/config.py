@@ -721,7 +721,8 @@ def parse_yaml(text: str, filename: str = "<config>"):
 def validate(raw, filename: str = "<config>") -> Config:
     """Validate a parsed config; the first error becomes a one-line InputError."""
     try:
-        return Config.model_validate(raw)
+        # top-level keys starting with "x-" are the user's (a place for anchors to merge with <<: *name)
+        return Config.model_validate({k: v for k, v in raw.items() if not (isinstance(k, str) and k.startswith("x-"))})
     except ValidationError as exc:
         errors = exc.errors(include_url=False)
         err = errors[0]
