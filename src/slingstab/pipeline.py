@@ -233,8 +233,10 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
 
     More than one only where it pays and is safe: several charts, all of them
     small grids (large ones use every core in the compiled kernel already),
-    more than one core, and the ``fork`` start method (the workers inherit the
-    imported libraries instead of importing them again).
+    more than one idle core (by default: cores minus the 1-minute load
+    average, at least one), and the ``fork`` start method (the workers inherit
+    the imported libraries instead of importing them again).  ``jobs`` or
+    ``SLINGSTAB_JOBS`` set the number regardless of the load.
     """
     import multiprocessing
     import os
@@ -247,6 +249,12 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
             jobs = len(os.sched_getaffinity(0))
         except (AttributeError, OSError):  # pragma: no cover - not Linux
             jobs = os.cpu_count() or 1
+        # only idle cores help (like make -l): on a busy machine a second process just costs the
+        # duplicated start-up of matplotlib's fonts and parsers
+        try:
+            jobs = min(jobs, 1 + int(max(0.0, jobs - os.getloadavg()[0])))
+        except (AttributeError, OSError):  # pragma: no cover - no load average
+            pass
     jobs = min(int(jobs), len(config.charts))
     if jobs <= 1 or "fork" not in multiprocessing.get_all_start_methods():
         return 1
