@@ -10,7 +10,9 @@ Two references are measured in the same run: bare ``python -c pass`` and the
 *floor*, the import of what a plotting command cannot avoid
 (numpy, scipy.linalg, scipy.integrate, matplotlib with Agg and pyplot).
 Ratios measured in one run are the claim; absolute times move with the
-machine and its load.
+machine and its load.  CPU seconds (the process and its children) are
+reported beside the wall-clock times: on a busy machine they are the steadier
+figure.
 """
 from __future__ import annotations
 
@@ -18,6 +20,7 @@ import argparse
 import json
 import os
 import platform
+import resource
 import shutil
 import subprocess
 import sys
@@ -52,16 +55,16 @@ def out_option(exe, command) -> str:
     return "-o" if any(tok.startswith("-o") for tok in text.replace(",", " ").split()) else "--out"
 
 
-def best_of(argv, n, cwd=None) -> float:
-    best = float("inf")
-    for _ in range(n):
-        t0 = time.perf_counter()
-        proc = subprocess.run(argv, capture_output=True, text=True, cwd=cwd)
-        dt = time.perf_counter() - t0
-        if proc.returncode != 0:
-            raise SystemExit(f"failed ({proc.returncode}): {' '.join(argv)}\n{proc.stderr}")
-        best = min(best, dt)
-    return best
+def run_once(argv) -> tuple[float, float]:
+    """(wall-clock seconds, CPU seconds of the process and its children) of one run."""
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    proc = subprocess.run(argv, capture_output=True, text=True)
+    dt = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if proc.returncode != 0:
+        raise SystemExit(f"failed ({proc.returncode}): {' '.join(argv)}\n{proc.stderr}")
+    return dt, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
 
 
 def commands(exe, tmp):
@@ -91,9 +94,11 @@ def measure(n: int, only=None) -> dict:
             argvs = {k: v for k, v in argvs.items() if k in ("bare_seconds", "floor_seconds") or
                      k.replace("_seconds", "") in only}
         res = {k: float("inf") for k in argvs}
+        cpu = dict(res)
         for _ in range(n):
             for key, argv in argvs.items():
-                res[key] = min(res[key], best_of(argv, 1))
+                wall, used = run_once(argv)
+                res[key], cpu[key] = min(res[key], wall), min(cpu[key], used)
     ratios, met = {}, {}
     for key, (ref, factor, offset) in TARGETS.items():
         if key not in res:
@@ -104,6 +109,13 @@ def measure(n: int, only=None) -> dict:
         met[key.replace("_seconds", "")] = {"seconds": res[key], "limit_seconds": limit, "met": res[key] <= limit}
     res["ratios"] = ratios
     res["targets"] = met
+    # CPU time is far less sensitive than wall-clock time to other work on the machine; a parallel
+    # command's CPU time is the sum over its processes (so this view does not credit parallelism)
+    res["cpu_seconds"] = cpu
+    res["cpu_ratios"] = {key.replace("_seconds", "_over_" + ref): cpu[key] / cpu[f"{ref}_seconds"]
+                         for key, (ref, _, _) in TARGETS.items() if key in cpu}
+    res["cpu_over_bare_seconds"] = {key.replace("_seconds", ""): cpu[key] - cpu["bare_seconds"]
+                                    for key, (ref, _, _) in TARGETS.items() if key in cpu and ref == "bare"}
     res["repeat"] = n
     try:
         load = os.getloadavg()
@@ -133,7 +145,9 @@ def main(argv=None):
         rel = f"{res[key] / res[ref + '_seconds']:.2f} x {ref}" if ref == "floor" else \
             f"{ref} + {res[key] - res['bare_seconds']:.3f} s"
         goal = f"<= {factor:g} x floor" if ref == "floor" else f"<= bare + {offset:.2f} s"
-        print(f"{key:28s} {res[key]:7.3f} s  = {rel:18s} target {goal:18s} {'ok' if t['met'] else 'MISSED'}")
+        print(f"{key:28s} {res[key]:7.3f} s  = {rel:18s} target {goal:18s} {'ok' if t['met'] else 'MISSED':6s}"
+              f"  cpu {res['cpu_seconds'][key]:.3f} s")
+    print(f"cpu: bare {res['cpu_seconds']['bare_seconds']:.3f} s, floor {res['cpu_seconds']['floor_seconds']:.3f} s")
 
 
 if __name__ == "__main__":
