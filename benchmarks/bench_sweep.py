@@ -121,6 +121,13 @@ def main():
     if lib:  # same test, same answers
         assert all(np.array_equal(r, a) for r, a in zip(ref, (lon, lat, both)))
 
+    # thrust lag τ̂ > 0 (issue 12): quartic/cubic tests, same grid; target within 3x of τ̂ = 0
+    t_np_lag = best_of(lambda: stability.verdicts(*mesh, thrust_lag=1.0), rep)
+    t_np_inf = best_of(lambda: stability.verdicts(*mesh, thrust_lag=np.inf), rep)
+    kernels.classify_grid(*axes, out=(lon, lat, both), thrust_lag=1.0)
+    t_fast_lag = best_of(lambda: kernels.classify_grid(*axes, out=(lon, lat, both), thrust_lag=1.0), rep * 4)
+    t_fast_inf = best_of(lambda: kernels.classify_grid(*axes, out=(lon, lat, both), thrust_lag=np.inf), rep * 4)
+
     s4, peak = sweep_4d(30 if args.quick else 100)
     res = {
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, "
@@ -134,6 +141,10 @@ def main():
         "fast_time_over_compiled_time": t_fast / t_c,
         "fast_ns_per_point": 1e9 * t_fast / n,
         "compiled_ns_per_point": 1e9 * t_c / n,
+        "lag_numpy_time_over_paper": t_np_lag / t_np,
+        "lag_inf_numpy_time_over_paper": t_np_inf / t_np,
+        "lag_fast_time_over_paper": t_fast_lag / t_fast,
+        "lag_inf_fast_time_over_paper": t_fast_inf / t_fast,
         "sweep_4d_points": (30 if args.quick else 100) ** 4,
         "sweep_4d_seconds": s4,
         "sweep_4d_peak_mib": peak,
@@ -159,6 +170,9 @@ def main():
         print(f"  {name:<44} {pps:12.3e} points/s  {1e9 / pps:9.2f} ns/point")
     print(f"fast / eig: {res['fast_over_eig']:.0f}x faster   "
           f"fast time / compiled time: {res['fast_time_over_compiled_time']:.2f} (target <= 5)")
+    print(f"thrust lag τ̂ = 1 / inf, time over τ̂ = 0 (target <= 3): numpy closed form "
+          f"{res['lag_numpy_time_over_paper']:.2f} / {res['lag_inf_numpy_time_over_paper']:.2f}, "
+          f"compiled kernel {res['lag_fast_time_over_paper']:.2f} / {res['lag_inf_fast_time_over_paper']:.2f}")
     print(f"4-D sweep of {res['sweep_4d_points']:.0e} points: {s4:.2f} s, peak {peak:.0f} MiB")
     print(f"slingstab --help: {res['help_seconds']:.3f} s   critical-length --ch54: {res['ch54_seconds']:.3f} s")
     if "chart_paper_seconds" in res:

@@ -172,3 +172,48 @@ def test_growth_rate_sign_matches_lag_verdicts(rng):
     v = stability.verdicts(m, l, t, b, thrust_lag=tau)[2]
     far = np.abs(rate) > 1e-8
     np.testing.assert_array_equal((rate > 0)[far], (v != stability.STABLE)[far])
+
+
+def test_compiled_kernel_equals_numpy_with_lag():
+    kernels = pytest.importorskip("slingstab.kernels")
+    if not kernels.available():
+        pytest.skip("numba not installed")
+    ax = [np.geomspace(0.02, 5, 30), np.geomspace(0.05, 100, 40), np.geomspace(0.01, 5, 8), np.geomspace(0.05, 20, 5)]
+    M, L, T, B = np.meshgrid(*ax, indexing="ij")
+    for tau in (1e-3, 0.1, 1.0, 100.0, np.inf):
+        k = kernels.classify_grid(*ax, thrust_lag=tau)
+        h = stability.verdicts(M, L, T, B, thrust_lag=tau)
+        for x, y in zip(k, h):
+            np.testing.assert_array_equal(x, y)
+    assert np.all(kernels.classify_grid(*ax, thrust_lag=np.inf)[2] == stability.STABLE)
+    assert np.any(kernels.classify_grid(*ax, thrust_lag=0.1)[0] == stability.DYNAMIC)
+
+
+def test_sweep_with_thrust_lag_axis_and_csv(tmp_path):
+    import csv
+
+    from slingstab import sweep
+
+    taus = [0.0, 0.3, np.inf]
+    res = sweep.sweep_response([0.2, 0.9, 2.0], [0.5, 5.0, 30.0], [0.4, 1.5], [0.3, 1.0], taus,
+                               fields=("a0", "growth_rate"))
+    assert res.shape == (3, 3, 2, 2, 3) and res.parameters[-1] == "thrust_lag"
+    M, L, T, B, K = np.meshgrid(*(res.axes[p] for p in sweep.PARAMETERS), indexing="ij")
+    for x, y in zip((res.longitudinal, res.lateral, res.combined), stability.verdicts(M, L, T, B, engine="eig", thrust_lag=K)):
+        np.testing.assert_array_equal(x, y)
+    paper = sweep.sweep_response([0.2, 0.9, 2.0], [0.5, 5.0, 30.0], [0.4, 1.5], [0.3, 1.0], fields=("a0", "growth_rate"))
+    np.testing.assert_array_equal(res.combined[..., 0], paper.combined)  # τ̂ = 0 slice is the paper
+    np.testing.assert_array_equal(res.fields["a0"][..., 0], paper.fields["a0"])
+    assert np.all(res.combined[..., 2] == stability.STABLE) and np.any(paper.combined != stability.STABLE)
+    assert np.all(res.fields["growth_rate"][..., 2] < 0)
+    # growth-rate sign agrees with the verdicts in the lag slice
+    assert np.array_equal(res.fields["growth_rate"][..., 1] > 0, res.combined[..., 1] != stability.STABLE)
+    path = tmp_path / "g.csv"
+    with open(path, "w") as fh:
+        sweep.write_grid_csv(fh, res)
+    rows = list(csv.DictReader(open(path)))
+    assert list(rows[0])[:5] == list(sweep.PARAMETERS) and len(rows) == res.size
+    assert {r["thrust_lag"] for r in rows} == {"0", "0.3", "inf"}
+    compiled = sweep.sweep_response([0.2, 0.9, 2.0], [0.5, 5.0, 30.0], [0.4, 1.5], [0.3, 1.0], taus, engine="compiled") \
+        if __import__("slingstab.kernels").kernels.available() else res
+    np.testing.assert_array_equal(compiled.combined, res.combined)

@@ -29,12 +29,14 @@ SYMBOLS = {
     "length": r"$\hat{\ell}$",
     "drag_weight": "D/W",
     "ballistic_ratio": "b",
+    "thrust_lag": r"$\hat{\tau}$",
 }
 LABELS = {
     "mass_ratio": r"mass ratio $\hat{m} = m/M$",
     "length": r"tether length $\hat{\ell} = \ell g/v^2$",
     "drag_weight": r"load drag/weight D/W = tan $\theta_e$",
     "ballistic_ratio": r"ballistic ratio b = $(K_H/M)/(K_L/m)$",
+    "thrust_lag": r"thrust lag $\hat{\tau} = \tau g/v$",
 }
 # region fills: index = verdict code (0 stable, 1 static, 2 dynamic, 3 both, 4 marginal)
 REGION_NAMES = ("stable", "static", "dynamic", "static+dynamic", "marginal")
@@ -85,7 +87,7 @@ def region_codes(verdict) -> np.ndarray:
 
 def _panels(result: SweepResult, x: str, y: str):
     """[(title, index tuple)] for every combination of the non-axis parameters."""
-    others = [p for p in PARAMETERS if p not in (x, y)]
+    others = [p for p in result.parameters if p not in (x, y)]
     lists = [p for p in others if len(result.axes[p]) > 1]
     rows = len(result.axes[lists[0]]) if lists else 1
     cols = len(result.axes[lists[1]]) if len(lists) > 1 else 1
@@ -97,10 +99,12 @@ def _panels(result: SweepResult, x: str, y: str):
             k = {lists[0]: (c if len(lists) == 1 else r)} if lists else {}
             if len(lists) > 1:
                 k[lists[1]] = c
-            idx = tuple(slice(None) if p in (x, y) else k.get(p, 0) for p in PARAMETERS)
+            idx = tuple(slice(None) if p in (x, y) else k.get(p, 0) for p in result.parameters)
             title = ", ".join(f"{SYMBOLS[p]} = {_fmt(result.axes[p][k[p]])}" for p in lists)
             panels.append((title, idx))
-    fixed = ", ".join(f"{SYMBOLS[p]} = {_fmt(result.axes[p][0])}" for p in others if p not in lists)
+    # τ̂ = 0 is the paper's default and is not named
+    fixed = ", ".join(f"{SYMBOLS[p]} = {_fmt(result.axes[p][0])}" for p in others
+                      if p not in lists and not (p == "thrust_lag" and result.axes[p][0] == 0))
     return panels, rows, cols, fixed
 
 

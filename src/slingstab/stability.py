@@ -210,6 +210,26 @@ def _rem(P, Q):
     return r[2:]
 
 
+def _sturm(coeffs):
+    """Sturm sequence of a polynomial (lists of coefficient arrays, highest first)."""
+    n = len(coeffs) - 1
+    seq = [list(coeffs), [(n - i) * coeffs[i] for i in range(n)]]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        while len(seq[-1]) > 1:
+            seq.append([-x for x in _rem(seq[-2], seq[-1])])
+    return seq
+
+
+def _sign_changes(values):
+    count = np.zeros(np.shape(values[0]), dtype=np.int8)
+    last = np.zeros(np.shape(values[0]), dtype=np.int8)
+    for v in values:
+        sg = np.sign(np.nan_to_num(v)).astype(np.int8)
+        count += (sg != 0) & (last != 0) & (sg != last)
+        last = np.where(sg != 0, sg, last)
+    return count
+
+
 def positive_real_roots(coeffs):
     """Number of distinct real roots in (0, ∞) by a Sturm sequence (exact in exact arithmetic).
 
@@ -218,22 +238,15 @@ def positive_real_roots(coeffs):
     coeffs : list of ndarrays
         Polynomial coefficients, highest first, leading one > 0.
     """
-    n = len(coeffs) - 1
-    seq = [list(coeffs), [(n - i) * coeffs[i] for i in range(n)]]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        while len(seq[-1]) > 1:
-            seq.append([-x for x in _rem(seq[-2], seq[-1])])
+    seq = _sturm(coeffs)
+    return _sign_changes([p[-1] for p in seq]) - _sign_changes([p[0] for p in seq])
 
-    def changes(values):
-        count = np.zeros(np.shape(values[0]), dtype=np.int8)
-        last = np.zeros(np.shape(values[0]), dtype=np.int8)
-        for v in values:
-            sg = np.sign(np.nan_to_num(v)).astype(np.int8)
-            count += (sg != 0) & (last != 0) & (sg != last)
-            last = np.where(sg != 0, sg, last)
-        return count
 
-    return changes([p[-1] for p in seq]) - changes([p[0] for p in seq])
+def real_roots(coeffs):
+    """Number of distinct real roots (Sturm sequence from -∞ to ∞)."""
+    seq = _sturm(coeffs)
+    at_minus_inf = [p[0] * (-1) ** (len(p) - 1) for p in seq]
+    return _sign_changes(at_minus_inf) - _sign_changes([p[0] for p in seq])
 
 
 def quartic_verdict(a3, a2, a1, a0, tol3, tol2, tol1, tol0) -> np.ndarray:
@@ -256,7 +269,12 @@ def quartic_verdict(a3, a2, a1, a0, tol3, tol2, tol1, tol0) -> np.ndarray:
     column = [signs[0], signs[1], signs[2] * signs[1], signs[3] * signs[2], signs[4]]
     degenerate = np.any(np.array(signs) == 0, axis=0)
     rhp = sum((column[i] * column[i + 1] < 0).astype(np.int8) for i in range(4))
-    real_pos = positive_real_roots([np.ones_like(a0), a3, a2, a1, a0])
+    # Sturm only where Routh leaves the kind open (0 or 1 roots with Re > 0 are real)
+    real_pos = rhp.copy()
+    open_ = (rhp >= 2) | degenerate
+    if np.any(open_):
+        real_pos[open_] = positive_real_roots([np.ones(np.count_nonzero(open_)), a3[open_], a2[open_], a1[open_],
+                                               a0[open_]])
     s0 = signs[4]
     static = (real_pos > 0) & (s0 != 0) | (s0 < 0)
     dynamic = ~degenerate & (rhp > real_pos)

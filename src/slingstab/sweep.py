@@ -19,7 +19,9 @@ import numpy as np
 from . import analytic, model, stability
 from .errors import InputError
 
-PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio")
+PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag")
+#: Value of each parameter when a sweep does not give it (τ̂ = 0: the paper's thrust law).
+DEFAULTS = {"ballistic_ratio": 1.0, "thrust_lag": 0.0}
 CHUNK_SIZE = 2_000_000
 
 #: Continuous fields a sweep can return (all zero on a boundary):
@@ -28,6 +30,12 @@ CHUNK_SIZE = 2_000_000
 #: * ``hurwitz``: a₂a₁ − a₀ of that cubic, NaN where it has no complex pair
 #:   (dynamic boundary: the pair's real part changes sign with it);
 #: * ``c0``, ``c1``: the lateral quadratic s² + c₁s + c₀ (static, dynamic);
+#: * with a thrust lag τ̂ > 0 the same four names hold the lag polynomials'
+#:   counterparts, scaled to be continuous in τ̂ (they tend to the above as
+#:   τ̂ → 0): P(0) τ̂/(1+τ̂) for ``a0``/``c0``, the last Hurwitz determinant
+#:   before the constant (quartic H₃, cubic c₂c₁ − c₀) times (τ̂/(1+τ̂))³ or
+#:   (τ̂/(1+τ̂))² for ``hurwitz``/``c1``, NaN where every root is real;
+#:   ``lon_split``/``lat_split`` are NaN there;
 #: * ``lon_split``, ``lat_split``: discriminant of the cubic / quadratic where it
 #:   divides a dynamic from a static instability (two real positive roots
 #:   meeting as a growing complex pair), NaN elsewhere;
@@ -48,8 +56,9 @@ class SweepResult:
     Attributes
     ----------
     axes : dict[str, ndarray]
-        1-D values of m̂, ℓ̂, D/W, b (in :data:`PARAMETERS` order).
-    longitudinal, lateral, combined : ndarray of uint8, shape (n_m, n_ℓ, n_D/W, n_b)
+        1-D values of m̂, ℓ̂, D/W, b and, when the sweep was given one, τ̂
+        (in :data:`PARAMETERS` order).
+    longitudinal, lateral, combined : ndarray of uint8, shape (n_m, n_ℓ, n_D/W, n_b[, n_τ])
         Verdict codes (:mod:`slingstab.stability` flags).
     fields : dict[str, ndarray]
         Requested continuous fields, same shape as the verdicts.
@@ -62,8 +71,14 @@ class SweepResult:
     fields: dict = field(default_factory=dict)
 
     @property
+    def parameters(self) -> tuple[str, ...]:
+        """Names of the array dimensions: :data:`PARAMETERS`, or its first four
+        for a sweep without a ``thrust_lag`` axis (τ̂ = 0, the paper)."""
+        return PARAMETERS if "thrust_lag" in self.axes else PARAMETERS[:4]
+
+    @property
     def shape(self) -> tuple[int, ...]:
-        return tuple(len(self.axes[p]) for p in PARAMETERS)
+        return tuple(len(self.axes[p]) for p in self.parameters)
 
     @property
     def size(self) -> int:
@@ -81,8 +96,10 @@ def _axis(values, name) -> np.ndarray:
     return a
 
 
-def _fields(names, m, l, t, b, lon, lat):
+def _fields(names, m, l, t, b, lon, lat, tau=None):
     """Continuous fields at flat parameter arrays (``lon``, ``lat``: verdicts there)."""
+    if tau is not None and np.any(tau != 0):
+        return _fields_lag(names, m, l, t, b, lon, lat, tau)
     out = {}
     need_lon = {"a0", "hurwitz", "lon_split"} & set(names)
     if need_lon:
@@ -119,6 +136,35 @@ def _fields(names, m, l, t, b, lon, lat):
         if f"growth_rate_{sub}" in names:
             out[f"growth_rate_{sub}"] = r
     return {k: out[k] for k in names}
+
+
+def _lag_boundary_fields(m, l, t, b, tau):
+    """Static and dynamic boundary fields of the lag polynomials, continuous in τ̂ (see :data:`FIELDS`)."""
+    (a3, a2, a1, a0), (c2, c1, c0) = model.lag_coefficients(m, l, t, b, tau)
+    w = 1.0 / (1.0 + model.lag_rate(tau))  # τ̂/(1+τ̂), 1 at τ̂ = inf
+    h3 = (a1 * (a3 * a2 - a1) - a3 * a3 * a0) * w**3
+    all_real_lon = stability.real_roots([np.ones_like(a0), a3, a2, a1, a0]) == 4
+    all_real_lat = stability.cubic_discriminant(c2, c1, c0) >= 0
+    return {"a0": a0 * w, "hurwitz": np.where(all_real_lon, np.nan, h3),
+            "c0": c0 * w, "c1": np.where(all_real_lat, np.nan, (c2 * c1 - c0) * w * w)}
+
+
+def _fields_lag(names, m, l, t, b, lon, lat, tau):
+    """:func:`_fields` where some points have τ̂ > 0: those take the lag versions."""
+    out = _fields(names, m, l, t, b, lon, lat)
+    lagged = tau != 0
+    bound = {"a0", "hurwitz", "c0", "c1"} & set(names)
+    if bound:
+        lag = _lag_boundary_fields(*(x[lagged] for x in (m, l, t, b, tau)))
+        for name in bound:
+            out[name][lagged] = lag[name]
+    for name in {"lon_split", "lat_split"} & set(names):
+        out[name][lagged] = np.nan
+    for name in {"growth_rate", "growth_rate_longitudinal", "growth_rate_lateral"} & set(names):
+        sub = {"growth_rate": "both"}.get(name, name.replace("growth_rate_", ""))
+        out[name][lagged] = stability.growth_rate(*(x[lagged] for x in (m, l, t, b)), subsystem=sub,
+                                                  thrust_lag=tau[lagged])
+    return out
 
 
 #: Grids at least this large use the compiled kernel when ``engine="auto"``;
@@ -178,6 +224,7 @@ def sweep_response(
     length,
     drag_weight,
     ballistic_ratio=1.0,
+    thrust_lag=None,
     *,
     fields: tuple[str, ...] = (),
     engine: str = "auto",
@@ -185,12 +232,16 @@ def sweep_response(
     progress: Optional[Callable[[int, int], None]] = None,
     memory_limit: Optional[int] = None,
 ) -> SweepResult:
-    """Verdicts on the Cartesian product of the four parameter arrays.
+    """Verdicts on the Cartesian product of the five parameter arrays.
 
     Parameters
     ----------
     mass_ratio, length, drag_weight, ballistic_ratio : float or 1-D array_like
         m̂ > 0, ℓ̂ > 0, D/W ≥ 0, b > 0 [-]; a number is a fixed value.
+    thrust_lag : float or 1-D array_like, optional
+        τ̂ = τ g/v ≥ 0 [-], inf allowed.  When given, the result has a fifth
+        dimension for it; when not, τ̂ = 0 (the paper's thrust law) and the
+        result is four-dimensional, exactly as without the lag.
     fields : tuple of str
         Continuous fields to return too, see :data:`FIELDS`.
     engine : {"auto", "compiled", "hurwitz", "eig"}
@@ -218,7 +269,8 @@ def sweep_response(
     unknown = set(fields) - set(FIELDS)
     if unknown:
         raise ValueError(f"unknown sweep fields: {sorted(unknown)}")
-    axes = {p: _axis(v, p) for p, v in zip(PARAMETERS, (mass_ratio, length, drag_weight, ballistic_ratio))}
+    given = (mass_ratio, length, drag_weight, ballistic_ratio) + (() if thrust_lag is None else (thrust_lag,))
+    axes = {p: _axis(v, p) for p, v in zip(PARAMETERS, given)}
     shape = tuple(len(a) for a in axes.values())
     total = int(np.prod(shape))
     check_size(total, len(fields), memory_limit)
@@ -234,10 +286,11 @@ def sweep_response(
     for start in range(0, total, chunk):
         stop = min(total, start + chunk)
         idx = np.unravel_index(np.arange(start, stop), shape)
-        m, l, t, b = (axes[p][i] for p, i in zip(PARAMETERS, idx))
-        lo, la, _ = stability.verdicts(m, l, t, b, engine=engine)
+        m, l, t, b = (axes[p][i] for p, i in zip(PARAMETERS[:4], idx))
+        tau = axes["thrust_lag"][idx[4]] if thrust_lag is not None else 0.0
+        lo, la, _ = stability.verdicts(m, l, t, b, engine=engine, thrust_lag=tau)
         lon[start:stop], lat[start:stop] = lo, la
-        for name, value in _fields(fields, m, l, t, b, lo, la).items():
+        for name, value in _fields(fields, m, l, t, b, lo, la, None if thrust_lag is None else tau).items():
             out_fields[name][start:stop] = value
         if progress is not None:
             progress(stop, total)
@@ -252,19 +305,25 @@ def sweep_response(
 
 
 def _compiled_grid(axes, shape, progress):
-    """Verdicts only, by the compiled kernel, one D/W slice at a time."""
+    """Verdicts only, by the compiled kernel, one (τ̂, D/W) slice at a time."""
     from . import kernels
 
-    n_m, n_l, n_t, n_b = shape
-    stored = (n_t, n_b, n_m, n_l)
+    n_m, n_l, n_t, n_b = shape[:4]
+    tau = axes.get("thrust_lag", np.zeros(1))
+    n_k = tau.size
+    stored = (n_k, n_t, n_b, n_m, n_l)
     out = tuple(np.empty(stored, np.uint8) for _ in range(3))
-    m, l, t, b = (axes[p] for p in PARAMETERS)
+    m, l, t, b = (axes[p] for p in PARAMETERS[:4])
     per_slice = n_b * n_m * n_l
-    for it in range(n_t):
-        kernels.classify_grid(m, l, t[it:it + 1], b, out=tuple(a[it:it + 1] for a in out))
-        if progress is not None:
-            progress((it + 1) * per_slice, n_t * per_slice)
-    lon, lat, both = (a.transpose(2, 3, 0, 1) for a in out)
+    for ik in range(n_k):
+        for it in range(n_t):
+            kernels.classify_grid(m, l, t[it:it + 1], b, out=tuple(a[ik, it:it + 1] for a in out),
+                                  thrust_lag=float(tau[ik]))
+            if progress is not None:
+                progress((ik * n_t + it + 1) * per_slice, n_k * n_t * per_slice)
+    lon, lat, both = (a.transpose(3, 4, 1, 2, 0) for a in out)
+    if "thrust_lag" not in axes:
+        lon, lat, both = (a[..., 0] for a in (lon, lat, both))
     return SweepResult(axes=axes, longitudinal=lon, lateral=lat, combined=both, fields={})
 
 
@@ -381,14 +440,18 @@ def _fmt(values) -> np.ndarray:
 
 
 def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_rows: int = 200_000) -> int:
-    """One row per grid point: the four parameters, three verdicts, then ``fields``.
+    """One row per grid point: the parameters, three verdicts, then ``fields``.
+
+    The ``thrust_lag`` column is written when the sweep has a thrust-lag axis,
+    so the paper's sweeps keep their exact columns.
 
     Returns
     -------
     rows : int
     """
-    fh.write(",".join(GRID_COLUMNS + tuple(fields)) + "\n")
-    axis_text = [_fmt(result.axes[p]) for p in PARAMETERS]
+    params = result.parameters
+    fh.write(",".join(params + GRID_COLUMNS[len(PARAMETERS):] + tuple(fields)) + "\n")
+    axis_text = [_fmt(result.axes[p]) for p in params]
     flat = [result.longitudinal.ravel(), result.lateral.ravel(), result.combined.ravel()]
     extra = [result.fields[f].ravel() for f in fields]
     total = result.size
