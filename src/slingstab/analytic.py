@@ -132,3 +132,21 @@ def critical_length_dimensional(helicopter_mass, load_mass, load_drag_constant, 
 def critical_length_asymptote(helicopter_mass, load_mass, load_drag_constant):
     """High-speed limit of Eq. (18): ℓc → (M+m)/K_L [m]."""
     return (helicopter_mass + load_mass) / load_drag_constant
+
+
+def static_length_factor(mass_ratio, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0):
+    """Factor by which a thrust lag τ̂ lengthens both static boundaries (not in the paper).
+
+    The constant terms of the lag polynomials (:func:`slingstab.model.lag_coefficients`)
+    are e₀ + κa₀ and q₀ + κc₀, both affine in 1/ℓ̂; they vanish at
+
+        ℓ̂c(τ̂) = ℓ̂c(0) [1 + τ̂ tan θe (b+m̂)/(1+m̂)],
+
+    ℓ̂c(0) being Eq. (13) (lateral) or :func:`critical_length_longitudinal`.
+    τ̂ = inf moves them to infinity: with thrust fixed in inertial axes there
+    is no divergence at any length.
+    """
+    m = np.asarray(mass_ratio, dtype=float)
+    t = np.asarray(drag_weight, dtype=float)
+    b = np.asarray(ballistic_ratio, dtype=float)
+    return 1.0 + np.asarray(thrust_lag, dtype=float) * t * (b + m) / (1.0 + m)
