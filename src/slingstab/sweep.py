@@ -449,6 +449,12 @@ def _fmt(values) -> np.ndarray:
                     dtype=object)
 
 
+def _fmt_parameter(values) -> np.ndarray:
+    """Parameter values as CSV text: an input, never undefined, so τ̂ = ∞ (thrust fixed in inertial axes) is ``inf``."""
+    v = np.asarray(values, dtype=float)
+    return np.array(["inf" if x == math.inf else f"{x:.10g}" for x in v.tolist()], dtype=object)
+
+
 def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_rows: int = 200_000) -> int:
     """One row per grid point: the parameters, three verdicts, then ``fields``.
 
@@ -461,7 +467,7 @@ def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_
     """
     params = result.parameters
     fh.write(",".join(params + GRID_COLUMNS[len(PARAMETERS):] + tuple(fields)) + "\n")
-    axis_text = [_fmt(result.axes[p]) for p in params]
+    axis_text = [_fmt_parameter(result.axes[p]) for p in params]
     flat = [result.longitudinal.ravel(), result.lateral.ravel(), result.combined.ravel()]
     extra = [result.fields[f].ravel() for f in fields]
     total = result.size
