@@ -303,6 +303,8 @@ def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, 
     sol = solve_ivp(f, (0.0, T), Y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
                     events=(slack, pole, stall), **kw)
     stop, slack_time = None, None
+    sol.t = np.asarray(sol.t, dtype=float)  # scipy returns a plain list when it fails before the first t_eval
+    sol.y = np.asarray(sol.y, dtype=float).reshape(Y0.size, sol.t.size)
     if sol.status < 0:  # typically λ̇ blowing up with the load swinging over a pole of the tether angles
         stop = f"the integrator failed at t = {sol.t[-1] * time_unit:.4g} {unit_name} ({sol.message})" \
             if sol.t.size else f"the integrator failed ({sol.message})"
