@@ -443,10 +443,14 @@ def critical_length_vs_speed(veh, speeds) -> SpeedCurves:
 GRID_COLUMNS = PARAMETERS + ("longitudinal", "lateral", "combined")
 
 
-def _fmt(values) -> np.ndarray:
-    """Numbers as CSV text; NaN and ±inf (an undefined field, e.g. hurwitz without a complex pair) are empty."""
-    return np.array([f"{x:.10g}" if math.isfinite(x) else "" for x in np.asarray(values, dtype=float).tolist()],
-                    dtype=object)
+def _fmt(values, parameter=False) -> np.ndarray:
+    """Numbers as CSV text; a NaN or ±inf result (an undefined field, e.g. hurwitz without a complex pair)
+    is an empty cell.  A ``parameter`` column keeps ``inf``: τ̂ = ∞ is a value of the thrust lag
+    (constant thrust axes), not an undefined result."""
+    def text(x):
+        return f"{x:.10g}" if math.isfinite(x) or (parameter and x == math.inf) else ""
+
+    return np.array([text(x) for x in np.asarray(values, dtype=float).tolist()], dtype=object)
 
 
 def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_rows: int = 200_000) -> int:
@@ -461,7 +465,7 @@ def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_
     """
     params = result.parameters
     fh.write(",".join(params + GRID_COLUMNS[len(PARAMETERS):] + tuple(fields)) + "\n")
-    axis_text = [_fmt(result.axes[p]) for p in params]
+    axis_text = [_fmt(result.axes[p], parameter=True) for p in params]
     flat = [result.longitudinal.ravel(), result.lateral.ravel(), result.combined.ravel()]
     extra = [result.fields[f].ravel() for f in fields]
     total = result.size
