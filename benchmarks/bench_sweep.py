@@ -206,7 +206,8 @@ def main():
           f"fast time / compiled time: {res['fast_time_over_compiled_time']:.2f} (target <= 5)")
     print(f"thrust lag τ̂ = 1 / inf, time over τ̂ = 0 (target <= 3): numpy closed form "
           f"{res['lag_numpy_time_over_paper']:.2f} / {res['lag_inf_numpy_time_over_paper']:.2f}, "
-          f"compiled kernel {res['lag_fast_time_over_paper']:.2f} / {res['lag_inf_fast_time_over_paper']:.2f}")
+          f"{'compiled kernel' if res['numba'] else 'fastest engine (numpy)'} "
+          f"{res['lag_fast_time_over_paper']:.2f} / {res['lag_inf_fast_time_over_paper']:.2f}")
     print(f"4-D sweep of {res['sweep_4d_points']:.0e} points: {s4:.2f} s, peak {peak:.0f} MiB")
     print(f"slingstab --help: {res['help_seconds']:.3f} s   critical-length --ch54: {res['ch54_seconds']:.3f} s")
     if "chart_paper_seconds" in res:
