@@ -87,3 +87,17 @@ def test_small_lag_stabilizes_short_tethers_beyond_eq16():
     assert lat.losses[0][1] == "dynamic"
     lo, lat_v, _ = stability.verdicts(1.5, [0.5 * lat.critical_length, 2 * lat.critical_length], 1.0, 1.0, thrust_lag=0.01)
     assert list(lat_v) == [stability.STABLE, stability.DYNAMIC]
+
+
+def test_stability_lost_and_regained_along_length():
+    # m̂ = 3.26, D/W = 0.0467, b = 1.81, τ̂ = 0.00455: the longitudinal set is stable on short tethers,
+    # oscillates, is stable again from ℓ̂ ≈ 60 and diverges beyond ℓ̂ ≈ 700
+    r = critical.critical_lengths(3.26, 0.0467, 1.81, 0.00455)
+    lon = next(s for s in r.subsystems if s.subsystem == "longitudinal")
+    assert len(lon.stable_intervals) == 2
+    assert [k for _, k in lon.losses] == ["dynamic", "static"]
+    (a, b_), (c, d) = lon.stable_intervals
+    assert a == critical.LENGTH_MIN and b_ == lon.critical_length < c < d < critical.LENGTH_LIMIT
+    probe = [np.sqrt(a * b_), np.sqrt(b_ * c), np.sqrt(c * d), 2 * d]
+    v = stability.verdicts(3.26, probe, 0.0467, 1.81, thrust_lag=0.00455)[0]
+    assert list(v) == [stability.STABLE, stability.DYNAMIC, stability.STABLE, stability.STATIC]
