@@ -7,6 +7,7 @@ stripped so that the same input gives byte-identical PNG and SVG.
 from __future__ import annotations
 
 import contextlib
+import io
 from pathlib import Path
 
 import matplotlib
@@ -67,12 +68,25 @@ def _metadata(fmt):
     }[fmt]
 
 
-def save(fig: Figure, path) -> Path:
-    """Atomically save ``fig`` (format from the suffix) with volatile metadata removed."""
+def save(fig: Figure, path, fileset=None) -> Path:
+    """Atomically save ``fig`` (format from the suffix) with volatile metadata removed.
+
+    With ``fileset`` (:class:`slingstab.outputs.FileSet`) the figure is part of a set renamed together.
+    """
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower()
     with style():
+        if fileset is not None:
+            return fileset.save_figure(fig, path, metadata=_metadata(fmt))
         return outputs.save_figure(fig, path, metadata=_metadata(fmt))
+
+
+def render(fig: Figure, fmt: str) -> bytes:
+    """The bytes :func:`save` would write for format ``fmt`` (for drawing in worker processes)."""
+    buf = io.BytesIO()
+    with style():
+        fig.savefig(buf, format=fmt, metadata=_metadata(fmt))
+    return buf.getvalue()
 
 
 def _fmt(x) -> str:

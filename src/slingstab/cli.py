@@ -5,15 +5,21 @@ which :func:`main` prints as one line with exit code 2.
 """
 from __future__ import annotations
 
-import json
-import math
 import os
 import sys
-from typing import Optional
 
-import typer
+from .errors import InputError, install_signal_handlers
 
-from .errors import InputError
+# Run as the console script or with -m: catch Ctrl-C/SIGTERM/SIGHUP before the heavy imports below
+# (typer, then numpy), so that a signal at any moment is one line, not a traceback.
+if __name__ == "__main__" or os.path.basename(sys.argv[0] if sys.argv else "") == "slingstab":
+    install_signal_handlers()
+
+import json  # noqa: E402
+import math  # noqa: E402
+from typing import Optional  # noqa: E402
+
+import typer  # noqa: E402
 
 app = typer.Typer(
     name="slingstab",
@@ -41,11 +47,24 @@ Json = typer.Option(False, "--json", help="Print one JSON object instead of text
 
 
 def _check(name, value, *, allow_zero=False):
+    """A nondimensional option inside its documented domain (:mod:`slingstab.domain`)."""
     if value is None:
         return
-    ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0)
-    if not ok:
-        raise InputError(f"--{name} must be a finite number {'>= 0' if allow_zero else '> 0'} (got {value:g})")
+    from . import domain
+
+    domain.check(name.replace("-", "_"), value, f"--{name}")
+
+
+def _check_point(p, dimensional):
+    """The nondimensional point, however it was given, inside the domain (one line naming its source)."""
+    from . import domain
+
+    for name, value in zip(domain.DOMAINS, p.params):
+        if name == "length" and math.isnan(value):
+            continue
+        where = (f"the {name.replace('_', ' ')} {domain.SYMBOLS[name]} from the dimensional inputs" if dimensional
+                 else f"--{name.replace('_', '-')}")
+        domain.check(name, value, where)
 
 
 def resolve_point(
@@ -102,6 +121,7 @@ def resolve_point(
                                      p.unit_length, p.unit_time)
         if need_length and math.isnan(p.length):
             raise InputError("--tether is needed (the tether length)")
+        _check_point(p, dimensional=True)
         return p, veh
     missing = [n for n, v in (("--mass-ratio", mass_ratio), ("--length", length), ("--drag-weight", drag_weight))
                if v is None and (n != "--length" or need_length)]
@@ -110,6 +130,29 @@ def resolve_point(
     p = model.Nondimensional(mass_ratio, math.nan if length is None else length, drag_weight,
                              1.0 if ballistic_ratio is None else ballistic_ratio)
     return p, None
+
+
+def _json(obj) -> str:
+    """JSON text without NaN or Infinity (they are not JSON): undefined numbers become null."""
+    def clean(x):
+        if isinstance(x, float) and not math.isfinite(x):
+            return None
+        if isinstance(x, dict):
+            return {k: clean(v) for k, v in x.items()}
+        if isinstance(x, (list, tuple)):
+            return [clean(v) for v in x]
+        return x
+
+    return json.dumps(clean(obj), indent=2, allow_nan=False)
+
+
+def check_stem(name, option):
+    """A plain file stem: no directory part, no leading dot, no control characters, fits NAME_MAX."""
+    from .config import NAME_RE, MAX_NAME_LENGTH
+
+    if not NAME_RE.match(name or "") or len(name) > MAX_NAME_LENGTH:
+        raise InputError(f"{option} must be a plain file stem of at most {MAX_NAME_LENGTH} letters, digits, "
+                         f"'_', '-', '.' (got {name[:40]!r})")
 
 
 @app.command()
@@ -138,7 +181,7 @@ def modes(
     out["instability"] = stability.instability_kinds(combined)
     out["verdict"] = stability.verdict_name(combined)
     if as_json:
-        print(json.dumps(out, indent=2))
+        print(_json(out))
         return
     print(report.parameters_text(p))
     if veh is not None:
@@ -205,7 +248,7 @@ def critical_length(
             }
         )
     if as_json:
-        print(json.dumps(out, indent=2))
+        print(_json(out))
         return
     print(f"mass ratio m̂ = {p.mass_ratio:.5g}")
     if veh is not None and out["drag_weight_from_area"] is not None and out["drag_weight_quoted"] is not None:
@@ -264,6 +307,9 @@ def validate(config: str = typer.Argument(..., help="YAML config file.")):
     from . import config as cfg
 
     conf, _ = cfg.load(config)
+    from . import pipeline
+
+    pipeline.check_sizes(conf)  # the same refusals as chart: validate OK means chart runs
     kinds = ", ".join(f"{c.name} ({c.kind})" for c in conf.charts)
     print(f"{config}: OK, {len(conf.charts)} chart(s): {kinds}")
 
@@ -285,10 +331,40 @@ def chart(
         if update is not None:
             base = [sum(sizes[:i]) for i in range(len(sizes))]
             progress = lambda i, done, n: update(base[i] + done)  # noqa: E731
-        pipeline.run(conf, raw, out, progress=progress, log=None if quiet else print)
+        pipeline.run(conf, raw, out, progress=progress, log=None if quiet else print, protected=(config,))
 
 
 RangeOpt = "a number (fixed) or start:stop:num[:log]"
+
+
+def _sweep_axes(flags, growth):
+    """The four axes of a flag-driven sweep: parsed, range-checked and size-checked before allocating."""
+    import numpy as np
+
+    from . import domain
+    from . import sweep as sw
+
+    specs = {}
+    for name, text in flags.items():
+        option = f"--{name.replace('_', '-')}"
+        if text is None:
+            if name != "ballistic_ratio":
+                raise InputError(f"{option} is needed (a number or start:stop:num)")
+            text = "1"
+        try:
+            specs[name] = sw.parse_range_spec(text, name.replace("_", "-"))
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
+        for v in specs[name][:2]:  # both ends inside the domain: every point between them is too
+            domain.check(name, v, option)
+    sw.check_size(math.prod(spec[2] for spec in specs.values()), 1 if growth else 0)  # Python ints
+    values = []
+    for name, spec in specs.items():
+        try:
+            values.append(np.atleast_1d(sw.range_values(spec)))
+        except ValueError as exc:
+            raise InputError(f"--{name.replace('_', '-')}: {exc}") from None
+    return values
 
 
 @app.command()
@@ -325,29 +401,15 @@ def sweep(
                 raise InputError(f"{config}: no grid chart named {chart_name!r}")
         elif len(grids) != 1:
             raise InputError(f"{config}: has {len(grids)} grid charts; choose one with --chart NAME")
+        fields = ("growth_rate",) if growth else ()
+        sw.check_size(pipeline.grid_size(grids[0]), len(fields))  # counted before anything is allocated
         values = [pipeline.axis_values(getattr(grids[0].grid, p)) for p in cfg.PARAMETERS]
     else:
-        values = []
-        for name, text in flags.items():
-            if text is None:
-                if name == "ballistic_ratio":
-                    values.append(np.array([1.0]))
-                    continue
-                raise InputError(f"--{name.replace('_', '-')} is needed (a number or start:stop:num)")
-            try:
-                v = np.atleast_1d(sw.parse_range(text, name.replace("_", "-")))
-            except ValueError as exc:
-                raise InputError(str(exc)) from None
-            lo_ok = np.isfinite(v) & ((v >= 0) if name == "drag_weight" else (v > 0))
-            if not lo_ok.all():
-                raise InputError(f"--{name.replace('_', '-')} must be {'>= 0' if name == 'drag_weight' else '> 0'} "
-                                 f"and finite (got {v[~lo_ok][0]:g})")
-            values.append(v)
+        values = _sweep_axes(flags, growth)
     if engine not in ("auto", "compiled", "hurwitz", "eig"):
         raise InputError(f"--engine must be auto, compiled, hurwitz or eig (got {engine!r})")
-    total = int(np.prod([len(v) for v in values]))
+    total = math.prod(len(v) for v in values)
     fields = ("growth_rate",) if growth else ()
-    sw.check_size(total, len(fields))
     if total >= PROGRESS_MIN_POINTS:
         print(f"sweeping {total:,} points", file=sys.stderr, flush=True)
     with _progress_bar(total) as update:
@@ -388,19 +450,22 @@ def simulate(
         "mass_ratio", "length", "drag_weight", "ballistic_ratio", "helicopter_mass", "load_mass", "speed", "tether",
         "load_drag_area", "helicopter_drag_area", "air_density", "ch54")}
     p, veh = resolve_point(**point)
-    from . import outputs, report, simulation
+    from . import outputs, report, simulation, simverdict
 
     pert = simulation.parse_perturbations(perturb)
-    if not name or "/" in name or name.startswith("."):
-        raise InputError(f"--name must be a plain file stem (got {name!r})")
-    directory = outputs.ensure_directory(out)
+    check_stem(name, "--name")
+    simulation.check_options(duration=duration, method=method, rtol=rtol, atol=atol,
+                             time_scale=p.unit_time if veh is not None else 1.0)
+    directory = outputs.ensure_directory(out)  # only once every input is known to be good
     res = simulation.simulate_response(p, pert, duration=duration, method=method, rtol=rtol, atol=atol,
                                        dimensional=veh is not None)
     from . import timeplot
 
-    csv_path = outputs.write_text(directory / f"{name}.csv", simulation.history_csv(res))
     fig = timeplot.response_figure(res)
-    png_path = outputs.save_figure(fig, directory / f"{name}.png", dpi=110)
+    csv_path, png_path = directory / f"{name}.csv", directory / f"{name}.png"
+    with outputs.FileSet() as fileset:  # the PNG and the CSV are one set: both new or both old
+        fileset.write_text(csv_path, simulation.history_csv(res))
+        fileset.save_figure(fig, png_path, dpi=110)
     files = [str(png_path), str(csv_path)]
 
     for w in res.warnings:
@@ -425,6 +490,7 @@ def simulate(
             "predicted_all": [lam(z) for z in f.predicted_all],
             "fit_residual": report._num(f.residual),
             "excitation_share": report._num(f.participation),
+            "fit_discarded": f.discarded,
         }
     head = fits[res.dominant]
     result = {
@@ -435,7 +501,8 @@ def simulate(
         "predicted": head["predicted"],
         "predicted_mode": head["predicted_mode"],
         "relative_error": head["relative_error"],
-        "stable_in_simulation": None if res.fit.measured is None else bool(res.fit.measured.real < 0),
+        "stable_in_simulation": simverdict.stable_in_simulation(res),
+        "verdict": res.verdict.as_dict(),
         "subsystems": fits,
         "perturbation": res.perturbation,
         "duration": res.time[-1] * ts,
@@ -452,7 +519,7 @@ def simulate(
         "files": files,
     }
     if as_json:
-        print(json.dumps(result, indent=2))
+        print(_json(result))
         return
     print(report.parameters_text(p))
     if veh is not None:
@@ -464,7 +531,9 @@ def simulate(
         print(f"{sub}:")
         print(f"  predicted  ({f['predicted_mode']}): rate {pr['real']:+.6g} 1/{unit}, "
               f"frequency {pr['imag']:.6g} rad/{unit}")
-        if f["measured"] is None:
+        if f["fit_discarded"]:
+            print(f"  measured   : none ({f['fit_discarded']})")
+        elif f["measured"] is None:
             print("  measured   : none (no non-structural motion)")
         else:
             me = f["measured"]
@@ -475,46 +544,120 @@ def simulate(
                   f"fit residual {f['fit_residual']:.2g}")
     print(f"tension T/(m g): min {res.tension_min:.4g}, max {res.tension_max:.4g}, trim {result['tension_trim']:.4g}"
           + ("  SLACK: the rigid-link model is invalid from there" if res.slack else ""))
-    verdict = result["stable_in_simulation"]
-    print(f"simulation: {'no measurable motion' if verdict is None else ('decays (stable)' if verdict else 'grows (unstable)')}")
+    print(f"simulation: {simverdict.verdict_text(res)}")
     for f_ in files:
         print(f"wrote {f_}")
 
 
-def main(argv=None):
-    """Entry point: runs the app and turns every user error into one line."""
-    try:  # typer >= 0.22 vendors its own click
-        from typer._click import exceptions as click_exc
-    except ImportError:  # pragma: no cover
-        from click import exceptions as click_exc
+def _names(exc) -> set:
+    """Class names along the MRO: click's exceptions are matched by name, whichever click typer vendors."""
+    return {c.__name__ for c in type(exc).__mro__}
 
-    command = typer.main.get_command(app)
+
+def _say(text: str) -> None:
+    """One line on stderr; a closed stderr is not worth a second failure."""
     try:
-        code = command.main(args=argv, prog_name="slingstab", standalone_mode=False)
-    except InputError as exc:
-        print(f"slingstab: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        raise SystemExit(2) from None
-    except click_exc.UsageError as exc:
-        print(f"slingstab: error: {' '.join(exc.format_message().split())}", file=sys.stderr)
-        raise SystemExit(2) from None
-    except (click_exc.Abort, KeyboardInterrupt):
-        print("slingstab: interrupted", file=sys.stderr)
-        raise SystemExit(130) from None
-    except click_exc.ClickException as exc:
-        print(f"slingstab: error: {exc.format_message()}", file=sys.stderr)
-        raise SystemExit(exc.exit_code) from None
-    except OSError as exc:
-        print(f"slingstab: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
-        raise SystemExit(2) from None
-    except Exception as exc:  # a bug: say so in one line unless asked for the traceback
-        if os.environ.get("SLINGSTAB_DEBUG"):
-            raise
-        print(f"slingstab: internal error: {type(exc).__name__}: {exc} (set SLINGSTAB_DEBUG=1 for a traceback)",
-              file=sys.stderr)
-        raise SystemExit(3) from None
-    if code == 130:  # typer turns Ctrl-C into exit code 130 without a word
-        print("slingstab: interrupted", file=sys.stderr)
-    raise SystemExit(code if isinstance(code, int) else 0)
+        print(f"slingstab: {' '.join(text.split())}", file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
+def _silence_stdout() -> None:
+    """Point fd 1 at /dev/null, so the interpreter's final flush cannot fail a second time."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def _exit_code(exc: BaseException) -> int:
+    """Report ``exc`` in (at most) one line and return the exit code (see :mod:`slingstab.errors`)."""
+    from . import errors
+    from .errors import Interrupted, OutputError
+
+    names = _names(exc)
+    if isinstance(exc, SystemExit):
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    if isinstance(exc, Interrupted):
+        _say(errors.interrupted_message(exc.signum).split(": ", 1)[1])
+        return exc.exit_code
+    if isinstance(exc, KeyboardInterrupt):
+        _say("interrupted")
+        return 130
+    if isinstance(exc, InputError):
+        _say(f"error: {exc}")
+        return 2
+    if isinstance(exc, OutputError):
+        _say(f"error: {exc}")
+        return 1
+    if isinstance(exc, BrokenPipeError):  # stdout's reader went away (| head): quiet, as SIGPIPE would be
+        _silence_stdout()
+        return 141
+    if "NoArgsIsHelpError" in names:  # the help text itself, as click prints it
+        _say_raw(exc.format_message())
+        return 2
+    if "Exit" in names and hasattr(exc, "exit_code"):  # typer.Exit, --help
+        return int(exc.exit_code)
+    if "Abort" in names:  # typer.Abort, EOF at a prompt
+        _say("aborted")
+        return 1
+    if {"UsageError", "ClickException"} & names and hasattr(exc, "format_message"):
+        _say(f"error: {exc.format_message()}")
+        return int(getattr(exc, "exit_code", 2))
+    if isinstance(exc, OSError) and exc.filename is None and exc.errno is not None:
+        _silence_stdout()  # only stdout is written without a path: files go through outputs.OutputError
+        _say(f"error: cannot write to stdout: {exc.strerror}")
+        return 1
+    if isinstance(exc, OSError):
+        _say(f"error: {exc.strerror or exc}: {exc.filename}")
+        return 1
+    if isinstance(exc, MemoryError):
+        _say("error: out of memory")
+        return 1
+    if os.environ.get("SLINGSTAB_DEBUG"):
+        import traceback
+
+        traceback.print_exception(exc)
+    else:
+        _say(f"internal error: {type(exc).__name__}: {exc} (set SLINGSTAB_DEBUG=1 for the traceback)")
+    return 3
+
+
+def _say_raw(text: str) -> None:
+    try:
+        print(text, file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
+def main(argv=None):
+    """Entry point: runs the app; every failure is one line and an exit code (see :mod:`slingstab.errors`)."""
+    from . import errors
+
+    import warnings
+
+    # slingstab's dense linear algebra is on small matrices, where a multi-threaded OpenBLAS only
+    # contends for the cores (20x slower on a loaded 2-core machine); set before numpy loads.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    previous = install_signal_handlers()  # a no-op when the module's top already did it
+    warnings.filterwarnings("ignore", category=RuntimeWarning)  # numerics are checked by domain, not warnings
+    warnings.filterwarnings("ignore", category=UserWarning)  # library chatter is not the user's business
+    errors.running = True  # from here a signal unwinds (temporary files are removed on the way)
+    try:
+        command = typer.main.get_command(app)
+        args = sys.argv[1:] if argv is None else [str(a) for a in argv]
+        with command.make_context("slingstab", args) as ctx:  # public click API, no standalone handling
+            code = command.invoke(ctx)
+        sys.stdout.flush()  # a closed or full stdout fails here, inside the handler
+        code = code if isinstance(code, int) else 0
+    except BaseException as exc:  # noqa: B036 -- everything becomes one line and a code
+        code = _exit_code(exc)
+    finally:
+        errors.running = False
+        errors.restore_signal_handlers(previous)  # in-process callers (tests) get their own handlers back
+    raise SystemExit(code)
 
 
 if __name__ == "__main__":
