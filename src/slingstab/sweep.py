@@ -449,6 +449,11 @@ def _fmt(values) -> np.ndarray:
                     dtype=object)
 
 
+def _fmt_parameter(values) -> np.ndarray:
+    """Parameter values as CSV text; τ̂ = inf (thrust fixed in inertial axes) is written ``inf``."""
+    return np.array([f"{x:.10g}" for x in np.asarray(values, dtype=float).tolist()], dtype=object)
+
+
 def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_rows: int = 200_000) -> int:
     """One row per grid point: the parameters, three verdicts, then ``fields``.
 
@@ -461,7 +466,7 @@ def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_
     """
     params = result.parameters
     fh.write(",".join(params + GRID_COLUMNS[len(PARAMETERS):] + tuple(fields)) + "\n")
-    axis_text = [_fmt(result.axes[p]) for p in params]
+    axis_text = [_fmt_parameter(result.axes[p]) if p == "thrust_lag" else _fmt(result.axes[p]) for p in params]
     flat = [result.longitudinal.ravel(), result.lateral.ravel(), result.combined.ravel()]
     extra = [result.fields[f].ravel() for f in fields]
     total = result.size
