@@ -217,3 +217,25 @@ def test_sweep_with_thrust_lag_axis_and_csv(tmp_path):
     compiled = sweep.sweep_response([0.2, 0.9, 2.0], [0.5, 5.0, 30.0], [0.4, 1.5], [0.3, 1.0], taus, engine="compiled") \
         if __import__("slingstab.kernels").kernels.available() else res
     np.testing.assert_array_equal(compiled.combined, res.combined)
+
+
+def test_thrust_lag_config_charts(tmp_path, run_cli):
+    """configs/thrust-lag.yaml: the (ℓ̂, τ̂) plane with the τ̂ = inf strip, and Fig. 2b/5b at three lags."""
+    import csv
+
+    from conftest import ROOT
+
+    code, _, err = run_cli("chart", ROOT / "configs" / "thrust-lag.yaml", "--out", tmp_path)
+    assert code == 0, err
+    for name in ("lag-plane-m05", "lag-plane-ch54", "fig2b-lag", "fig5b-lag"):
+        assert (tmp_path / f"{name}.png").stat().st_size > 10_000
+    rows = list(csv.DictReader(open(tmp_path / "lag-plane-m05.csv")))
+    assert "thrust_lag" in rows[0]
+    # the static boundary in the plane is the closed-form law ℓ̂c(τ̂) = ℓ̂c(0)(1 + τ̂ tanθe (b+m̂)/(1+m̂))
+    from slingstab import analytic
+
+    for r in rows[::97]:
+        ell, tau = float(r["length"]), float(r["thrust_lag"])
+        lc = float(analytic.critical_length(0.5, 1.0)) * float(analytic.static_length_factor(0.5, 1.0, 1.0, tau))
+        if abs(ell / lc - 1) > 1e-6:
+            assert (r["combined"] == "stable") == (ell < lc), r

@@ -144,8 +144,13 @@ def _zero_contour(ax, X, Y, Z, **kw):
     return True
 
 
-def _analytic_fields(subsystem, b):
+def _analytic_fields(subsystem, b, lagged=False):
     """Analytic boundary fields (sweep field names) and their labels."""
+    if lagged:  # with a thrust lag only the static boundaries have closed forms
+        law = r" $\times(1+\hat{\tau}\,\tan\theta_e\,(b+\hat{m})/(1+\hat{m}))$"
+        lat = [("eq13_lag", r"Eq. (13) $\hat{\ell}_c$" + law)]
+        lon = lat if b == 1 else [("lon_static_lag", r"$\hat{\ell}_{c,lon}$" + law)]
+        return {"longitudinal": lon, "lateral": lat}.get(subsystem, lat + ([] if b == 1 else lon))
     lon = [("eq13", r"Eq. (13) $\hat{\ell}_c$"), ("eq12", r"Eq. (12) $\hat{m} = 1+\cos^2\theta_e$")] if b == 1 \
         else [("lon_static", r"$\hat{\ell}_{c,lon}$ (b ≠ 1)")]
     lat = [("eq13", r"Eq. (13)/(17) $\hat{\ell}_c$"), ("eq16", r"Eq. (16) $\hat{m} = 1$")]
@@ -168,8 +173,12 @@ def _set_scales(ax, xscale, yscale):
 
 def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = "combined", *,
                           overlay_analytic: bool = True, title: str | None = None,
-                          xscale: str = "linear", yscale: str = "linear") -> Figure:
+                          xscale: str = "linear", yscale: str = "linear", limit=None) -> Figure:
     """Stable / static / dynamic / static+dynamic regions on the (x, y) plane.
+
+    ``limit``: optional (label, result) of a sweep at a limiting value of the
+    y parameter (e.g. τ̂ = inf) over the same x axis, drawn as a strip above
+    each panel, so that a limit a log axis cannot reach is still shown.
 
     The fill comes from the verdicts; the boundaries are zero contours of
     continuous fields of ``result`` (``a0``, ``hurwitz``, ``c0``, ``c1``, and
@@ -197,12 +206,16 @@ def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = 
                     handles_lines.setdefault(kind, Line2D([], [], color=color, lw=lw, label=label))
             if overlay_analytic:
                 b = float(result.axes["ballistic_ratio"][idx[3]]) if not isinstance(idx[3], slice) else None
-                for name, label in _analytic_fields(subsystem, b):
+                for name, label in _analytic_fields(subsystem, b, "thrust_lag" in result.parameters):
                     if name in result.fields and _zero_contour(
                             ax, X, Y, _grid2d(result.fields[name], idx, x, y),
                             colors=ANALYTIC_COLOR, linewidths=1.2, linestyles=[(0, (4, 3))]):
-                        handles_lines.setdefault("analytic", Line2D([], [], color=ANALYTIC_COLOR, lw=1.2,
-                                                                    ls=(0, (4, 3)), label="paper (analytic)"))
+                        handles_lines.setdefault("analytic", Line2D(
+                            [], [], color=ANALYTIC_COLOR, lw=1.2, ls=(0, (4, 3)),
+                            label="closed form (static, with lag)" if "thrust_lag" in result.parameters
+                            else "paper (analytic)"))
+            if limit is not None:
+                _limit_strip(ax, limit, subsystem, idx, x, y, cmap, norm, present)
             _finish_panel(ax, result, x, y, xscale, yscale, ptitle)
         _label_edges(axes, rows, cols, x, y)
         handles = [Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
@@ -211,6 +224,22 @@ def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = 
         fig.legend(handles=handles, loc="outside lower center", ncol=3, frameon=False)
         fig.suptitle(title or f"{subsystem.capitalize()} stability" + (f", {fixed}" if fixed else ""))
     return fig
+
+
+def _limit_strip(ax, limit, subsystem, idx, x, y, cmap, norm, present):
+    """The verdicts at the limiting y value as a strip above the panel, labelled."""
+    label, res = limit
+    sub = tuple(0 if p == y else i for p, i in zip(res.parameters, idx))
+    codes = np.atleast_1d(region_codes(res.verdict(subsystem))[sub])
+    present |= set(np.unique(codes).tolist())
+    strip = ax.inset_axes([0.0, 1.015, 1.0, 0.07], sharex=ax)
+    xs = res.axes[x]
+    strip.pcolormesh(xs, [0, 1], np.vstack([codes, codes]), cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+    strip.set_yticks([0.5], [label])
+    strip.tick_params(axis="x", labelbottom=False, bottom=False)
+    if np.all(codes == 0):
+        strip.text(0.5, 0.5, "stable for every " + SYMBOLS[x], transform=strip.transAxes, ha="center",
+                   va="center", fontsize="small")
 
 
 def _finish_panel(ax, result, x, y, xscale, yscale, title):

@@ -220,6 +220,20 @@ class Grid(Strict):
     length: Optional[ParamSpec] = None
     drag_weight: Optional[ParamSpec] = None
     ballistic_ratio: ParamSpec = 1.0
+    #: τ̂ = τ g/v, the thrust lag (issue 12); absent = 0, the paper; ``.inf`` = thrust fixed in inertial axes
+    thrust_lag: Optional[ParamSpec] = None
+
+    @field_validator("thrust_lag")
+    @classmethod
+    def _lag(cls, v):
+        for x in spec_values(v) if v is not None else ():
+            if math.isnan(x) or x < 0 or (x != 0 and not math.isinf(x) and not 1e-6 <= x <= 1e6):
+                raise ValueError(f"must be 0, from 1e-06 to 1e+06, or .inf (got {x:g})")
+        return v
+
+    def parameters(self) -> list[str]:
+        """The grid's parameters: the four, and ``thrust_lag`` when given."""
+        return list(PARAMETERS) + (["thrust_lag"] if self.thrust_lag is not None else [])
 
     @field_validator("mass_ratio", "length", "drag_weight", "ballistic_ratio")
     @classmethod
@@ -234,10 +248,10 @@ class Grid(Strict):
         return v
 
     def ranges(self) -> list[str]:
-        return [p for p in PARAMETERS if isinstance(getattr(self, p), Range)]
+        return [p for p in self.parameters() if isinstance(getattr(self, p), Range)]
 
     def lists(self) -> list[str]:
-        return [p for p in PARAMETERS if isinstance(getattr(self, p), list)]
+        return [p for p in self.parameters() if isinstance(getattr(self, p), list)]
 
 
 #: A chart name is a file stem; \Z, not $, so that "c1\n" is refused.
@@ -309,8 +323,8 @@ class GridChart(ChartBase):
 
     subsystem: Subsystem = "combined"
     grid: Grid
-    x: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio"]] = None
-    y: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio"]] = None
+    x: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag"]] = None
+    y: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag"]] = None
     overlay_analytic: bool = True
 
     @model_validator(mode="after")

@@ -42,7 +42,7 @@ def _count(spec) -> int:
 def grid_size(chart) -> int:
     """Number of grid points a chart evaluates (Python integers: no overflow, nothing allocated)."""
     if isinstance(chart, cfg.GridChart):
-        return math.prod(_count(getattr(chart.grid, p)) for p in cfg.PARAMETERS)
+        return math.prod(_count(getattr(chart.grid, p)) for p in chart.grid.parameters())
     return 0
 
 
@@ -50,7 +50,7 @@ def compute(chart, progress=None):
     """The numbers behind one chart (no matplotlib)."""
     if isinstance(chart, cfg.GridChart):
         fields = chart_fields(chart)
-        values = [axis_values(getattr(chart.grid, p)) for p in cfg.PARAMETERS]
+        values = [axis_values(getattr(chart.grid, p)) for p in chart.grid.parameters()]
         return sweep.sweep_response(*values, fields=fields, progress=progress)
     if isinstance(chart, cfg.CriticalLengthChart):
         g = chart.grid
@@ -59,6 +59,15 @@ def compute(chart, progress=None):
     if isinstance(chart, cfg.CriticalLengthSpeedChart):
         return sweep.critical_length_vs_speed(chart.vehicle.build(), chart.speed.values())
     raise TypeError(type(chart))  # pragma: no cover
+
+
+def _lag_limit(chart, x, y):
+    """With τ̂ on the y axis: the verdicts at τ̂ = inf (thrust fixed in inertial axes), for a strip above it."""
+    if y != "thrust_lag":
+        return None
+    values = [axis_values(getattr(chart.grid, p)) for p in chart.grid.parameters()]
+    values[-1] = np.array([np.inf])
+    return r"$\hat{\tau}=\infty$", sweep.sweep_response(*values)
 
 
 def _scale(spec):
@@ -74,7 +83,7 @@ def figure(chart, data):
         kw = dict(title=chart.title, xscale=_scale(getattr(chart.grid, x)), yscale=_scale(getattr(chart.grid, y)))
         if chart.kind == "stability-region":
             return charts.stability_region_plot(data, x, y, chart.subsystem, overlay_analytic=chart.overlay_analytic,
-                                                **kw)
+                                                limit=_lag_limit(chart, x, y), **kw)
         return charts.growth_rate_plot(data, x, y, chart.subsystem, **kw)
     if isinstance(chart, cfg.CriticalLengthChart):
         return charts.critical_length_plot(data, chart.subsystem, title=chart.title)
@@ -137,6 +146,10 @@ def chart_fields(chart) -> tuple[str, ...]:
     if chart.kind != "stability-region":
         return (GROWTH_FIELD[chart.subsystem],)
     fields = REGION_FIELDS[chart.subsystem]
+    if chart.grid.thrust_lag is not None:  # the paper's closed forms hold at τ̂ = 0 only: the lag versions
+        fields = tuple(f for f in fields if f not in ("eq13", "eq12", "eq16", "lon_static")) + \
+            {"longitudinal": ("eq13_lag", "lon_static_lag"), "lateral": ("eq13_lag",),
+             "combined": ("eq13_lag", "lon_static_lag")}[chart.subsystem]
     if not chart.overlay_analytic:
         fields = tuple(f for f in fields if f in ("a0", "hurwitz", "c0", "c1", "lon_split", "lat_split"))
     return fields

@@ -46,8 +46,25 @@ CHUNK_SIZE = 2_000_000
 #: * ``eq16``: m̂ − 1, Eq. (16) (lateral);
 #: * ``growth_rate``, ``growth_rate_longitudinal``, ``growth_rate_lateral``:
 #:   largest real part of the non-structural eigenvalues [g/v].
+#: * ``eq13_lag``, ``lon_static_lag``: ℓ̂/ℓ̂c(τ̂) − 1 with the static boundaries
+#:   lengthened by a thrust lag, ℓ̂c(τ̂) = ℓ̂c(0)(1 + τ̂ tan θe (b+m̂)/(1+m̂))
+#:   (:func:`slingstab.analytic.static_length_factor`; = eq13, lon_static at τ̂ = 0).
 FIELDS = ("a0", "hurwitz", "c0", "c1", "lon_split", "lat_split", "eq13", "lon_static", "eq12", "eq16", "growth_rate",
-          "growth_rate_longitudinal", "growth_rate_lateral")
+          "growth_rate_longitudinal", "growth_rate_lateral", "eq13_lag", "lon_static_lag")
+_LAG_ANALYTIC = ("eq13_lag", "lon_static_lag")
+
+
+def _lag_analytic_fields(names, m, l, t, b, tau):
+    """The closed-form static boundaries with a thrust lag (see :data:`FIELDS`)."""
+    out = {}
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = analytic.static_length_factor(m, t, b, tau)
+        if "eq13_lag" in names:
+            out["eq13_lag"] = np.where(np.isinf(f), -1.0, l / (analytic.critical_length(m, t) * f) - 1.0)
+        if "lon_static_lag" in names:
+            out["lon_static_lag"] = np.where(np.isinf(f), -1.0,
+                                             l / (analytic.critical_length_longitudinal(m, t, b) * f) - 1.0)
+    return out
 
 
 @dataclass
@@ -298,7 +315,10 @@ def sweep_response(
         tau = axes["thrust_lag"][idx[4]] if thrust_lag is not None else 0.0
         lo, la, _ = stability.verdicts(m, l, t, b, engine=engine, thrust_lag=tau)
         lon[start:stop], lat[start:stop] = lo, la
-        for name, value in _fields(fields, m, l, t, b, lo, la, None if thrust_lag is None else tau).items():
+        plain = tuple(f for f in fields if f not in _LAG_ANALYTIC)
+        values = _fields(plain, m, l, t, b, lo, la, None if thrust_lag is None else tau)
+        values.update(_lag_analytic_fields(fields, m, l, t, b, tau))
+        for name, value in values.items():
             out_fields[name][start:stop] = value
         if progress is not None:
             progress(stop, total)

@@ -1,0 +1,25 @@
+version: 1
+charts:
+- name: fig2b-lag
+  kind: stability-region
+  subsystem: longitudinal
+  title: 'Fig. 2b with a thrust lag: longitudinal, b = 1, D/W = 1.0'
+  grid:
+    mass_ratio:
+      start: 0.02
+      stop: 3
+      num: 121
+    length:
+      start: 0.1
+      stop: 20
+      num: 121
+    drag_weight: 1.0
+    ballistic_ratio: 1
+    thrust_lag:
+    - 0
+    - 0.3
+    - 3
+  x: length
+  y: mass_ratio
+  formats:
+  - png
