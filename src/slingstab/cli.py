@@ -644,6 +644,7 @@ def main(argv=None):
     previous = install_signal_handlers()  # a no-op when the module's top already did it
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # numerics are checked by domain, not warnings
     warnings.filterwarnings("ignore", category=UserWarning)  # library chatter is not the user's business
+    errors._caught = None
     errors.running = True  # from here a signal unwinds (temporary files are removed on the way)
     try:
         command = typer.main.get_command(app)
@@ -651,8 +652,11 @@ def main(argv=None):
         with command.make_context("slingstab", args) as ctx:  # public click API, no standalone handling
             code = command.invoke(ctx)
         sys.stdout.flush()  # a closed or full stdout fails here, inside the handler
+        errors.raise_if_interrupted()  # a signal whose exception something swallowed is not lost
         code = code if isinstance(code, int) else 0
     except BaseException as exc:  # noqa: B036 -- everything becomes one line and a code
+        if errors._caught is not None and not isinstance(exc, errors.Interrupted):
+            exc = errors.Interrupted(errors._caught)  # whatever followed a swallowed signal is its echo
         code = _exit_code(exc)
     finally:
         errors.running = False

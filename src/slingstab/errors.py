@@ -63,6 +63,9 @@ class Interrupted(BaseException):
 running = False
 _deferring = 0  # depth of blocked_signals() sections
 _pending = None  # a signal that arrived inside one
+_caught = None  # the signal already raised as Interrupted (None: none yet)
+#: Temporary files not yet renamed (outputs.FileSet keeps it), removed by :func:`_die`.
+temporaries: set = set()
 
 
 def interrupted_message(signum: int) -> str:
@@ -70,22 +73,57 @@ def interrupted_message(signum: int) -> str:
     return "slingstab: interrupted" if name == "SIGINT" else f"slingstab: interrupted by {name}"
 
 
-def _handler(signum, frame):
-    global _pending
-    # Ignore further signals: the unwinding that removes temporary files must not be cut short.
-    for s in SIGNALS:
-        signal.signal(s, signal.SIG_IGN)
-    if not running:  # still importing: no file is open, so leave at once, without a traceback
-        import os
+def _importing(frame) -> bool:
+    """True if ``frame`` runs inside an import (an exception there may be swallowed or mangled)."""
+    while frame is not None:
+        if frame.f_code.co_filename.startswith("<frozen importlib"):
+            return True
+        frame = frame.f_back
+    return False
 
-        try:
-            os.write(2, (interrupted_message(signum) + "\n").encode())
-        finally:
-            os._exit(128 + signum)
+
+def _die(signum) -> None:
+    """Remove the temporary files, write the one line and end the process now (no unwinding)."""
+    import os
+
+    try:
+        for tmp in list(temporaries):
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        os.write(2, (interrupted_message(signum) + "\n").encode())
+    finally:
+        os._exit(128 + signum)
+
+
+def _handler(signum, frame):
+    global _pending, _caught
+    # Never set the signals to SIG_IGN here: if the exception below is swallowed (an import's weakref
+    # callback, a __del__), the signal would be lost and every later Ctrl-C ignored.
     if _deferring:
         _pending = signum  # raised when the section ends
         return
+    if not running or _caught is not None or _importing(frame):
+        # Not started, a second signal, or inside an import, where importlib would swallow the
+        # exception or turn it into an ImportError: leave at once (renames are never cut: they defer).
+        _die(signum)
+    _caught = signum
     raise Interrupted(signum)
+
+
+def raise_if_interrupted() -> None:
+    """Raise :class:`Interrupted` again if a signal was caught but its exception swallowed."""
+    if _caught is not None:
+        raise Interrupted(_caught)
+
+
+def register_temporary(path) -> None:
+    temporaries.add(str(path))
+
+
+def forget_temporary(path) -> None:
+    temporaries.discard(str(path))
 
 
 def install_signal_handlers() -> dict:
@@ -128,11 +166,14 @@ class blocked_signals:
         return self
 
     def __exit__(self, typ, exc, tb):
-        global _deferring, _pending
+        global _deferring, _pending, _caught
         if self._old is not None:
             signal.pthread_sigmask(signal.SIG_SETMASK, self._old)  # an OS-pending signal is handled now
         _deferring -= 1
         if _deferring == 0 and _pending is not None and typ is None:
             signum, _pending = _pending, None
-            raise Interrupted(signum)
+            if _caught is None:
+                _caught = signum
+                raise Interrupted(signum)
+            _die(signum)  # a second signal: the first one's exception was swallowed or is unwinding
         return False

@@ -21,6 +21,7 @@ import stat
 import tempfile
 from pathlib import Path
 
+from . import errors
 from .errors import InputError, OutputError, blocked_signals
 
 #: Longest file name on the usual file systems (ext4, xfs, btrfs, tmpfs, APFS).
@@ -95,6 +96,7 @@ class FileSet:
                 raise OutputError(target, exc) from None
             tmp = Path(tmp)
             self._pending.append((tmp, real, target))
+            errors.register_temporary(tmp)
         try:
             mode = stat.S_IMODE(os.stat(real).st_mode) if real.exists() else 0o666 & ~_umask()
             os.fchmod(fd, mode)  # mkstemp's 0600 is for secrets, not figures
@@ -132,6 +134,7 @@ class FileSet:
 
     def commit(self) -> None:
         """Rename every temporary over its target, with the interrupting signals deferred."""
+        errors.raise_if_interrupted()  # a signal whose exception was swallowed must not end in a commit
         with blocked_signals():
             while self._pending:
                 tmp, real, target = self._pending[0]
@@ -139,7 +142,7 @@ class FileSet:
                     os.replace(tmp, real)
                 except OSError as exc:
                     raise OutputError(target, exc) from None
-                self._pending.pop(0)
+                errors.forget_temporary(self._pending.pop(0)[0])
 
     def discard(self) -> None:
         """Remove every temporary not yet renamed."""
@@ -147,6 +150,7 @@ class FileSet:
             for tmp, _, _ in self._pending:
                 with contextlib.suppress(OSError):
                     os.unlink(tmp)
+                errors.forget_temporary(tmp)
             self._pending.clear()
 
     def __enter__(self):

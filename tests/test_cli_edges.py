@@ -1,0 +1,123 @@
+"""Edges of the command-line contract found by hostile testing (red-team report, issue 9).
+
+Each test runs the installed ``slingstab`` console script as a subprocess, as a
+user does, and asserts one line on stderr, the exit code, and that no file
+(input, output, temporary, directory) is written or touched where it must not be.
+"""
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import pytest
+
+SCRIPT = shutil.which("slingstab", path=str(Path(sys.executable).parent)) or shutil.which("slingstab")
+POINT = ["--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1"]
+CH54 = ["--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--load-drag-area", "64ft^2"]
+
+
+def run(*args, timeout=120, **kw):
+    kw.setdefault("capture_output", "stdout" not in kw and "stderr" not in kw)
+    return subprocess.run([SCRIPT, *map(str, args)], text=True, timeout=timeout, **kw)
+
+
+def one_line(err: str, start="slingstab: error: ", fragment=""):
+    assert err.endswith("\n") and err.count("\n") == 1, repr(err)
+    assert err.startswith(start) and "Traceback" not in err, err
+    assert fragment in err, err
+
+
+def refused(r, fragment="", code=2):
+    assert r.returncode == code, (r.returncode, r.stderr)
+    one_line(r.stderr, fragment=fragment)
+
+
+def leftovers(directory: Path):
+    """Temporary files a run might leave (FileSet names them '.<target>.<random><suffix>')."""
+    return [p for p in directory.rglob(".*") if p.is_file()]
+
+
+# --------------------------------------------------------------------------
+# red-team #3 and #4: signals are never lost, never a traceback, from the moment slingstab runs
+# --------------------------------------------------------------------------
+def _caught_signals(pid: int) -> int:
+    with open(f"/proc/{pid}/status") as fh:
+        for line in fh:
+            if line.startswith("SigCgt:"):
+                return int(line.split()[1], 16)
+    return 0
+
+
+def _wait_for_handlers(proc, timeout=60.0):
+    """Wait until slingstab's handlers are installed (SIGTERM caught: Python itself never catches it)."""
+    end = time.monotonic() + timeout
+    while time.monotonic() < end and proc.poll() is None:
+        try:
+            if _caught_signals(proc.pid) & (1 << (signal.SIGTERM - 1)):
+                return True
+        except FileNotFoundError:
+            return False
+        time.sleep(0.002)
+    return False
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="needs Linux /proc")
+@pytest.mark.parametrize(
+    "sig,delay",
+    [(signal.SIGINT, 0.0), (signal.SIGTERM, 0.0), (signal.SIGHUP, 0.0), (signal.SIGINT, 0.05),
+     (signal.SIGTERM, 0.15), (signal.SIGINT, 0.4)],
+)
+def test_signal_while_modules_load_is_one_line(tmp_path, sig, delay):
+    """A signal once the entry point has run (typer, numpy, matplotlib still loading) is one line, 128+n."""
+    proc = subprocess.Popen([SCRIPT, "chart", str(Path(__file__).parents[1] / "configs" / "paper.yaml"),
+                             "--out", str(tmp_path / "o"), "-q"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    assert _wait_for_handlers(proc)
+    time.sleep(delay)
+    proc.send_signal(sig)
+    out, err = proc.communicate(timeout=120)
+    assert proc.returncode == 128 + sig, (proc.returncode, err)
+    name = "" if sig == signal.SIGINT else f" by {signal.Signals(sig).name}"
+    assert err == f"slingstab: interrupted{name}\n"
+    assert leftovers(tmp_path) == []
+
+
+SWALLOW = textwrap.dedent(
+    """
+    import os, signal, sys, tempfile
+    from pathlib import Path
+    from slingstab import errors, outputs
+    errors.install_signal_handlers()
+    errors.running = True
+    d = Path(sys.argv[1])
+    try:                       # as importlib's weakref callback does: the exception is swallowed
+        os.kill(os.getpid(), signal.SIGINT)
+    except BaseException:
+        pass
+    assert signal.getsignal(signal.SIGINT) is errors._handler, "the handlers must stay installed"
+    try:                       # a swallowed signal is raised again before anything is committed
+        with outputs.FileSet() as files:
+            files.write_text(d / "a.txt", "new")
+    except errors.Interrupted as exc:
+        print("re-raised", exc.signum)
+    files = outputs.FileSet()
+    files.write_text(d / "b.txt", "partial")   # a temporary, not yet renamed
+    os.kill(os.getpid(), signal.SIGINT)        # the second Ctrl-C still ends the process
+    print("not reached")
+    """
+)
+
+
+def test_swallowed_signal_is_not_lost_and_second_ctrl_c_works(tmp_path):
+    (tmp_path / "a.txt").write_text("old")
+    r = subprocess.run([sys.executable, "-c", SWALLOW, str(tmp_path)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 130, r.stderr
+    assert r.stdout == "re-raised 2\n" and r.stderr == "slingstab: interrupted\n"
+    assert (tmp_path / "a.txt").read_text() == "old"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt"]  # b.txt's temporary removed
