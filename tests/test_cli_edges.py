@@ -121,3 +121,58 @@ def test_swallowed_signal_is_not_lost_and_second_ctrl_c_works(tmp_path):
     assert r.stdout == "re-raised 2\n" and r.stderr == "slingstab: interrupted\n"
     assert (tmp_path / "a.txt").read_text() == "old"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt"]  # b.txt's temporary removed
+
+
+# --------------------------------------------------------------------------
+# red-team #2 and #12: sweep never writes over its input, and says plainly what it needs
+# --------------------------------------------------------------------------
+CONFIGS = Path(__file__).parents[1] / "configs"
+
+
+def test_sweep_never_overwrites_its_config(tmp_path):
+    conf = tmp_path / "one.yaml"
+    text = (CONFIGS / "paper.yaml").read_text()
+    conf.write_text(text)
+    r = run("sweep", conf, "--chart", "fig2a", "--out", conf)
+    refused(r, "would overwrite the input config")
+    assert conf.read_text() == text
+    link = tmp_path / "link.csv"
+    link.symlink_to(conf)
+    refused(run("sweep", conf, "--chart", "fig2a", "--out", link), "would overwrite the input config")
+    assert conf.read_text() == text
+
+
+def test_sweep_on_a_config_without_grid_chart_says_so(tmp_path):
+    r = run("sweep", CONFIGS / "ch54.yaml", "--out", tmp_path / "x.csv")
+    refused(r, "has no grid chart")
+    assert "choose one with --chart" not in r.stderr and list(tmp_path.iterdir()) == []
+
+
+def test_sweep_output_with_trailing_slash_is_refused(tmp_path):
+    r = run("sweep", *POINT[:2], "--length", "1:2:3", "--drag-weight", "1", "--out", f"{tmp_path}/x.csv/")
+    refused(r, "is a directory")
+    assert list(tmp_path.iterdir()) == []
+
+
+# --------------------------------------------------------------------------
+# red-team #6: closed stdout or stderr
+# --------------------------------------------------------------------------
+def _shell(cmd: str):
+    return subprocess.run(["sh", "-c", cmd], capture_output=True, text=True, timeout=120)
+
+
+@pytest.mark.parametrize("args", [["modes", *POINT], ["critical-length", "--ch54"],
+                                  ["sweep", "--mass-ratio", "0.1:3:5", "--length", "2", "--drag-weight", "1",
+                                   "--out", "-"]])
+def test_closed_stdout_is_a_quiet_closed_pipe(args):
+    r = _shell(" ".join([SCRIPT, *args]) + " >&-")
+    assert (r.returncode, r.stderr) == (141, "")
+
+
+def test_closed_stderr_never_sends_messages_to_stdout(tmp_path):
+    r = _shell(f"{SCRIPT} modes --mass-ratio -1 --length 2 --drag-weight 1 2>&-")
+    assert (r.returncode, r.stdout) == (2, "")
+    out = tmp_path / "s.csv"
+    r = _shell(f"{SCRIPT} sweep --mass-ratio 0.1:3:5 --length 2 --drag-weight 1 --out {out} 2>&-")
+    assert (r.returncode, r.stdout) == (0, "")
+    assert out.read_text().count("\n") == 6  # header and 5 rows, no stray message inside

@@ -367,6 +367,27 @@ def _sweep_axes(flags, growth):
     return values
 
 
+def _refuse_overwriting_input(out: str, config: str) -> None:
+    """``sweep CONFIG --out CONFIG`` would replace the config by its CSV: refuse, as chart does."""
+    if out == "-":
+        return
+    from pathlib import Path
+
+    same = os.path.realpath(out) == os.path.realpath(config)
+    if not same and Path(out).exists():
+        try:
+            same = os.path.samefile(out, config)
+        except OSError:
+            pass
+    if same:
+        raise InputError(f"--out {out!r} would overwrite the input config {config!r}; choose another --out")
+
+
+def _chart_kinds(conf) -> str:
+    kinds = sorted({getattr(c, "kind", "other") for c in conf.charts})
+    return ", ".join(f"{k} charts" for k in kinds) or "no charts"
+
+
 @app.command()
 def sweep(
     config: Optional[str] = typer.Argument(None, help="YAML config with one grid chart (or use the flags)."),
@@ -394,11 +415,15 @@ def sweep(
         from . import pipeline
 
         conf, _ = cfg.load(config)
+        _refuse_overwriting_input(out, config)
         grids = [c for c in conf.charts if isinstance(c, cfg.GridChart)]
         if chart_name is not None:
             grids = [c for c in grids if c.name == chart_name]
             if not grids:
                 raise InputError(f"{config}: no grid chart named {chart_name!r}")
+        elif not grids:
+            raise InputError(f"{config}: has no grid chart (only {_chart_kinds(conf)}); sweep needs "
+                             f"a chart with a grid of m̂, ℓ̂, D/W, b")
         elif len(grids) != 1:
             raise InputError(f"{config}: has {len(grids)} grid charts; choose one with --chart NAME")
         fields = ("growth_rate",) if growth else ()
@@ -408,6 +433,8 @@ def sweep(
         values = _sweep_axes(flags, growth)
     if engine not in ("auto", "compiled", "hurwitz", "eig"):
         raise InputError(f"--engine must be auto, compiled, hurwitz or eig (got {engine!r})")
+    if out != "-" and (out.endswith(("/", os.sep)) or os.path.isdir(out)):
+        raise InputError(f"--out {out!r} is a directory; give a CSV file name")
     total = math.prod(len(v) for v in values)
     fields = ("growth_rate",) if growth else ()
     if total >= PROGRESS_MIN_POINTS:
@@ -632,6 +659,41 @@ def _say_raw(text: str) -> None:
         pass
 
 
+class _ClosedStdout:
+    """Stands in for a closed stdout (``>&-``): writing to it is a closed pipe (quiet, exit 141)."""
+
+    def write(self, text):
+        import errno
+
+        raise BrokenPipeError(errno.EPIPE, "stdout is closed")
+
+    def flush(self):
+        pass
+
+    def fileno(self):
+        raise OSError("stdout is closed")
+
+
+def _guard_closed_streams() -> None:
+    """Fill closed fds 0-2 with /dev/null (so no output file gets fd 1 or 2) and stand-in streams.
+
+    A closed stdout behaves as a closed pipe; a closed stderr swallows the messages: nothing meant
+    for stderr may reach stdout (``print(file=None)`` would write there).
+    """
+    for fd in (0, 1, 2):
+        try:
+            os.fstat(fd)
+        except OSError:
+            try:
+                os.open(os.devnull, os.O_RDWR)  # the lowest free fd: this one, as lower ones are open
+            except OSError:
+                pass
+    if sys.stdout is None:
+        sys.stdout = _ClosedStdout()
+    if sys.stderr is None:
+        sys.stderr = open(os.devnull, "w")
+
+
 def main(argv=None):
     """Entry point: runs the app; every failure is one line and an exit code (see :mod:`slingstab.errors`)."""
     from . import errors
@@ -641,6 +703,7 @@ def main(argv=None):
     # slingstab's dense linear algebra is on small matrices, where a multi-threaded OpenBLAS only
     # contends for the cores (20x slower on a loaded 2-core machine); set before numpy loads.
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    _guard_closed_streams()
     previous = install_signal_handlers()  # a no-op when the module's top already did it
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # numerics are checked by domain, not warnings
     warnings.filterwarnings("ignore", category=UserWarning)  # library chatter is not the user's business
