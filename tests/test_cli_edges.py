@@ -176,3 +176,29 @@ def test_closed_stderr_never_sends_messages_to_stdout(tmp_path):
     r = _shell(f"{SCRIPT} sweep --mass-ratio 0.1:3:5 --length 2 --drag-weight 1 --out {out} 2>&-")
     assert (r.returncode, r.stdout) == (0, "")
     assert out.read_text().count("\n") == 6  # header and 5 rows, no stray message inside
+
+
+# --------------------------------------------------------------------------
+# red-team #5: extreme quantities are refused in one line, in the user's terms
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize("speed", ["1e-200kt", "1e-320kt", "1e160kt", "1e-160kt"])
+def test_extreme_speed_is_refused_in_the_users_terms(speed):
+    r = run("critical-length", *CH54, "--speed", speed)
+    refused(r, "airspeed of")
+    assert f"{float(speed[:-2]):.3g} kt" in r.stderr
+    assert "Case II" not in r.stderr  # D/W underflowed to 0: not a drag-free load
+
+
+def test_offset_unit_is_refused():
+    r = run("modes", *CH54, "--tether", "200ft", "--speed", "100 degC*m/s/K")
+    refused(r, "--speed: cannot use '100 degC*m/s/K' as a speed: an offset unit")
+
+
+def test_extreme_vehicle_speed_range_refused_at_validate(tmp_path):
+    conf = tmp_path / "vs.yaml"
+    conf.write_text("version: 1\ncharts:\n  - name: vs\n    kind: critical-length-speed\n"
+                    "    vehicle: {preset: ch54}\n    speed: {start: 1e-300 kt, stop: 1e300 kt, num: 20}\n")
+    for command in ("validate", "chart"):
+        r = run(command, conf, *(["--out", tmp_path / "o"] if command == "chart" else []))
+        refused(r, "vs.yaml:6: charts[0].speed.start: an airspeed of 1e-300 kt")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["vs.yaml"]

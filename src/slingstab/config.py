@@ -540,7 +540,10 @@ class CriticalLengthSpeedChart(ChartBase):
         for end in ("start", "stop"):
             from . import units
 
-            p = veh.at_speed(units.parse(getattr(self.speed, end), "speed", end)).nondimensional()
+            try:
+                p = veh.at_speed(units.parse(getattr(self.speed, end), "speed", end)).nondimensional()
+            except InputError as exc:
+                raise PydanticCustomError("located", "{msg}", {"loc": ("speed", end), "msg": str(exc)}) from None
             for name in ("mass_ratio", "drag_weight", "ballistic_ratio"):
                 why = domain.problem(name, getattr(p, name))
                 if why is not None:

@@ -176,12 +176,19 @@ def parse(text: str, kind: str, field: str) -> float:
             raise
         raise InputError(f"{field}: cannot read {shown!r} as a {kind}: {exc} "
                          f"(give a number and a unit, e.g. {_example(kind)})") from None
-    q = ureg.Quantity(value, unit)
-    if q.dimensionless:
-        raise InputError(f"{field}: {shown!r} needs a unit of {kind}, e.g. {_example(kind)}")
-    if q.dimensionality != ureg.get_dimensionality(dim):
-        raise InputError(f"{field}: {shown!r} is not a {kind} (it has dimension {q.dimensionality})")
-    si_value = float(q.to(si).magnitude)
+    try:
+        q = ureg.Quantity(value, unit)
+        if q.dimensionless:
+            raise InputError(f"{field}: {shown!r} needs a unit of {kind}, e.g. {_example(kind)}")
+        if q.dimensionality != ureg.get_dimensionality(dim):
+            raise InputError(f"{field}: {shown!r} is not a {kind} (it has dimension {q.dimensionality})")
+        si_value = float(q.to(si).magnitude)
+    except InputError:
+        raise
+    except (ArithmeticError, ValueError, TypeError, KeyError, AttributeError) as exc:  # pint's errors among them
+        why = ("an offset unit (degC, degF) cannot be multiplied or divided; use K"
+               if "offset" in str(exc).lower() else f"{type(exc).__name__}")
+        raise InputError(f"{field}: cannot use {shown!r} as a {kind}: {why}") from None
     if not math.isfinite(si_value):
         raise InputError(f"{field}: {shown!r} is not a finite {kind}")
     return si_value

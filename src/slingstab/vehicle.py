@@ -98,23 +98,46 @@ class Vehicle:
         return model.drag_constant(self.helicopter_drag_area, self.air_density)
 
     def nondimensional(self) -> model.Nondimensional:
-        """(m̂, ℓ̂, D/W, b) with the paper's scaling; b = 1 without a helicopter drag area."""
-        return model.nondimensionalize(
-            self.helicopter_mass,
-            self.load_mass,
-            self.speed,
-            tether_length=self.tether_length,
-            helicopter_drag_constant=self.helicopter_drag_constant,
-            drag_weight=self.drag_weight_used,
-            gravity=self.gravity,
-        )
+        """(m̂, ℓ̂, D/W, b) with the paper's scaling; b = 1 without a helicopter drag area.
+
+        Raises
+        ------
+        InputError
+            The airspeed is so extreme that v² or the drag over-/underflows
+            floating point (the drag of a real load cannot vanish).
+        """
+        try:
+            dw = self.drag_weight_used
+            if dw == 0 and self.load_drag_area > 0:  # ½ρv²C_DS underflowed: not Case II
+                raise ZeroDivisionError
+            return model.nondimensionalize(
+                self.helicopter_mass,
+                self.load_mass,
+                self.speed,
+                tether_length=self.tether_length,
+                helicopter_drag_constant=self.helicopter_drag_constant,
+                drag_weight=dw,
+                gravity=self.gravity,
+            )
+        except (ZeroDivisionError, OverflowError):
+            raise InputError(_extreme_speed(self.speed)) from None
 
     def at_speed(self, speed: float) -> Vehicle:
         """Same vehicle at another airspeed; a quoted D/W is rescaled by v²."""
         dw = self.drag_weight
         if not math.isnan(dw):
-            dw = dw * (speed / self.speed) ** 2
+            try:
+                dw = dw * (speed / self.speed) ** 2
+            except OverflowError:
+                dw = math.inf
+            if (dw == 0 and self.drag_weight > 0) or not math.isfinite(dw):
+                raise InputError(_extreme_speed(speed))
         return replace(self, speed=speed, drag_weight=dw)
+
+
+def _extreme_speed(speed: float) -> str:
+    return (f"an airspeed of {speed / KNOT:.3g} kt ({speed:.3g} m/s) is outside the model's range: the drag "
+            f"(∝ v²) or ℓ̂ = ℓg/v² over- or underflows; give a speed such that D/W and ℓ̂ lie in 1e-6 … 1e6")
 
 
 def ch54(tether_length=math.nan, helicopter_drag_area=math.nan) -> Vehicle:
