@@ -202,3 +202,38 @@ def test_extreme_vehicle_speed_range_refused_at_validate(tmp_path):
         r = run(command, conf, *(["--out", tmp_path / "o"] if command == "chart" else []))
         refused(r, "vs.yaml:6: charts[0].speed.start: an airspeed of 1e-300 kt")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["vs.yaml"]
+
+
+# --------------------------------------------------------------------------
+# red-team #8, #9: a refused simulate creates nothing; its work is bounded
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize("perturb", ["delta=10", "u=-1"])
+def test_refused_simulate_creates_no_directory(tmp_path, perturb):
+    r = run("simulate", *POINT, "--perturb", perturb, "--out", tmp_path / "a" / "b")
+    refused(r, "outside the model's range")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_simulate_into_a_file_path_is_refused_before_the_run(tmp_path):
+    (tmp_path / "f").write_text("x")
+    r = run("simulate", *POINT, "--out", tmp_path / "f" / "sub")
+    refused(r, "is not a directory")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
+
+
+def test_default_duration_is_capped_at_the_duration_limit(monkeypatch):
+    from slingstab import model, simulation
+
+    monkeypatch.setattr(simulation, "MAX_DURATION", 5.0)  # the default here is 16 v/g
+    res = simulation.simulate_response(model.Nondimensional(0.5, 2.0, 1.0, 1.0), {"delta": 1e-3})
+    assert res.duration == 5.0
+    assert any("capped" in w and "5 v/g" in w for w in res.warnings)
+
+
+def test_integration_work_is_bounded(monkeypatch):
+    from slingstab import model, simulation
+    from slingstab.errors import InputError
+
+    monkeypatch.setattr(simulation, "MAX_EVALUATIONS", 100)  # this run needs about 650
+    with pytest.raises(InputError, match="more than 100 steps"):
+        simulation.simulate_response(model.Nondimensional(0.5, 2.0, 1.0, 1.0), {"delta": 1e-3})

@@ -483,9 +483,10 @@ def simulate(
     check_stem(name, "--name")
     simulation.check_options(duration=duration, method=method, rtol=rtol, atol=atol,
                              time_scale=p.unit_time if veh is not None else 1.0)
-    directory = outputs.ensure_directory(out)  # only once every input is known to be good
+    outputs.check_directory(out)  # refused before the run, but created only after it succeeded
     res = simulation.simulate_response(p, pert, duration=duration, method=method, rtol=rtol, atol=atol,
                                        dimensional=veh is not None)
+    directory = outputs.ensure_directory(out)
     from . import timeplot
 
     fig = timeplot.response_figure(res)

@@ -44,6 +44,27 @@ def ensure_directory(directory) -> Path:
     return d
 
 
+def check_directory(directory) -> Path:
+    """Refuse ``directory`` as :func:`ensure_directory` would, without creating anything.
+
+    The nearest existing ancestor must be a writable directory; used before a run's
+    work, so that a refused run leaves no new directory behind.
+    """
+    d = Path(directory)
+    if d.exists() and not d.is_dir():
+        raise InputError(f"output path {str(d)!r} is not a directory")
+    probe = d
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    probe = probe if str(probe) else Path(".")
+    if not probe.is_dir():
+        raise InputError(f"cannot create output directory {str(d)!r}: {str(probe)!r} is not a directory")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        what = "output directory" if probe == d else f"directory {str(probe)!r} (for {str(d)!r})"
+        raise InputError(f"{what} is not writable")
+    return d
+
+
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)

@@ -222,8 +222,9 @@ ATOL_RANGE = (1e-20, 1e-2)
 MAX_DURATION = 1e4
 #: Shortest run [v/g]: the matrix pencil needs some motion to measure.
 MIN_DURATION = 1e-3
-#: Right-hand-side evaluations after which a run is stopped (bounds stiff or ill-posed runs).
-MAX_EVALUATIONS = 2_000_000
+#: Right-hand-side evaluations after which a run is refused: bounds stiff or ill-posed runs to
+#: seconds (~0.2 ms each on a loaded machine); runs in the paper's range need about 1 000.
+MAX_EVALUATIONS = 100_000
 
 
 def check_options(*, duration=None, method="DOP853", rtol=1e-10, atol=1e-12, time_scale=1.0):
@@ -418,6 +419,10 @@ def simulate_response(
                         f"|λ|); the measured rate may show nonlinear effects: try a perturbation below {0.1 * limit:.2g}")
     if duration is None:
         T = default_duration(sub_mode[1].eigenvalue, sub_mode[3], target=measurement_window(limit, size))
+        if T > MAX_DURATION:  # the same bound as --duration: capped, and said so
+            warnings.append(f"the default duration ({T * time_scale:.4g} {'s' if dimensional else 'v/g'}) "
+                            f"exceeds the limit of {MAX_DURATION:g} v/g; capped at it")
+            T = MAX_DURATION
     else:
         if not (math.isfinite(duration) and duration > 0):
             raise InputError(f"--duration must be a finite number > 0 (got {duration:g})")
