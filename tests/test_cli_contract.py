@@ -541,19 +541,20 @@ def test_sweep_refuses_before_allocating(tmp_path, args, fragment):
 
 
 def test_too_large_second_chart_is_refused_before_the_first_is_written(tmp_path):
-    big = _chart0(name="small") + textwrap.dedent("""\
+    big = _chart0(name="small") + textwrap.indent(textwrap.dedent("""\
           - name: big
-            kind: growth-rate
+            kind: stability-region
+            subsystem: combined
             grid:
               mass_ratio: {start: 0.05, stop: 3, num: 4000}
               length: {start: 0.5, stop: 20, num: 4000}
               drag_weight: [0.5, 1, 1.5, 2, 2.5, 3, 3.5, 4, 4.5, 5, 5.5, 6]
               ballistic_ratio: 1
-        """)
+        """), "  ")
     path = tmp_path / "c.yaml"
     path.write_text(big)
     limit_gib = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**31
-    if 4000 * 4000 * 12 * 11 / 2**30 <= limit_gib:
+    if 4000 * 4000 * 12 * (3 + 8 * 10) / 2**30 <= limit_gib:  # three verdicts and ten float fields a point
         pytest.skip("this machine has the memory for the big chart")
     for command in ("validate", "chart"):
         r = run(command, path, out_dir_option(), tmp_path / "out") if command == "chart" else run(command, path)
