@@ -556,8 +556,11 @@ def _names(exc) -> set:
 
 def _say(text: str) -> None:
     """One line on stderr; a closed stderr is not worth a second failure."""
+    line = f"slingstab: {' '.join(text.split())}"
     try:
-        print(f"slingstab: {' '.join(text.split())}", file=sys.stderr, flush=True)
+        print(line, file=sys.stderr, flush=True)
+    except UnicodeEncodeError:  # an ASCII-only stderr (PYTHONIOENCODING=ascii): escape, do not lose the line
+        _say_raw(line.encode("ascii", "backslashreplace").decode("ascii"))
     except (OSError, ValueError):
         pass
 
