@@ -9,7 +9,7 @@ from slingstab import config
 
 def test_paper_config_writes_all_files(tmp_path, run_cli):
     out = tmp_path / "tmp"
-    code, stdout, err = run_cli("chart", ROOT / "configs" / "paper.yaml", "--out", out)
+    code, stdout, err = run_cli("chart", ROOT / "configs" / "paper.yaml", "--out-dir", out)
     assert code == 0, err
     names = ["fig2a", "fig2b", "fig3", "fig5a", "fig5b"]
     expected = {f"{n}.{ext}" for n in names for ext in ("png", "csv", "yaml")}
@@ -52,7 +52,7 @@ def test_output_is_byte_stable(tmp_path, run_cli):
     path = tmp_path / "small.yaml"
     path.write_text(SMALL)
     for d in ("a", "b"):
-        code, _, err = run_cli("chart", path, "--out", tmp_path / d, "-q")
+        code, _, err = run_cli("chart", path, "--out-dir", tmp_path / d, "-q")
         assert code == 0, err
     for name in ("small.png", "small.svg", "speed.svg", "small.csv", "speed.csv"):
         assert (tmp_path / "a" / name).read_bytes() == (tmp_path / "b" / name).read_bytes(), name

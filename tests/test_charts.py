@@ -9,8 +9,9 @@ import pytest
 from slingstab import charts, sweep, vehicle
 from slingstab.pipeline import REGION_FIELDS
 
+# the baselines fix their own resolution, so they stay comparable whatever the default dpi
 COMPARE = dict(baseline_dir="baseline", style=str(charts.STYLE), tolerance=2,
-               savefig_kwargs={"metadata": {"Software": None}})
+               savefig_kwargs={"metadata": {"Software": None}, "dpi": 120})
 
 
 @pytest.mark.mpl_image_compare(filename="region_lateral.png", **COMPARE)

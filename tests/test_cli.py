@@ -31,7 +31,7 @@ def test_ch54_text_and_json(capsys):
     assert d["mass_ratio"] == pytest.approx(46.6 / 620) and d["drag_weight"] == 1.54
     assert d["ballistic_ratio"] == 1.0
     assert d["asymptote_ft"] == pytest.approx(8224, rel=1e-3)
-    assert d["drag_weight_from_area"] == pytest.approx(1.445, abs=0.005)
+    assert d["inputs"]["drag_weight_from_area"] == pytest.approx(1.445, abs=0.005)
 
 
 def test_ch54_with_helicopter_drag_area_reports_b_and_both_lengths(capsys):
@@ -42,8 +42,8 @@ def test_ch54_with_helicopter_drag_area_reports_b_and_both_lengths(capsys):
     kh = 0.5 * 1.225 * 50 * FOOT**2
     kl = 1.54 * 46.6 * SLUG * 9.80665 / (100 * KNOT) ** 2
     assert d["ballistic_ratio"] == pytest.approx((kh / 620) / (kl / 46.6))
-    assert d["critical_length_longitudinal"] < d["critical_length"]  # b < 1: longitudinal first
-    assert d["governed_by"] == "longitudinal"
+    assert d["longitudinal"]["critical_length"] < d["lateral"]["critical_length"]  # b < 1: longitudinal first
+    assert d["governing"] == "longitudinal" and d["critical_length"] == d["longitudinal"]["critical_length"]
     code, out, _ = run(capsys, "critical-length", "--ch54", "--helicopter-drag-area", "50ft^2")
     assert "b = 0.0" in out and "longitudinal, b ≠ 1" in out
 

@@ -57,7 +57,7 @@ def test_config_errors_are_located_and_write_nothing(tmp_path, run_cli, n, old, 
     path = tmp_path / "bad.yaml"
     path.write_text(replace_nth(GOOD, old, new, n))
     out = tmp_path / "out"
-    for command in (("validate", path), ("chart", path, "--out", out)):
+    for command in (("validate", path), ("chart", path, "--out-dir", out)):
         code, stdout, err = run_cli(*command)
         assert code == 2
         assert err.count("\n") == 1 and "Traceback" not in err

@@ -17,7 +17,7 @@ from test_config import GOOD
 
 def check_refused(run_cli, tmp_path, path, fragment):
     out = tmp_path / "out"
-    for command in (("validate", path), ("chart", path, "--out", out)):
+    for command in (("validate", path), ("chart", path, "--out-dir", out)):
         code, stdout, err = run_cli(*command)
         assert code == 2, err
         assert err.count("\n") == 1 and "Traceback" not in err, err
@@ -133,7 +133,8 @@ def test_generated_bad_configs_never_trace_back(tmp_path, run_cli, edits):
     code, out, err = run_cli("validate", path)
     assert code in (0, 2), err
     if code == 2:
-        assert err.count("\n") == 1 and err.startswith("slingstab: error: gen.yaml"), err
+        # validate lists every error, one line each
+        assert all(line.startswith("slingstab: error: gen.yaml") for line in err.splitlines()), err
         assert "Traceback" not in err and "internal error" not in err
 
 
@@ -157,7 +158,7 @@ def test_sweep_rejects_impossible_parameters(tmp_path, run_cli, flag, value):
     args = {"--mass-ratio": "0.1:2:5", "--length": "1:5:5", "--drag-weight": "1", "--ballistic-ratio": "1"}
     args[flag] = value
     out = tmp_path / "g.csv"
-    code, _, err = run_cli("sweep", *[x for kv in args.items() for x in kv], "--out", out)
+    code, _, err = run_cli("sweep", *[x for kv in args.items() for x in kv], "--output", out)
     assert code == 2 and err.count("\n") == 1 and flag in err, err
     assert not out.exists()
 
@@ -166,7 +167,7 @@ def test_grid_too_large_is_refused_up_front_with_its_size(tmp_path, run_cli):
     out = tmp_path / "g.csv"
     t0 = time.process_time()
     code, _, err = run_cli("sweep", "--mass-ratio", "0.1:2:100000", "--length", "1:5:100000", "--drag-weight",
-                           "0.1:3:100000", "--out", out)
+                           "0.1:3:100000", "--output", out)
     assert code == 2 and "points needs" in err and "GiB" in err and err.count("\n") == 1, err
     assert "1,000,000,000,000,000" in err
     assert not out.exists()
@@ -190,7 +191,7 @@ def test_failed_chart_run_keeps_previous_outputs(tmp_path, run_cli, monkeypatch)
     cfg = tmp_path / "good.yaml"
     cfg.write_text(GOOD)
     out = tmp_path / "out"
-    code, _, err = run_cli("chart", cfg, "--out", out, "--quiet")
+    code, _, err = run_cli("chart", cfg, "--out-dir", out, "--quiet")
     assert code == 0, err
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     assert {"lon.png", "lon.csv", "lon.yaml", "lat.png", "lat.csv", "lat.yaml"} <= set(before)
@@ -207,7 +208,7 @@ def test_failed_chart_run_keeps_previous_outputs(tmp_path, run_cli, monkeypatch)
         return real(*args, **kwargs)
 
     monkeypatch.setattr(charts, "stability_region_plot", failing)
-    code, _, err = run_cli("chart", cfg, "--out", out, "--quiet")
+    code, _, err = run_cli("chart", cfg, "--out-dir", out, "--quiet")
     assert code == 130 and "interrupted" in err
     after = {p.name: p.read_bytes() for p in out.iterdir()}
     assert set(after) == set(before)  # no temporary or truncated files
@@ -220,10 +221,10 @@ def test_unwritable_output_directory_is_a_clear_error(tmp_path, run_cli):
     cfg.write_text(GOOD)
     blocker = tmp_path / "file"
     blocker.write_text("x")
-    code, _, err = run_cli("chart", cfg, "--out", blocker / "sub")
+    code, _, err = run_cli("chart", cfg, "--out-dir", blocker / "sub")
     assert code == 2 and err.count("\n") == 1 and "output directory" in err, err
     code, _, err = run_cli("sweep", "--mass-ratio", "0.1:1:3", "--length", "1", "--drag-weight", "1",
-                           "--out", blocker / "sub" / "g.csv")
+                           "--output", blocker / "sub" / "g.csv")
     assert code == 2 and err.count("\n") == 1 and "output directory" in err, err
 
 
@@ -232,7 +233,7 @@ def test_ctrl_c_during_a_long_sweep_exits_promptly_and_leaves_no_files(tmp_path)
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
     proc = subprocess.Popen(
         [sys.executable, "-m", "slingstab.cli", "sweep", "--mass-ratio", "0.05:3:400", "--length", "0.5:30:400",
-         "--drag-weight", "0.1:3:100", "--ballistic-ratio", "0.2:5:10", "--engine", "hurwitz", "--out", str(out)],
+         "--drag-weight", "0.1:3:100", "--ballistic-ratio", "0.2:5:10", "--engine", "hurwitz", "--output", str(out)],
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
     first = proc.stderr.readline()  # the sweep has started once it says so
     assert first.startswith("sweeping 160,000,000 points"), first

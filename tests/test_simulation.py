@@ -180,20 +180,20 @@ def run_cli(args, capsys):
     [
         (["--perturb", "eps=0.1"], "unknown perturbation 'eps'"),
         (["--perturb", "delta=abc"], "'abc' is not a number"),
-        (["--perturb", "delta=0.01", "--method", "Euler"], "unknown integration method"),
+        (["--perturb", "delta=0.01", "--method", "Euler"], "'Euler' is not one of 'DOP853'"),
         (["--perturb", "delta=0.01", "--rtol", "-1"], "--rtol must be"),
     ],
 )
 def test_cli_bad_input_is_one_line_exit_2(args, message, capsys, tmp_path):
     code, out, err = run_cli(["simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1",
-                              "--out", str(tmp_path), *args], capsys)
+                              "--out-dir", str(tmp_path), *args], capsys)
     assert code == 2
     assert err.count("\n") == 1 and message in err and "Traceback" not in err
 
 
 def test_cli_json_files_and_slack_warning(capsys, tmp_path):
     code, out, err = run_cli(["simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "0.3",
-                              "--perturb", "delta=1.5", "--duration", "5", "--out", str(tmp_path),
+                              "--perturb", "delta=1.5", "--duration", "5", "--out-dir", str(tmp_path),
                               "--name", "slack", "--json"], capsys)
     assert code == 0
     data = json.loads(out)
@@ -207,14 +207,14 @@ def test_cli_json_files_and_slack_warning(capsys, tmp_path):
 
 def test_cli_dimensional_units(capsys, tmp_path):
     code, out, err = run_cli(["simulate", "--ch54", "--tether", "200ft", "--perturb", "epsilon=0.001",
-                              "--out", str(tmp_path), "--json"], capsys)
+                              "--out-dir", str(tmp_path), "--json"], capsys)
     assert code == 0 and err == ""
     data = json.loads(out)
     p = ch54(200.0)
     lam = dominant(p.params, "lateral") / p.unit_time
     assert data["time_unit"] == "s" and data["subsystem"] == "lateral" and data["slack"] is False
     assert data["predicted"]["real"] == pytest.approx(lam.real, rel=1e-12)
-    assert data["measured"]["rate"] == pytest.approx(lam.real, rel=TOL)
-    assert data["measured"]["frequency"] == pytest.approx(lam.imag, rel=TOL)
+    assert data["measured"]["real"] == pytest.approx(lam.real, rel=TOL)
+    assert data["measured"]["imag"] == pytest.approx(lam.imag, rel=TOL)
     header = (tmp_path / "simulate.csv").read_text().splitlines()[0]
     assert "time_s" in header and "load_x_rel_ft" in header

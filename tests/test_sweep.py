@@ -35,7 +35,7 @@ def _read(path):
 def test_sweep_csv_agrees_with_modes_json(tmp_path, run_cli, modes_json):
     out = tmp_path / "grid.csv"
     code, _, err = run_cli("sweep", "--mass-ratio", "0.3:2.7:4", "--length", "0.5:12:4", "--drag-weight", "1.0",
-                           "--ballistic-ratio", "0.7", "--out", out)
+                           "--ballistic-ratio", "0.7", "--output", out)
     assert code == 0, err
     rows = _read(out)
     assert len(rows) == 16
@@ -56,7 +56,7 @@ def test_longitudinal_static_boundary_is_eq13_for_b1(tmp_path, run_cli, m, dw):
     lc = float(analytic.critical_length(m, dw))
     out = tmp_path / "g.csv"
     code, _, err = run_cli("sweep", "--mass-ratio", m, "--length", f"{lc / 2}:{2 * lc}:300", "--drag-weight", dw,
-                           "--out", out)
+                           "--output", out)
     assert code == 0, err
     rows = _read(out)
     verdicts = [r["longitudinal"] for r in rows]
@@ -79,7 +79,7 @@ def test_fig3_value_and_ch54_numbers():
 @pytest.mark.parametrize("text", ["0.1:3", "a:b:3", "1:2:x", "1:2:3:cubic", "0:2:3:log"])
 def test_bad_range_is_one_line(run_cli, text, tmp_path):
     code, _, err = run_cli("sweep", "--mass-ratio", text, "--length", "1", "--drag-weight", "1",
-                           "--out", tmp_path / "x.csv")
+                           "--output", tmp_path / "x.csv")
     assert code == 2 and err.count("\n") == 1 and err.startswith("slingstab: error: --mass-ratio")
     assert not (tmp_path / "x.csv").exists()
 

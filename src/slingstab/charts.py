@@ -1,8 +1,9 @@
 """Figures (matplotlib object API, Agg; no pyplot global state, no physics).
 
 Every function takes data computed by :mod:`slingstab.sweep` and returns a
-:class:`matplotlib.figure.Figure`; :func:`save` writes it with metadata
-stripped so that the same input gives byte-identical PNG and SVG.
+:class:`matplotlib.figure.Figure`; :func:`save` writes it at :data:`DPI` with
+the slingstab version as its creator and no dates, so that the same input
+gives byte-identical PNG and SVG.
 """
 from __future__ import annotations
 
@@ -57,20 +58,34 @@ def style():
     return matplotlib.rc_context(fname=str(STYLE))
 
 
+#: Default raster resolution of saved figures [dpi]: sharp enough for a paper.
+DPI = 200
+
+
 def _metadata(fmt):
+    """The slingstab version as the file's creator; no dates, so that output is byte-stable."""
+    from . import __version__
+
+    creator = f"slingstab {__version__}"
     return {
-        "png": {"Software": None},
-        "svg": {"Date": None, "Creator": None},
-        "pdf": {"Creator": None, "Producer": None, "CreationDate": None},
+        "png": {"Software": creator},
+        "svg": {"Date": None, "Creator": creator},
+        "pdf": {"Creator": creator, "Producer": None, "CreationDate": None},
     }[fmt]
 
 
-def save(fig: Figure, path) -> Path:
-    """Atomically save ``fig`` (format from the suffix) with volatile metadata removed."""
+def save(fig: Figure, path, dpi: int | None = None) -> Path:
+    """Atomically save ``fig`` (format from the suffix) with the version in its metadata and no dates.
+
+    Parameters
+    ----------
+    dpi : int, optional
+        Raster resolution [dots per inch]; default :data:`DPI`.
+    """
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower()
     with style():
-        return outputs.save_figure(fig, path, metadata=_metadata(fmt))
+        return outputs.save_figure(fig, path, metadata=_metadata(fmt), dpi=dpi or DPI)
 
 
 def _fmt(x) -> str:

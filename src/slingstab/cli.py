@@ -2,42 +2,169 @@
 
 Every command funnels bad input into :class:`slingstab.errors.InputError`,
 which :func:`main` prints as one line with exit code 2.
+
+Conventions (README "Command line"): commands that write files take
+``--out-dir/-o DIR`` (several files) or ``--output FILE`` (one file, ``-`` for
+stdout), print the paths they wrote on stdout, one per line, and their status
+on stderr (silenced by ``-q``).  ``--json`` documents are built from the
+pydantic models of :mod:`slingstab.schemas`.  Exit codes: 0 done, 1 unstable
+(only with ``--fail-if-unstable``), 2 refused input, 130 interrupted (128 +
+the signal number for other signals).
 """
 from __future__ import annotations
 
-import json
+import functools
+import inspect
 import math
 import os
 import sys
-from typing import Optional
+from enum import Enum
+from typing import Annotated, Optional
 
 import typer
 
+from . import __version__
 from .errors import InputError
+
+EXIT_UNSTABLE = 1
+EPILOG = ("Exit codes: 0 done; 1 unstable (only with --fail-if-unstable); 2 refused input; "
+          "130 interrupted (128 + signal). Run 'slingstab COMMAND -h' for a command's options.")
 
 app = typer.Typer(
     name="slingstab",
     help="Stability of a helicopter with a slung load (Cliff & Bailey, J. Aircraft 12(10), 1975).",
-    add_completion=False,
-    no_args_is_help=True,
+    epilog=EPILOG,
+    add_completion=True,
+    no_args_is_help=False,  # the root callback prints the usual help instead of an error line
     pretty_exceptions_enable=False,
     rich_markup_mode=None,  # plain help: rich's formatter costs ~0.1 s of start-up
+    context_settings={"help_option_names": ["-h", "--help"]},
 )
 
-# Options shared by the point commands --------------------------------------
-MassRatio = typer.Option(None, "--mass-ratio", help="m̂ = m/M, load over helicopter mass.")
-Length = typer.Option(None, "--length", help="ℓ̂ = ℓ g / v², dimensionless tether length.")
-DragWeight = typer.Option(None, "--drag-weight", help="D/W = tan θe of the load.")
-Ballistic = typer.Option(None, "--ballistic-ratio", "-b", help="b = (K_H/M)/(K_L/m); 1 if not given.")
-HeliMass = typer.Option(None, "--helicopter-mass", help="M with a unit, e.g. 620slug.")
-LoadMass = typer.Option(None, "--load-mass", help="m with a unit, e.g. 46.6slug.")
-Speed = typer.Option(None, "--speed", help="Airspeed with a unit, e.g. 100kt.")
-Tether = typer.Option(None, "--tether", help="Tether length with a unit, e.g. 200ft.")
-LoadArea = typer.Option(None, "--load-drag-area", help="Load drag area C_D·S, e.g. 64ft^2.")
-HeliArea = typer.Option(None, "--helicopter-drag-area", help="Helicopter drag area f, e.g. 50ft^2 (gives b).")
-Density = typer.Option(None, "--air-density", help="Air density, default sea-level ISA (1.225 kg/m^3).")
-Ch54 = typer.Option(False, "--ch54", help="The paper's CH-54 with an empty conex box at 100 kt.")
-Json = typer.Option(False, "--json", help="Print one JSON object instead of text.")
+
+def _version(value: bool):
+    if value:
+        print(f"slingstab {__version__}")
+        raise typer.Exit(0)
+
+
+@app.callback(invoke_without_command=True)
+def _root(
+    ctx: typer.Context,
+    version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True,
+                                          help="Print the version and exit.")] = False,
+):
+    if ctx.invoked_subcommand is None:
+        print(ctx.get_help())
+        raise typer.Exit(0)
+
+
+# --------------------------------------------------------------------------
+# Choices
+# --------------------------------------------------------------------------
+class Engine(str, Enum):
+    auto = "auto"
+    compiled = "compiled"
+    hurwitz = "hurwitz"
+    eig = "eig"
+
+
+class Method(str, Enum):
+    DOP853 = "DOP853"
+    RK45 = "RK45"
+    RK23 = "RK23"
+    Radau = "Radau"
+    BDF = "BDF"
+    LSODA = "LSODA"
+
+
+class SchemaName(str, Enum):
+    config = "config"
+    modes = "modes"
+    critical_length = "critical-length"
+    simulate = "simulate"
+
+
+class ExampleName(str, Enum):
+    paper = "paper"
+    ch54 = "ch54"
+    general_b = "general-b"
+
+
+FIGURE_FORMATS = ("png", "svg", "pdf")
+
+# --------------------------------------------------------------------------
+# Options shared by the point commands (modes, critical-length, simulate).
+# Declared once; ``POINT_OPTIONS`` adds them all to each point command, so a
+# new shared option is one entry there (and its use in ``resolve_point``).
+# --------------------------------------------------------------------------
+Q = "QUANTITY"
+MassRatioOpt = Annotated[Optional[float], typer.Option("--mass-ratio", metavar="NUMBER",
+                                                       help="m̂ = m/M, load over helicopter mass.")]
+LengthOpt = Annotated[Optional[float], typer.Option("--length", metavar="NUMBER",
+                                                    help="ℓ̂ = ℓ g / v², dimensionless tether length.")]
+DragWeightOpt = Annotated[Optional[float], typer.Option("--drag-weight", metavar="NUMBER",
+                                                        help="D/W = tan θe of the load.")]
+BallisticOpt = Annotated[Optional[float], typer.Option("--ballistic-ratio", "-b", metavar="NUMBER",
+                                                       help="b = (K_H/M)/(K_L/m); 1 if not given.")]
+HeliMassOpt = Annotated[Optional[str], typer.Option("--helicopter-mass", metavar=Q, help="M, e.g. 620slug.")]
+LoadMassOpt = Annotated[Optional[str], typer.Option("--load-mass", metavar=Q, help="m, e.g. 46.6slug.")]
+SpeedOpt = Annotated[Optional[str], typer.Option("--speed", metavar=Q, help="Airspeed v, e.g. 100kt.")]
+TetherOpt = Annotated[Optional[str], typer.Option("--tether", metavar=Q, help="Tether length ℓ, e.g. 200ft.")]
+LoadAreaOpt = Annotated[Optional[str], typer.Option("--load-drag-area", metavar=Q,
+                                                    help="Load drag area C_D·S, e.g. 64ft^2.")]
+HeliAreaOpt = Annotated[Optional[str], typer.Option("--helicopter-drag-area", metavar=Q,
+                                                    help="Helicopter drag area f, e.g. 50ft^2 (gives b).")]
+DensityOpt = Annotated[Optional[str], typer.Option("--air-density", metavar=Q,
+                                                   help="Air density, default sea-level ISA (1.225 kg/m^3).")]
+Ch54Opt = Annotated[bool, typer.Option("--ch54", help="The paper's CH-54 with an empty conex box at 100 kt.")]
+
+#: name -> (annotated type, default) of every point option, in help order
+POINT_OPTIONS = {
+    "mass_ratio": (MassRatioOpt, None),
+    "length": (LengthOpt, None),
+    "drag_weight": (DragWeightOpt, None),
+    "ballistic_ratio": (BallisticOpt, None),
+    "helicopter_mass": (HeliMassOpt, None),
+    "load_mass": (LoadMassOpt, None),
+    "speed": (SpeedOpt, None),
+    "tether": (TetherOpt, None),
+    "load_drag_area": (LoadAreaOpt, None),
+    "helicopter_drag_area": (HeliAreaOpt, None),
+    "air_density": (DensityOpt, None),
+    "ch54": (Ch54Opt, False),
+}
+
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON document (see 'slingstab schema').")]
+FailOpt = Annotated[bool, typer.Option("--fail-if-unstable", help="Exit with code 1 when the verdict is unstable.")]
+QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No status on stderr (errors and warnings remain).")]
+OutDirOpt = Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="Directory for the files written.")]
+FormatOpt = Annotated[Optional[str], typer.Option(
+    "--format", metavar="FMT[,FMT]", help="Figure formats, comma-separated: png, svg, pdf (overrides the config).")]
+DpiOpt = Annotated[Optional[int], typer.Option("--dpi", min=1, max=2400, metavar="DPI",
+                                               help="Raster resolution of PNG figures (default 200).")]
+
+
+def point_command(name=None, *, short_help):
+    """Register ``fn(point, **other)`` as a command taking every option of :data:`POINT_OPTIONS`."""
+
+    def register(fn):
+        own = [p for n, p in inspect.signature(fn, eval_str=True).parameters.items() if n != "point"]
+        shared = [inspect.Parameter(n, inspect.Parameter.KEYWORD_ONLY, annotation=t, default=d)
+                  for n, (t, d) in POINT_OPTIONS.items()]
+
+        @functools.wraps(fn)
+        def command(**kwargs):
+            point = {n: kwargs.pop(n) for n in POINT_OPTIONS}
+            return fn(point, **kwargs)
+
+        del command.__wrapped__  # typer must see the combined signature below, not fn's
+        params = shared + [p.replace(kind=inspect.Parameter.KEYWORD_ONLY) for p in own]
+        command.__signature__ = inspect.Signature(params)
+        command.__annotations__ = {p.name: p.annotation for p in params}
+        return app.command(name, short_help=short_help)(command)
+
+    return register
 
 
 def _check(name, value, *, allow_zero=False):
@@ -46,6 +173,25 @@ def _check(name, value, *, allow_zero=False):
     ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0)
     if not ok:
         raise InputError(f"--{name} must be a finite number {'>= 0' if allow_zero else '> 0'} (got {value:g})")
+
+
+def _status(quiet, *lines):
+    """Status for people: stderr, unless ``-q``."""
+    if not quiet:
+        for line in lines:
+            print(line, file=sys.stderr)
+
+
+def _formats(text):
+    """``"png,svg"`` -> ("png", "svg"); None stays None (the config decides)."""
+    if text is None:
+        return None
+    fmts = tuple(dict.fromkeys(f.strip().lower() for f in text.split(",") if f.strip()))
+    bad = [f for f in fmts if f not in FIGURE_FORMATS]
+    if bad or not fmts:
+        raise InputError(f"--format: {', '.join(map(repr, bad)) or 'nothing given'}: "
+                         f"choose from {', '.join(FIGURE_FORMATS)}")
+    return fmts
 
 
 def resolve_point(
@@ -112,125 +258,180 @@ def resolve_point(
     return p, None
 
 
-@app.command()
-def modes(
-    mass_ratio: Optional[float] = MassRatio, length: Optional[float] = Length,
-    drag_weight: Optional[float] = DragWeight, ballistic_ratio: Optional[float] = Ballistic,
-    helicopter_mass: Optional[str] = HeliMass, load_mass: Optional[str] = LoadMass, speed: Optional[str] = Speed,
-    tether: Optional[str] = Tether, load_drag_area: Optional[str] = LoadArea,
-    helicopter_drag_area: Optional[str] = HeliArea, air_density: Optional[str] = Density,
-    ch54: bool = Ch54, as_json: bool = Json,
-):
-    """Eigenvalues, damping, frequencies, mode shapes and verdicts at one point."""
-    p, veh = resolve_point(**{k: v for k, v in locals().items() if k != "as_json"})
-    from . import report, stability
 
-    lon, lat = stability.modes(*p.params)
-    scale, unit = (p.unit_time, "s") if veh is not None else (1.0, "v/g")
-    out = {
-        "parameters": report.parameters_dict(p),
-        "time_unit": unit,
-        "longitudinal": report.modes_dict(lon, scale),
-        "lateral": report.modes_dict(lat, scale),
-    }
-    combined = stability.combine(lon.verdict, lat.verdict)
-    out["stable"] = bool(combined == stability.STABLE)
-    out["instability"] = stability.instability_kinds(combined)
-    out["verdict"] = stability.verdict_name(combined)
-    if as_json:
-        print(json.dumps(out, indent=2))
-        return
+def _time_units(p, veh):
+    """(time scale [s] of one output unit, its name): seconds with dimensional inputs, else v/g."""
+    return (p.unit_time, "s") if veh is not None else (1.0, "v/g")
+
+
+def _print_point_header(p, veh):
+    from . import report
+
     print(report.parameters_text(p))
     if veh is not None:
         print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
-    print()
-    print(report.modes_table("Longitudinal", out["longitudinal"], unit))
-    print()
-    print(report.modes_table("Lateral", out["lateral"], unit))
-    print()
-    kinds = " and ".join(out["instability"])
-    print(f"vehicle: {'UNSTABLE (' + kinds + ')' if kinds else out['verdict'].upper()}")
 
 
-@app.command("critical-length")
-def critical_length(
-    mass_ratio: Optional[float] = MassRatio, drag_weight: Optional[float] = DragWeight,
-    ballistic_ratio: Optional[float] = Ballistic, helicopter_mass: Optional[str] = HeliMass,
-    load_mass: Optional[str] = LoadMass, speed: Optional[str] = Speed, load_drag_area: Optional[str] = LoadArea,
-    helicopter_drag_area: Optional[str] = HeliArea, air_density: Optional[str] = Density,
-    ch54: bool = Ch54, as_json: bool = Json,
+@point_command(short_help="Eigenvalues, damping, frequencies, mode shapes and verdicts at one point.")
+def modes(
+    point,
+    matrices: Annotated[bool, typer.Option("--matrices", help="Add the longitudinal and lateral state matrices "
+                                                              "(JSON and text).")] = False,
+    as_json: JsonOpt = False,
+    fail_if_unstable: FailOpt = False,
 ):
-    """Longest tether for static stability, Eqs. (13), (17), (18) and the b ≠ 1 boundary."""
-    p, veh = resolve_point(**{k: v for k, v in locals().items() if k != "as_json"}, need_length=False)
-    from . import analytic
+    """Eigenvalues, damping, frequencies, mode shapes and verdicts at one point (a damp()-style table).
+
+    Give either the four nondimensional numbers or dimensional inputs with units (then times are in seconds).
+    """
+    p, veh = resolve_point(**point)
+    from . import report, schemas, stability
+
+    lon, lat = stability.modes(*p.params)
+    scale, unit = _time_units(p, veh)
+    combined = stability.combine(lon.verdict, lat.verdict)
+    doc = schemas.ModesDocument(
+        parameters=report.parameters_dict(p),
+        time_unit=unit,
+        v_over_g_s=p.unit_time if veh is not None else None,
+        inputs=report.inputs_dict(veh, p),
+        longitudinal=report.modes_dict(lon, scale, matrix=matrices),
+        lateral=report.modes_dict(lat, scale, matrix=matrices),
+        stable=bool(combined == stability.STABLE),
+        instability=stability.instability_kinds(combined),
+        verdict=stability.verdict_name(combined),
+    )
+    if as_json:
+        print(doc.dump())
+    else:
+        _print_point_header(p, veh)
+        for title, sub in (("Longitudinal", doc.longitudinal), ("Lateral", doc.lateral)):
+            print()
+            print(report.modes_table(title, sub.model_dump(), unit))
+            if matrices:
+                print(f"state matrix A [1/{unit}], x' = A x, x = [{', '.join(sub.states)}]:")
+                for row in sub.matrix:
+                    print("  " + "  ".join(f"{a:+12.6g}" for a in row))
+        print()
+        kinds = " and ".join(doc.instability)
+        print(f"vehicle: {'UNSTABLE (' + kinds + ')' if kinds else doc.verdict.upper()}")
+    if fail_if_unstable and doc.instability:
+        raise typer.Exit(EXIT_UNSTABLE)
+
+
+EQ_LATERAL = "Eq. (13) = Eq. (17); dimensional Eq. (18)"
+EQ_LON_B1 = "Eq. (13) (b = 1: the longitudinal and lateral static boundaries coincide)"
+EQ_LON = "b ≠ 1 longitudinal static boundary (1+m̂)(b+m̂)/(m̂ sinθe tanθe (m̂ + cos²θe + b sin²θe))"
+
+
+@point_command("critical-length", short_help="Longest tether for static stability, Eqs. (13), (17), (18), b ≠ 1.")
+def critical_length(point, as_json: JsonOpt = False, fail_if_unstable: Annotated[bool, typer.Option(
+        "--fail-if-unstable", help="With --tether or --length: exit with code 1 when that tether is unstable "
+                                   "(static or dynamic verdict at that length).")] = False):
+    """Longest tether for static stability: the shorter (governing) of the lateral boundary, Eqs. (13), (17),
+    (18), and the longitudinal one (the same for b = 1).
+
+    With --tether or --length, also the verdict at that length.
+    """
+    p, veh = resolve_point(**point, need_length=False)
+    from . import analytic, report, schemas, stability
 
     if p.drag_weight == 0:
         raise InputError("D/W = 0 (Case II) has no critical length: the pendulum is neutrally stable at any length")
+    has_length = not math.isnan(p.length)
+    if fail_if_unstable and not has_length:
+        raise InputError("--fail-if-unstable needs a tether length (--tether or --length) to judge")
     lat = float(analytic.critical_length(p.mass_ratio, p.drag_weight))
     lon = float(analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio))
-    out = {
-        "mass_ratio": p.mass_ratio,
-        "drag_weight": p.drag_weight,
-        "theta_e_deg": math.degrees(math.atan(p.drag_weight)),
-        "ballistic_ratio": p.ballistic_ratio,
-        "critical_length": lat,
-        "critical_length_longitudinal": lon,
-        "critical_length_governing": min(lat, lon),
-        "governed_by": "lateral" if lat <= lon else "longitudinal",
-        "asymptote": (1 + p.mass_ratio) / (p.mass_ratio * p.drag_weight),
-    }
-    if veh is not None:
-        from .vehicle import FOOT, KNOT
+    governing = "longitudinal" if lon < lat * (1 - 1e-12) else "lateral"  # b = 1: equal; lateral is Eq. (13)
+    unit = p.unit_length if veh is not None else None
+    from .vehicle import FOOT
 
-        unit = p.unit_length
-        asym = analytic.critical_length_asymptote(veh.helicopter_mass, veh.load_mass, veh.load_drag_constant)
-        eq18 = analytic.critical_length_dimensional(veh.helicopter_mass, veh.load_mass, veh.load_drag_constant,
-                                                    veh.speed, veh.gravity)
-        out.update(
-            {
-                "speed_kt": veh.speed / KNOT,
-                "speed_m_s": veh.speed,
-                "drag_weight_quoted": None if math.isnan(veh.drag_weight) else veh.drag_weight,
-                "drag_weight_from_area": None if math.isnan(veh.load_drag_area) else veh.drag_weight_from_area,
-                "drag_weight_source": "quoted" if not math.isnan(veh.drag_weight) else "drag area",
-                "ballistic_ratio_source": "helicopter drag area" if veh.helicopter_drag_constant is not None
-                and ballistic_ratio is None else ("given" if ballistic_ratio is not None else "assumed b = 1"),
-                "critical_length_ft": lat * unit / FOOT,
-                "critical_length_m": lat * unit,
-                "critical_length_eq18_ft": float(eq18) / FOOT,
-                "critical_length_longitudinal_ft": lon * unit / FOOT,
-                "critical_length_longitudinal_m": lon * unit,
-                "asymptote_ft": asym / FOOT,
-                "asymptote_m": asym,
-            }
-        )
+    def branch(value, equation):
+        return schemas.CriticalLengthBranch(
+            critical_length=value, equation=equation,
+            critical_length_ft=None if unit is None else value * unit / FOOT,
+            critical_length_m=None if unit is None else value * unit)
+
+    branches = {"lateral": branch(lat, EQ_LATERAL),
+                "longitudinal": branch(lon, EQ_LON_B1 if p.ballistic_ratio == 1 else EQ_LON)}
+    gov = branches[governing]
+    asymptote = (1 + p.mass_ratio) / (p.mass_ratio * p.drag_weight)
+    ballistic_given = point["ballistic_ratio"] is not None
+    if ballistic_given:
+        b_source = "given"
+    elif veh is not None and veh.helicopter_drag_constant is not None:
+        b_source = "helicopter drag area"
+    else:
+        b_source = "assumed b = 1"
+    verdict = None
+    if has_length:
+        lo_v, la_v, both = stability.verdicts(*p.params)
+        verdict = int(both)
+    doc = schemas.CriticalLengthDocument(
+        mass_ratio=p.mass_ratio, drag_weight=p.drag_weight,
+        theta_e_deg=math.degrees(math.atan(p.drag_weight)), ballistic_ratio=p.ballistic_ratio,
+        critical_length=gov.critical_length, critical_length_ft=gov.critical_length_ft,
+        critical_length_m=gov.critical_length_m, governing=governing,
+        longitudinal=branches["longitudinal"], lateral=branches["lateral"],
+        asymptote=asymptote,
+        asymptote_ft=None if unit is None else asymptote * unit / FOOT,
+        asymptote_m=None if unit is None else asymptote * unit,
+        drag_weight_source=None if veh is None else ("quoted" if not math.isnan(veh.drag_weight) else "drag area"),
+        ballistic_ratio_source=b_source,
+        inputs=report.inputs_dict(veh, p),
+        length=p.length if has_length else None,
+        within_critical_length=bool(p.length < gov.critical_length) if has_length else None,
+        stable=None if verdict is None else bool(verdict == stability.STABLE),
+        instability=None if verdict is None else stability.instability_kinds(verdict),
+        verdict=None if verdict is None else stability.verdict_name(verdict),
+    )
     if as_json:
-        print(json.dumps(out, indent=2))
-        return
+        print(doc.dump())
+    else:
+        _critical_length_text(doc, p, veh, ballistic_given)
+    if fail_if_unstable and doc.instability:
+        raise typer.Exit(EXIT_UNSTABLE)
+
+
+def _critical_length_text(doc, p, veh, ballistic_given):
+    """Text form of ``critical-length``: the governing (safe) length first."""
+    from .vehicle import FOOT
+
+    inputs = doc.inputs
     print(f"mass ratio m̂ = {p.mass_ratio:.5g}")
-    if veh is not None and out["drag_weight_from_area"] is not None and out["drag_weight_quoted"] is not None:
+    if inputs is not None and inputs.drag_weight_from_area is not None and inputs.drag_weight_quoted is not None:
         print(f"load D/W = {p.drag_weight:.4g} (quoted, used); from the drag area at ρ = {veh.air_density:.4g} kg/m³: "
-              f"{out['drag_weight_from_area']:.4g}")
+              f"{inputs.drag_weight_from_area:.4g}")
     else:
         print(f"load D/W = {p.drag_weight:.4g}")
-    print(f"trail angle θe = {out['theta_e_deg']:.2f}°")
-    src = f" ({out['ballistic_ratio_source']})" if veh is not None else ("" if ballistic_ratio else " (assumed)")
+    print(f"trail angle θe = {doc.theta_e_deg:.2f}°")
+    src = f" ({doc.ballistic_ratio_source})" if veh is not None else ("" if ballistic_given else " (assumed)")
     print(f"ballistic ratio b = {p.ballistic_ratio:.4g}{src}")
-    if veh is not None:
-        print(f"speed v = {out['speed_kt']:.4g} kt ({veh.speed:.4g} m/s); unit length v²/g = {p.unit_length / FOOT:.5g} ft")
-    rows = [("lateral, Eqs. (13)/(17)", lat, "critical_length"),
-            ("longitudinal" + (", Eq. (13)" if p.ballistic_ratio == 1 else ", b ≠ 1"), lon,
-             "critical_length_longitudinal")]
-    for label, value, key in rows:
-        line = f"critical length ({label}): ℓ̂c = {value:.4g}"
-        if veh is not None:
-            line += f" = {out[key + '_ft']:.5g} ft = {out[key + '_m']:.5g} m"
-        print(line)
-    print(f"governing: {out['governed_by']} (ℓ̂c = {out['critical_length_governing']:.4g})")
-    if veh is not None:
-        print(f"high-speed asymptote (M+m)/K_L, Eq. (18): {out['asymptote_ft']:.5g} ft = {out['asymptote_m']:.5g} m")
+    if inputs is not None:
+        print(f"speed v = {inputs.speed_kt:.4g} kt ({veh.speed:.4g} m/s); "
+              f"unit length v²/g = {p.unit_length / FOOT:.5g} ft")
+
+    def line(label, br):
+        text = f"ℓ̂c = {br.critical_length:.4g}"
+        if br.critical_length_ft is not None:
+            text += f" = {br.critical_length_ft:.5g} ft = {br.critical_length_m:.5g} m"
+        return f"{label}: {text}"
+
+    other = "lateral" if doc.governing == "longitudinal" else "longitudinal"
+    tags = {"lateral": "lateral, Eqs. (13)/(17)",
+            "longitudinal": "longitudinal" + (", Eq. (13)" if p.ballistic_ratio == 1 else ", b ≠ 1")}
+    both = " (b = 1: both subsystems)" if p.ballistic_ratio == 1 else ""
+    print(line(f"CRITICAL LENGTH (governing: {tags[doc.governing]}){both}", getattr(doc, doc.governing)))
+    print(line(f"  other boundary ({tags[other]})", getattr(doc, other)))
+    if doc.asymptote_ft is not None:
+        print(f"high-speed asymptote (M+m)/K_L, Eq. (18): {doc.asymptote_ft:.5g} ft = {doc.asymptote_m:.5g} m")
     else:
-        print(f"high-speed asymptote (M+m)/K_L, Eq. (18): ℓ̂ = {out['asymptote']:.4g} in units of v²/g at this speed")
+        print(f"high-speed asymptote (M+m)/K_L, Eq. (18): ℓ̂ = {doc.asymptote:.4g} in units of v²/g at this speed")
+    if doc.length is not None:
+        kinds = " and ".join(doc.instability)
+        print(f"at ℓ̂ = {doc.length:.4g}: {'within' if doc.within_critical_length else 'BEYOND'} the critical length; "
+              f"verdict {'UNSTABLE (' + kinds + ')' if kinds else doc.verdict}")
 
 
 # --------------------------------------------------------------------------
@@ -258,52 +459,86 @@ def _progress_bar(total_points):
     return bar()
 
 
-@app.command()
-def validate(config: str = typer.Argument(..., help="YAML config file.")):
-    """Check a chart config (schema, values, units) without running it."""
+def _load_config(path):
+    """Load and validate a config; every validation error is printed, one line each, then exit 2."""
     from . import config as cfg
 
-    conf, _ = cfg.load(config)
+    try:
+        return cfg.load(path)
+    except cfg.ConfigErrors as exc:
+        for message in exc.messages:
+            print(f"slingstab: error: {message}", file=sys.stderr)
+        raise typer.Exit(2) from None
+
+
+ConfigArg = Annotated[str, typer.Argument(metavar="CONFIG", help="YAML config file, e.g. configs/paper.yaml.")]
+
+
+@app.command(short_help="Check a chart config (schema, values, units) without running it; lists every error.")
+def validate(config: ConfigArg):
+    """Check a chart config (schema, values, units) without running it.
+
+    Every error is listed, one line each (file:line: field: problem), and the exit code is 2.
+    """
+    conf, _ = _load_config(config)
     kinds = ", ".join(f"{c.name} ({c.kind})" for c in conf.charts)
     print(f"{config}: OK, {len(conf.charts)} chart(s): {kinds}")
 
 
-@app.command()
+@app.command(short_help="Draw every chart of a config: figures, a CSV of the data and a config copy each.")
 def chart(
-    config: str = typer.Argument(..., help="YAML config file, e.g. configs/paper.yaml."),
-    out: str = typer.Option("outputs", "--out", "-o", help="Output directory."),
-    quiet: bool = typer.Option(False, "--quiet", "-q", help="Do not list the files written."),
+    config: ConfigArg,
+    out_dir: OutDirOpt = "outputs",
+    formats: FormatOpt = None,
+    dpi: DpiOpt = None,
+    quiet: QuietOpt = False,
 ):
-    """Draw every chart of a config: figures, a CSV of the plotted data and a config copy each."""
-    from . import config as cfg
-    from . import pipeline
+    """Draw every chart of a config: its figures, a CSV of the plotted data and a copy of its config.
 
-    conf, raw = cfg.load(config)  # validates every chart before anything is computed or written
+    The paths written go to stdout, one per line.
+    """
+    from . import outputs, pipeline
+
+    fmts = _formats(formats)
+    conf, raw = _load_config(config)  # validates every chart before anything is computed or written
+    outputs.ensure_directory(out_dir)
     sizes = [pipeline.grid_size(c) for c in conf.charts]
+    _status(quiet, f"{config}: {len(conf.charts)} chart(s) into {out_dir}/")
     with _progress_bar(sum(sizes)) as update:
         progress = None
         if update is not None:
             base = [sum(sizes[:i]) for i in range(len(sizes))]
             progress = lambda i, done, n: update(base[i] + done)  # noqa: E731
-        pipeline.run(conf, raw, out, progress=progress, log=None if quiet else print)
+        pipeline.run(conf, raw, out_dir, progress=progress, log=print, formats=fmts, dpi=dpi)
 
 
-RangeOpt = "a number (fixed) or start:stop:num[:log]"
+RangeHelp = "a number (fixed) or START:STOP:NUM[:log]"
+RANGE = "START:STOP:NUM"
 
 
-@app.command()
+@app.command(short_help="Verdicts on a grid as CSV (from a config or START:STOP:NUM flags), without a figure.")
 def sweep(
-    config: Optional[str] = typer.Argument(None, help="YAML config with one grid chart (or use the flags)."),
-    mass_ratio: Optional[str] = typer.Option(None, "--mass-ratio", help=f"m̂: {RangeOpt}."),
-    length: Optional[str] = typer.Option(None, "--length", help=f"ℓ̂: {RangeOpt}."),
-    drag_weight: Optional[str] = typer.Option(None, "--drag-weight", help=f"D/W: {RangeOpt}."),
-    ballistic_ratio: Optional[str] = typer.Option(None, "--ballistic-ratio", "-b", help=f"b: {RangeOpt}; default 1."),
-    chart_name: Optional[str] = typer.Option(None, "--chart", help="Which chart of the config (default: the only one)."),
-    out: str = typer.Option("sweep.csv", "--out", "-o", help="CSV file to write ('-' for stdout)."),
-    growth: bool = typer.Option(False, "--growth-rate", help="Add a growth_rate column (eigenvalues; slower)."),
-    engine: str = typer.Option("auto", "--engine", help="auto, compiled, hurwitz or eig (all give the same verdicts)."),
+    config: Annotated[Optional[str], typer.Argument(metavar="[CONFIG]",
+                                                    help="YAML config with one grid chart (or use the flags).")] = None,
+    mass_ratio: Annotated[Optional[str], typer.Option("--mass-ratio", metavar=RANGE, help=f"m̂: {RangeHelp}.")] = None,
+    length: Annotated[Optional[str], typer.Option("--length", metavar=RANGE, help=f"ℓ̂: {RangeHelp}.")] = None,
+    drag_weight: Annotated[Optional[str], typer.Option("--drag-weight", metavar=RANGE,
+                                                       help=f"D/W: {RangeHelp}.")] = None,
+    ballistic_ratio: Annotated[Optional[str], typer.Option("--ballistic-ratio", "-b", metavar=RANGE,
+                                                           help=f"b: {RangeHelp}; default 1.")] = None,
+    chart_name: Annotated[Optional[str], typer.Option("--chart", metavar="NAME",
+                                                      help="Which chart of the config (default: the only one).")] = None,
+    output: Annotated[str, typer.Option("--output", metavar="FILE",
+                                        help="CSV file to write ('-' for stdout).")] = "sweep.csv",
+    growth: Annotated[bool, typer.Option("--growth-rate", help="Add a growth_rate column (eigenvalues; slower).")] = False,
+    engine: Annotated[Engine, typer.Option("--engine", help="auto: compiled (numba) for large grids when installed, "
+                                                            "else hurwitz; all give the same verdicts.")] = Engine.auto,
+    quiet: QuietOpt = False,
 ):
-    """Verdicts on a grid as CSV, without a figure."""
+    """Verdicts on a grid as CSV, one row per point, without a figure.
+
+    The grid comes from a config's grid chart or from the parameter flags. The engine that ran is said on stderr.
+    """
     import numpy as np
 
     from . import outputs
@@ -314,171 +549,232 @@ def sweep(
     if config is not None:
         if any(v is not None for v in flags.values()):
             raise InputError("give a config or the parameter flags, not both")
-        from . import config as cfg
-        from . import pipeline
-
-        conf, _ = cfg.load(config)
-        grids = [c for c in conf.charts if isinstance(c, cfg.GridChart)]
-        if chart_name is not None:
-            grids = [c for c in grids if c.name == chart_name]
-            if not grids:
-                raise InputError(f"{config}: no grid chart named {chart_name!r}")
-        elif len(grids) != 1:
-            raise InputError(f"{config}: has {len(grids)} grid charts; choose one with --chart NAME")
-        values = [pipeline.axis_values(getattr(grids[0].grid, p)) for p in cfg.PARAMETERS]
+        values = _config_grid(config, chart_name)
     else:
-        values = []
-        for name, text in flags.items():
-            if text is None:
-                if name == "ballistic_ratio":
-                    values.append(np.array([1.0]))
-                    continue
-                raise InputError(f"--{name.replace('_', '-')} is needed (a number or start:stop:num)")
-            try:
-                v = np.atleast_1d(sw.parse_range(text, name.replace("_", "-")))
-            except ValueError as exc:
-                raise InputError(str(exc)) from None
-            lo_ok = np.isfinite(v) & ((v >= 0) if name == "drag_weight" else (v > 0))
-            if not lo_ok.all():
-                raise InputError(f"--{name.replace('_', '-')} must be {'>= 0' if name == 'drag_weight' else '> 0'} "
-                                 f"and finite (got {v[~lo_ok][0]:g})")
-            values.append(v)
-    if engine not in ("auto", "compiled", "hurwitz", "eig"):
-        raise InputError(f"--engine must be auto, compiled, hurwitz or eig (got {engine!r})")
+        values = [_flag_axis(name, text) for name, text in flags.items()]
     total = int(np.prod([len(v) for v in values]))
     fields = ("growth_rate",) if growth else ()
     sw.check_size(total, len(fields))
-    if total >= PROGRESS_MIN_POINTS:
-        print(f"sweeping {total:,} points", file=sys.stderr, flush=True)
-    with _progress_bar(total) as update:
-        progress = None if update is None else (lambda done, n: update(done))
-        result = sw.sweep_response(*values, fields=fields, progress=progress, engine=engine)
-    if out == "-":
-        sw.write_grid_csv(sys.stdout, result, fields=fields)
-        return
+    ran = sw.engine_for(engine.value, total, fields)
     from pathlib import Path
 
-    path = Path(out)
-    outputs.ensure_directory(path.parent if str(path.parent) else ".")
+    path = None if output == "-" else Path(output)
+    if path is not None:
+        outputs.ensure_directory(path.parent if str(path.parent) else ".")
+    _status(quiet, f"sweeping {total:,} points, engine {ran}" + (
+        " (numba not installed: numpy)" if engine == Engine.auto and ran != "compiled" and not _have_numba() else ""))
+    with _progress_bar(total) as update:
+        progress = None if update is None else (lambda done, n: update(done))
+        result = sw.sweep_response(*values, fields=fields, progress=progress, engine=ran)
+    if path is None:
+        sw.write_grid_csv(sys.stdout, result, fields=fields)
+        return
     with outputs.atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
         rows = sw.write_grid_csv(fh, result, fields=fields)
-    print(f"{out}: {rows} rows", file=sys.stderr)
-@app.command()
+    print(output)
+    _status(quiet, f"{output}: {rows} rows")
+
+
+def _have_numba():
+    from . import kernels
+
+    return kernels.available()
+
+
+def _config_grid(config, chart_name):
+    from . import config as cfg
+    from . import pipeline
+
+    conf, _ = _load_config(config)
+    grids = [c for c in conf.charts if isinstance(c, cfg.GridChart)]
+    if chart_name is not None:
+        grids = [c for c in grids if c.name == chart_name]
+        if not grids:
+            raise InputError(f"{config}: no grid chart named {chart_name!r}")
+    elif len(grids) != 1:
+        raise InputError(f"{config}: has {len(grids)} grid charts; choose one with --chart NAME")
+    return [pipeline.axis_values(getattr(grids[0].grid, p)) for p in cfg.PARAMETERS]
+
+
+def _flag_axis(name, text):
+    import numpy as np
+
+    from . import sweep as sw
+
+    flag = name.replace("_", "-")
+    if text is None:
+        if name == "ballistic_ratio":
+            return np.array([1.0])
+        raise InputError(f"--{flag} is needed (a number or start:stop:num)")
+    try:
+        v = np.atleast_1d(sw.parse_range(text, flag))
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    lo_ok = np.isfinite(v) & ((v >= 0) if name == "drag_weight" else (v > 0))
+    if not lo_ok.all():
+        raise InputError(f"--{flag} must be {'>= 0' if name == 'drag_weight' else '> 0'} "
+                         f"and finite (got {v[~lo_ok][0]:g})")
+    return v
+
+
+@point_command(short_help="Nonlinear time response from trim plus a perturbation; measured vs predicted rates.")
 def simulate(
-    mass_ratio: Optional[float] = MassRatio, length: Optional[float] = Length,
-    drag_weight: Optional[float] = DragWeight, ballistic_ratio: Optional[float] = Ballistic,
-    helicopter_mass: Optional[str] = HeliMass, load_mass: Optional[str] = LoadMass, speed: Optional[str] = Speed,
-    tether: Optional[str] = Tether, load_drag_area: Optional[str] = LoadArea,
-    helicopter_drag_area: Optional[str] = HeliArea, air_density: Optional[str] = Density,
-    ch54: bool = Ch54,
-    perturb: Optional[list[str]] = typer.Option(
-        None, "--perturb", help="NAME=VALUE, repeatable or comma-separated: u (Δv/v), gamma, phi, delta (θ−θe), "
-        "epsilon (λ−π) [rad], q, r [rad per v/g, or rad/s with dimensional inputs]. Default delta=0.001."),
-    duration: Optional[float] = typer.Option(
-        None, "--duration", help="Length of the run [v/g, or s with dimensional inputs]; default from the modes."),
-    method: str = typer.Option("DOP853", "--method", help="solve_ivp method: DOP853, RK45, RK23, Radau, BDF, LSODA."),
-    rtol: float = typer.Option(1e-10, "--rtol", help="Relative tolerance of the integrator."),
-    atol: float = typer.Option(1e-12, "--atol", help="Absolute tolerance of the integrator."),
-    out: str = typer.Option("outputs", "--out", help="Directory for the PNG and CSV."),
-    name: str = typer.Option("simulate", "--name", help="File stem of the outputs."),
-    as_json: bool = Json,
+    point,
+    perturb: Annotated[Optional[list[str]], typer.Option(
+        "--perturb", metavar="NAME=VALUE",
+        help="Repeatable or comma-separated: u (Δv/v), gamma, phi, delta (θ−θe), epsilon (λ−π) [rad], "
+             "q, r [rad per v/g, or rad/s with dimensional inputs]. Default delta=0.001.")] = None,
+    duration: Annotated[Optional[float], typer.Option(
+        "--duration", metavar="TIME",
+        help="Length of the run [v/g, or s with dimensional inputs]; default from the modes.")] = None,
+    method: Annotated[Method, typer.Option("--method", help="solve_ivp integration method.")] = Method.DOP853,
+    rtol: Annotated[float, typer.Option("--rtol", metavar="NUMBER", help="Relative tolerance of the integrator.")
+                    ] = 1e-10,
+    atol: Annotated[float, typer.Option("--atol", metavar="NUMBER", help="Absolute tolerance of the integrator.")
+                    ] = 1e-12,
+    out_dir: OutDirOpt = "outputs",
+    name: Annotated[str, typer.Option("--name", metavar="STEM", help="File stem of the outputs.")] = "simulate",
+    formats: FormatOpt = None,
+    dpi: DpiOpt = None,
+    as_json: JsonOpt = False,
+    fail_if_unstable: Annotated[bool, typer.Option(
+        "--fail-if-unstable", help="Exit with code 1 when the simulated motion grows.")] = False,
+    quiet: QuietOpt = False,
 ):
-    """Nonlinear time response from trim plus a perturbation; measured vs predicted dominant eigenvalue."""
-    point = {k: v for k, v in locals().items() if k in (
-        "mass_ratio", "length", "drag_weight", "ballistic_ratio", "helicopter_mass", "load_mass", "speed", "tether",
-        "load_drag_area", "helicopter_drag_area", "air_density", "ch54")}
+    """Nonlinear time response from trim plus a perturbation; measured vs predicted dominant eigenvalue.
+
+    Writes STEM.png (or --format) and STEM.csv into --out-dir and prints their paths on stdout;
+    the comparison goes to stderr (or, with --json, into the JSON document on stdout).
+    """
     p, veh = resolve_point(**point)
-    from . import outputs, report, simulation
+    from . import charts, outputs, simulation, timeplot
 
     pert = simulation.parse_perturbations(perturb)
+    fmts = _formats(formats) or ("png",)
     if not name or "/" in name or name.startswith("."):
         raise InputError(f"--name must be a plain file stem (got {name!r})")
-    directory = outputs.ensure_directory(out)
-    res = simulation.simulate_response(p, pert, duration=duration, method=method, rtol=rtol, atol=atol,
+    directory = outputs.ensure_directory(out_dir)
+    res = simulation.simulate_response(p, pert, duration=duration, method=method.value, rtol=rtol, atol=atol,
                                        dimensional=veh is not None)
-    from . import timeplot
-
-    csv_path = outputs.write_text(directory / f"{name}.csv", simulation.history_csv(res))
+    files = [str(outputs.write_text(directory / f"{name}.csv", simulation.history_csv(res)))]
     fig = timeplot.response_figure(res)
-    png_path = outputs.save_figure(fig, directory / f"{name}.png", dpi=110)
-    files = [str(png_path), str(csv_path)]
-
+    with charts.closing(fig):
+        files = [str(charts.save(fig, directory / f"{name}.{fmt}", dpi=dpi)) for fmt in fmts] + files
     for w in res.warnings:
         print(f"slingstab: warning: {w}", file=sys.stderr)
-    unit = res.time_unit
+    doc = _simulate_document(p, veh, res, files)
+    if as_json:
+        print(doc.dump())
+    else:
+        for f in files:
+            print(f)
+        if not quiet:
+            _simulate_text(doc, p, veh, res)
+    if fail_if_unstable and doc.stable_in_simulation is False:
+        raise typer.Exit(EXIT_UNSTABLE)
+
+
+def _simulate_document(p, veh, res, files):
+    from . import report, schemas
+    from .schemas import num
+
     ts = res.time_scale
 
     def lam(z):
-        return None if z is None else {"real": z.real / ts, "imag": abs(z.imag) / ts}
+        return None if z is None else schemas.Complex(real=z.real / ts, imag=abs(z.imag) / ts)
 
-    fits = {}
-    for sub, f in res.fits.items():
-        fits[sub] = {
-            "measured": None if f.measured is None else {"rate": f.measured.real / ts,
-                                                         "frequency": abs(f.measured.imag) / ts},
-            "predicted": lam(f.predicted),
-            "predicted_mode": f.predicted_mode,
-            "relative_error": report._num(f.relative_error),
-            "rate_error": report._num(f.rate_error),
-            "frequency_error": report._num(f.frequency_error),
-            "identified": [lam(z) for z in f.identified],
-            "predicted_all": [lam(z) for z in f.predicted_all],
-            "fit_residual": report._num(f.residual),
-            "excitation_share": report._num(f.participation),
-        }
-    head = fits[res.dominant]
-    result = {
-        "parameters": report.parameters_dict(p),
-        "time_unit": unit,
-        "subsystem": res.dominant,
-        "measured": head["measured"] or {"rate": None, "frequency": None},
-        "predicted": head["predicted"],
-        "predicted_mode": head["predicted_mode"],
-        "relative_error": head["relative_error"],
-        "stable_in_simulation": None if res.fit.measured is None else bool(res.fit.measured.real < 0),
-        "subsystems": fits,
-        "perturbation": res.perturbation,
-        "duration": res.time[-1] * ts,
-        "duration_requested": res.duration * ts,
-        "method": res.method, "rtol": res.rtol, "atol": res.atol,
-        "tension_min": res.tension_min,
-        "tension_max": res.tension_max,
-        "tension_trim": res.trim_tension / res.load_weight,
-        "tension_unit": "load weight m g",
-        "slack": res.slack,
-        "slack_time": None if res.slack_time is None else res.slack_time * ts,
-        "stop_reason": res.stop_reason,
-        "warnings": res.warnings,
-        "files": files,
+    fits = {
+        sub: schemas.SubsystemFit(
+            measured=lam(f.measured), predicted=lam(f.predicted), predicted_mode=f.predicted_mode,
+            relative_error=num(f.relative_error), rate_error=num(f.rate_error),
+            frequency_error=num(f.frequency_error),
+            identified=[lam(z) for z in f.identified], predicted_all=[lam(z) for z in f.predicted_all],
+            fit_residual=num(f.residual), excitation_share=num(f.participation),
+        )
+        for sub, f in res.fits.items()
     }
-    if as_json:
-        print(json.dumps(result, indent=2))
-        return
-    print(report.parameters_text(p))
+    head = fits[res.dominant]
+    return schemas.SimulateDocument(
+        parameters=report.parameters_dict(p), time_unit=res.time_unit,
+        v_over_g_s=p.unit_time if veh is not None else None, inputs=report.inputs_dict(veh, p),
+        subsystem=res.dominant, measured=head.measured, predicted=head.predicted,
+        predicted_mode=head.predicted_mode, relative_error=head.relative_error,
+        stable_in_simulation=None if res.fit.measured is None else bool(res.fit.measured.real < 0),
+        subsystems=fits, perturbation=res.perturbation,
+        duration=res.time[-1] * ts, duration_requested=res.duration * ts,
+        method=res.method, rtol=res.rtol, atol=res.atol,
+        tension_min=res.tension_min, tension_max=res.tension_max,
+        tension_trim=res.trim_tension / res.load_weight, tension_unit="load weight m g",
+        slack=res.slack, slack_time=None if res.slack_time is None else res.slack_time * ts,
+        stop_reason=res.stop_reason, warnings=res.warnings, files=files,
+    )
+
+
+def _simulate_text(doc, p, veh, res):
+    """The measured-vs-predicted comparison, on stderr (stdout carries the paths written)."""
+    from . import report
+
+    unit = doc.time_unit
+    lines = [report.parameters_text(p)]
     if veh is not None:
-        print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
-    print(f"perturbation: {', '.join(f'{k}={v:g}' for k, v in res.perturbation.items())}; "
-          f"{res.method}, rtol={res.rtol:g}, atol={res.atol:g}; ran {result['duration']:.4g} {unit}")
-    for sub, f in fits.items():
-        pr = f["predicted"]
-        print(f"{sub}:")
-        print(f"  predicted  ({f['predicted_mode']}): rate {pr['real']:+.6g} 1/{unit}, "
-              f"frequency {pr['imag']:.6g} rad/{unit}")
-        if f["measured"] is None:
-            print("  measured   : none (no non-structural motion)")
+        lines.append(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
+    lines.append(f"perturbation: {', '.join(f'{k}={v:g}' for k, v in doc.perturbation.items())}; "
+                 f"{doc.method}, rtol={doc.rtol:g}, atol={doc.atol:g}; ran {doc.duration:.4g} {unit}")
+    for sub, f in doc.subsystems.items():
+        pr = f.predicted
+        lines += [f"{sub}:", f"  predicted  ({f.predicted_mode}): rate {pr.real:+.6g} 1/{unit}, "
+                             f"frequency {pr.imag:.6g} rad/{unit}"]
+        if f.measured is None:
+            lines.append("  measured   : none (no non-structural motion)")
         else:
-            me = f["measured"]
-            print(f"  measured   (nonlinear sim.) : rate {me['rate']:+.6g} 1/{unit}, "
-                  f"frequency {me['frequency']:.6g} rad/{unit}")
-            print(f"  relative error |Δλ|/|λ| = {f['relative_error']:.2g} "
-                  f"(rate {f['rate_error']:+.2g}, frequency {f['frequency_error']:+.2g}); "
-                  f"fit residual {f['fit_residual']:.2g}")
-    print(f"tension T/(m g): min {res.tension_min:.4g}, max {res.tension_max:.4g}, trim {result['tension_trim']:.4g}"
-          + ("  SLACK: the rigid-link model is invalid from there" if res.slack else ""))
-    verdict = result["stable_in_simulation"]
-    print(f"simulation: {'no measurable motion' if verdict is None else ('decays (stable)' if verdict else 'grows (unstable)')}")
-    for f_ in files:
-        print(f"wrote {f_}")
+            me = f.measured
+            lines.append(f"  measured   (nonlinear sim.) : rate {me.real:+.6g} 1/{unit}, "
+                         f"frequency {me.imag:.6g} rad/{unit}")
+            lines.append(f"  relative error |Δλ|/|λ| = {f.relative_error:.2g} "
+                         f"(rate {f.rate_error:+.2g}, frequency {f.frequency_error:+.2g}); "
+                         f"fit residual {f.fit_residual:.2g}")
+    lines.append(f"tension T/(m g): min {doc.tension_min:.4g}, max {doc.tension_max:.4g}, trim {doc.tension_trim:.4g}"
+                 + ("  SLACK: the rigid-link model is invalid from there" if doc.slack else ""))
+    v = doc.stable_in_simulation
+    lines.append(f"simulation: {'no measurable motion' if v is None else ('decays (stable)' if v else 'grows (unstable)')}")
+    _status(False, *lines)
+
+
+# --------------------------------------------------------------------------
+# schema, example
+# --------------------------------------------------------------------------
+@app.command(short_help="Print the JSON Schema of a config or of a --json document.")
+def schema(what: Annotated[SchemaName, typer.Argument(help="config, or the command whose --json output to describe.")]):
+    """Print the JSON Schema (draft 2020-12) of a chart config or of the --json document of modes,
+    critical-length or simulate, generated from the models that build them.
+    """
+    import json
+
+    from . import schemas
+
+    print(json.dumps(schemas.json_schema(what.value), indent=2, ensure_ascii=False))
+
+
+@app.command(short_help="Write a shipped example config (paper, ch54, general-b) to start from.")
+def example(
+    which: Annotated[ExampleName, typer.Argument(help="paper: Figs. 2, 3, 5; ch54: ℓc vs airspeed; general-b: b ≠ 1.")],
+    out_dir: Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="Directory to write it to.")] = ".",
+    force: Annotated[bool, typer.Option("--force", help="Replace an existing file of that name.")] = False,
+    quiet: QuietOpt = False,
+):
+    """Write a shipped example config, e.g. 'slingstab example paper && slingstab chart paper.yaml'.
+
+    The file is NAME.yaml in --out-dir; its path goes to stdout. An existing file is kept unless --force.
+    """
+    from . import examples, outputs
+
+    directory = outputs.ensure_directory(out_dir)
+    path = directory / f"{which.value}.yaml"
+    if path.exists() and not force:
+        raise InputError(f"{str(path)!r} exists; use --force to replace it")
+    outputs.write_text(path, examples.text(which.value))
+    print(path)
+    _status(quiet, f"next: slingstab validate {path} && slingstab chart {path}")
 
 
 def main(argv=None):

@@ -581,17 +581,31 @@ def parse_yaml(text: str, filename: str = "<config>"):
     return raw
 
 
+class ConfigErrors(InputError):
+    """Every validation error of a config, one located message each (``messages``).
+
+    ``str()`` is the first message plus the count of the others, for one-line reports.
+    """
+
+    def __init__(self, messages: list[str]):
+        self.messages = list(messages)
+        more = f" (and {len(messages) - 1} more)" if len(messages) > 1 else ""
+        super().__init__(messages[0] + more)
+
+
 def validate(raw, filename: str = "<config>") -> Config:
-    """Validate a parsed config; the first error becomes a one-line InputError."""
+    """Validate a parsed config; errors become a :class:`ConfigErrors` listing each, in file order."""
     try:
         return Config.model_validate(raw)
     except ValidationError as exc:
-        errors = exc.errors(include_url=False)
-        err = errors[0]
-        loc, msg = _message(err)
-        field, line = _locate(raw, loc)
-        more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
-        raise InputError(f"{filename}:{line}: {field or 'config'}: {msg}{more}") from None
+        located = []
+        for err in exc.errors(include_url=False):
+            loc, msg = _message(err)
+            field, line = _locate(raw, loc)
+            text = f"{filename}:{line}: {field or 'config'}: {msg}"
+            located.append((line, " ".join(text.split())))  # one line each, whatever the keys hold
+        messages = list(dict.fromkeys(m for _, m in sorted(located, key=lambda x: x[0])))
+        raise ConfigErrors(messages) from None
 
 
 def load(path) -> tuple[Config, Any]:

@@ -109,11 +109,15 @@ def write_csv(path, chart, data) -> Path:
     return Path(path)
 
 
-def run(config: cfg.Config, raw, out_dir, progress=None, log=None) -> list[Path]:
+def run(config: cfg.Config, raw, out_dir, progress=None, log=None, formats=None, dpi=None) -> list[Path]:
     """Compute and write every chart of an already validated config.
 
     Parameters
     ----------
+    formats : sequence of {"png", "svg", "pdf"}, optional
+        Figure formats of every chart, overriding the config's ``formats``.
+    dpi : int, optional
+        Raster resolution [dpi], default :data:`slingstab.charts.DPI`.
     progress : callable(chart_index, done, total), optional
     log : callable(str), optional
         Told about each file written.
@@ -126,12 +130,13 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None) -> list[Path]
         cb = None if progress is None else (lambda done, total, i=i: progress(i, done, total))
         data = compute(chart, progress=cb)
         fig = figure(chart, data)
+        fmts = list(formats or chart.formats)
         with charts.closing(fig):
-            for fmt in chart.formats:
-                written.append(charts.save(fig, out / f"{chart.name}.{fmt}"))
+            for fmt in fmts:
+                written.append(charts.save(fig, out / f"{chart.name}.{fmt}", dpi=dpi))
         written.append(write_csv(out / f"{chart.name}.csv", chart, data))
         written.append(outputs.write_text(out / f"{chart.name}.yaml", cfg.chart_yaml(raw, i)))
         if log is not None:
-            for p in written[-(len(chart.formats) + 2):]:
+            for p in written[-(len(fmts) + 2):]:
                 log(str(p))
     return written

@@ -1,18 +1,18 @@
-"""Text and JSON renderings of modes and critical lengths (no numerics here)."""
+"""Text and JSON renderings of modes and critical lengths (no numerics here).
+
+The JSON side builds the pydantic models of :mod:`slingstab.schemas`.
+"""
 from __future__ import annotations
 
 import math
 
-
+from . import schemas
 from .stability import SubsystemModes, verdict_name
 
 STATE_LABELS = {"u": "u", "gamma": "γ", "q": "q", "delta": "δ", "phi": "φ", "r": "r", "epsilon": "ε"}
 
 
-def _num(x):
-    """JSON has no inf or NaN."""
-    x = float(x)
-    return x if math.isfinite(x) else None
+_num = schemas.num  # JSON has no inf or NaN
 
 
 def _fmt(x, width=10, prec=4):
@@ -34,11 +34,23 @@ def _shape_in_units(states, shape, time_scale):
     return [c / scaled[k] for c in scaled]
 
 
-def modes_dict(sub: SubsystemModes, time_scale: float = 1.0) -> dict:
-    """JSON-ready description of one subsystem; rates divided by ``time_scale`` [s].
+def matrix_in_units(states, A, time_scale: float):
+    """State matrix with time (and the rate states q, r) in units of ``time_scale`` [s].
+
+    x_s = D x with D = diag(1/time_scale for rates, else 1), so A_s = D A D⁻¹ / time_scale,
+    whose eigenvalues are those of A divided by ``time_scale``.
+    """
+    d = [1.0 / time_scale if s in RATE_STATES else 1.0 for s in states]
+    n = len(states)
+    return [[float(A[i][j]) * d[i] / d[j] / time_scale for j in range(n)] for i in range(n)]
+
+
+def modes_dict(sub: SubsystemModes, time_scale: float = 1.0, matrix: bool = False) -> schemas.SubsystemModes:
+    """One subsystem as :class:`slingstab.schemas.SubsystemModes`; rates divided by ``time_scale`` [s].
 
     Eigenvalues, frequencies and the rate components of the mode shapes (q, r) are in
     1/``time_scale``: per v/g with the default 1, per second with ``time_scale = v/g``.
+    With ``matrix`` the state matrix in the same units is included.
     """
     out = []
     for mode in sub.modes:
@@ -46,27 +58,20 @@ def modes_dict(sub: SubsystemModes, time_scale: float = 1.0) -> dict:
         lam = mode.eigenvalue / time_scale
         re, im = float(lam.real), float(lam.imag)
         w = abs(lam)
-        out.append(
-            {
-                "real": re,
-                "imag": im,
-                "mode": mode.name,
-                "structural": mode.structural,
-                "damping_ratio": _num(-re / w) if w > 0 else None,
-                "natural_frequency": w,
-                "period": _num(2 * math.pi / abs(im)) if im != 0 else None,
-                "time_to_double": _num(math.log(2) / re) if re > 0 and not mode.structural else None,
-                "time_to_half": _num(-math.log(2) / re) if re < 0 else None,
-                "shape": {s: {"real": float(c.real), "imag": float(c.imag)} for s, c in zip(sub.states, shape)},
-            }
-        )
-    return {
-        "states": list(sub.states),
-        "eigenvalues": out,
-        "stable": sub.stable,
-        "instability": sub.instability,
-        "verdict": verdict_name(sub.verdict),
-    }
+        out.append(schemas.Eigenvalue(
+            real=re, imag=im, mode=mode.name, structural=mode.structural,
+            damping_ratio=_num(-re / w) if w > 0 else None,
+            natural_frequency=w,
+            period=_num(2 * math.pi / abs(im)) if im != 0 else None,
+            time_to_double=_num(math.log(2) / re) if re > 0 and not mode.structural else None,
+            time_to_half=_num(-math.log(2) / re) if re < 0 else None,
+            shape={s: schemas.Complex.of(c) for s, c in zip(sub.states, shape)},
+        ))
+    return schemas.SubsystemModes(
+        states=list(sub.states), eigenvalues=out, stable=sub.stable, instability=sub.instability,
+        verdict=verdict_name(sub.verdict),
+        matrix=matrix_in_units(sub.states, sub.matrix, time_scale) if matrix else None,
+    )
 
 
 def _shape_text(states, shape):
@@ -119,11 +124,26 @@ def parameters_text(p) -> str:
     )
 
 
-def parameters_dict(p) -> dict:
-    return {
-        "mass_ratio": p.mass_ratio,
-        "length": _num(p.length),
-        "drag_weight": p.drag_weight,
-        "ballistic_ratio": p.ballistic_ratio,
-        "theta_e_deg": math.degrees(math.atan(p.drag_weight)),
-    }
+def parameters_dict(p) -> schemas.Parameters:
+    return schemas.Parameters(
+        mass_ratio=p.mass_ratio, length=_num(p.length), drag_weight=p.drag_weight,
+        ballistic_ratio=p.ballistic_ratio, theta_e_deg=math.degrees(math.atan(p.drag_weight)),
+    )
+
+
+def inputs_dict(veh, p) -> schemas.Inputs | None:
+    """The dimensional inputs of ``veh`` (a :class:`slingstab.vehicle.Vehicle`, or None) in SI."""
+    if veh is None:
+        return None
+    from .vehicle import FOOT, KNOT
+
+    return schemas.Inputs(
+        helicopter_mass_kg=veh.helicopter_mass, load_mass_kg=veh.load_mass,
+        speed_m_s=veh.speed, speed_kt=veh.speed / KNOT,
+        tether_length_m=_num(veh.tether_length), tether_length_ft=_num(veh.tether_length / FOOT),
+        load_drag_area_m2=_num(veh.load_drag_area), helicopter_drag_area_m2=_num(veh.helicopter_drag_area),
+        drag_weight_quoted=_num(veh.drag_weight),
+        drag_weight_from_area=None if math.isnan(veh.load_drag_area) else _num(veh.drag_weight_from_area),
+        air_density_kg_m3=veh.air_density, gravity_m_s2=veh.gravity,
+        v_over_g_s=p.unit_time, v2_over_g_m=p.unit_length,
+    )

@@ -158,6 +158,22 @@ def check_size(total: int, n_fields: int = 0, memory_limit: Optional[int] = None
         )
 
 
+def engine_for(engine: str, total: int, fields=()) -> str:
+    """The engine that :func:`sweep_response` runs for ``engine`` on ``total`` points.
+
+    ``"auto"`` is ``"compiled"`` for grids of at least :data:`COMPILED_THRESHOLD` points when
+    numba is installed, else ``"hurwitz"``; the compiled kernel gives verdicts only, so with
+    ``fields`` the same verdicts come from ``"hurwitz"``.
+
+    Raises
+    ------
+    InputError
+        ``"compiled"`` asked for without numba.
+    """
+    ran = _resolve_engine(engine, total)
+    return "hurwitz" if ran == "compiled" and fields else ran
+
+
 def _resolve_engine(engine, total):
     if engine == "auto":
         from . import kernels
@@ -167,7 +183,8 @@ def _resolve_engine(engine, total):
         from . import kernels
 
         if not kernels.available():
-            raise InputError("the compiled engine needs numba (pip install numba)")
+            raise InputError("--engine compiled needs numba, which is not installed: "
+                             "pip install 'slingstab[fast]' (or use --engine auto)")
     elif engine not in stability.ENGINES:
         raise ValueError(f"unknown engine {engine!r}")
     return engine
