@@ -291,6 +291,16 @@ FT = 0.3048
 KT = 1852.0 / 3600.0
 
 
+def _label_offset(x, y, x0, y0):
+    """Offset [points] and vertical alignment of a point's label: on the side of the curve it leaves free.
+
+    A label to the right of the point sits below a curve that rises to the right and above one that
+    falls, so that the text never crosses its own curve.
+    """
+    ahead = np.interp(x0 + 0.15 * (x.max() - x.min()), x, y)
+    return ((8, -8), "top") if ahead > y0 else ((8, 6), "bottom")
+
+
 def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", subsystem: str = "combined",
                                overlay_analytic: bool = True, title: str | None = None) -> Figure:
     """Dimensional ℓc [ft] against airspeed [kt], Eq. (18), with its asymptote and the vehicle's point."""
@@ -309,15 +319,19 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
             ax.axhline(curves.asymptote / FT, color="0.35", ls=(0, (4, 3)), lw=1.0,
                        label=f"asymptote (M+m)/$K_L$ = {curves.asymptote / FT:.0f} ft")
         ref_v = curves.reference_speed / KT
-        points = [(curves.reference_lateral, "C0")]
+        governs = "longitudinal" if curves.reference_longitudinal < curves.reference_lateral * (1 - 1e-12) \
+            else "lateral"
+        points = [(curves.reference_lateral, curves.lateral, "C0", "lateral")]
         if not b1 and subsystem in ("longitudinal", "combined"):
-            points.append((curves.reference_longitudinal, "C1"))
+            points.append((curves.reference_longitudinal, curves.longitudinal, "C1", "longitudinal"))
         if subsystem == "longitudinal" and not b1:
             points = points[1:]
-        for value, color in points:
+        for value, curve, color, which in points:
             ax.plot([ref_v], [value / FT], "o", color=color, ms=6, mec="k", mew=0.6)
-            ax.annotate(f"{label}, {ref_v:.0f} kt: {value / FT:.0f} ft", (ref_v, value / FT), xytext=(8, 6),
-                        textcoords="offset points", fontsize=8)
+            tag = "" if b1 else (f" ({which}, governs)" if which == governs and len(points) > 1 else f" ({which})")
+            offset, va = _label_offset(v, curve / FT, ref_v, value / FT)
+            ax.annotate(f"{label}, {ref_v:.0f} kt: {value / FT:.0f} ft{tag}", (ref_v, value / FT), xytext=offset,
+                        textcoords="offset points", fontsize=8, va=va)
         ax.set_yscale("log")
         ax.set_xlim(v.min(), v.max())
         ax.set_xlabel("airspeed v [kt]")

@@ -76,6 +76,12 @@ def figure(chart, data):
                                              overlay_analytic=chart.overlay_analytic, title=chart.title)
 
 
+def governing(lateral, longitudinal) -> np.ndarray:
+    """Which boundary is the shorter: "longitudinal" or "lateral" (the latter when equal, b = 1)."""
+    lat, lon = np.asarray(lateral), np.asarray(longitudinal)
+    return np.where(lon < lat * (1 - 1e-12), "longitudinal", "lateral")
+
+
 def write_csv(path, chart, data) -> Path:
     """The plotted data of one chart as CSV (atomic)."""
     with outputs.atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
@@ -84,22 +90,29 @@ def write_csv(path, chart, data) -> Path:
             sweep.write_grid_csv(fh, data, fields=extra)
         elif isinstance(chart, cfg.CriticalLengthChart):
             k, n = data.lateral.shape
+            lat, lon = data.lateral.ravel(), data.longitudinal.ravel()
             sweep.write_rows_csv(fh, {
                 "drag_weight": np.tile(data.drag_weight, k),
                 "mass_ratio": np.repeat(data.mass_ratio, n),
                 "ballistic_ratio": np.repeat(data.ballistic_ratio, n),
-                "critical_length_lateral": data.lateral.ravel(),
-                "critical_length_longitudinal": data.longitudinal.ravel(),
+                "critical_length": np.minimum(lat, lon),  # the governing (shortest, safe) length
+                "governing": governing(lat, lon),
+                "critical_length_lateral": lat,
+                "critical_length_longitudinal": lon,
             })
         else:
             from .vehicle import FOOT, KNOT
 
             n = data.speed.size
+            shortest = np.minimum(data.lateral, data.longitudinal)
             sweep.write_rows_csv(fh, {
                 "speed_kt": data.speed / KNOT,
                 "speed_m_s": data.speed,
                 "drag_weight": data.drag_weight,
                 "ballistic_ratio": np.full(n, data.ballistic_ratio),
+                "critical_length_ft": shortest / FOOT,  # the governing (shortest, safe) length
+                "critical_length_m": shortest,
+                "governing": governing(data.lateral, data.longitudinal),
                 "critical_length_lateral_ft": data.lateral / FOOT,
                 "critical_length_longitudinal_ft": data.longitudinal / FOOT,
                 "critical_length_lateral_m": data.lateral,
