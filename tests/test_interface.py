@@ -84,3 +84,88 @@ def test_speed_chart_csv_names_the_governing_length(tmp_path):
     with open(tmp_path / "ch54-speed.csv", newline="") as fh:
         r = {round(float(r["speed_kt"])): r for r in csv.DictReader(fh)}[100]
     assert r["governing"] == "lateral" and float(r["critical_length_ft"]) == pytest.approx(9806, abs=1)
+
+
+# --------------------------------------------------------------------------
+# Versioned JSON, validated against the schemas the CLI prints
+# --------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def schemas():
+    return {name: json.loads(sh("schema", name, check_code=0).stdout)
+            for name in ("config", "modes", "critical-length", "simulate")}
+
+
+def validate(doc, schema):
+    import jsonschema
+
+    jsonschema.Draft202012Validator.check_schema(schema)
+    jsonschema.Draft202012Validator(schema).validate(doc)
+
+
+def check_document(doc, schema):
+    assert doc["schema_version"] == 1 and doc["slingstab_version"] == slingstab.__version__
+    validate(doc, schema)
+
+
+def test_modes_json_is_versioned_and_follows_its_schema(schemas):
+    nd = sh_json("modes", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "-b", "0.7", "--matrices")
+    check_document(nd, schemas["modes"])
+    assert nd["time_unit"] == "v/g" and nd["v_over_g_s"] is None and nd["inputs"] is None
+    dim = sh_json("modes", "--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--speed", "100kt",
+                  "--tether", "200ft", "--load-drag-area", "64ft^2", "--matrices")
+    check_document(dim, schemas["modes"])
+    assert dim["time_unit"] == "s"
+    assert dim["v_over_g_s"] == pytest.approx(100 * 1852 / 3600 / 9.80665)  # v/g [s]
+    assert dim["inputs"]["helicopter_mass_kg"] == pytest.approx(620 * 14.593903, rel=1e-6)
+    assert dim["inputs"]["tether_length_ft"] == pytest.approx(200)
+    assert dim["inputs"]["load_drag_area_m2"] == pytest.approx(64 * 0.3048**2)
+    import numpy as np
+
+    for doc in (nd, dim):  # the matrices have the eigenvalues reported, in the same time unit
+        for sub in ("longitudinal", "lateral"):
+            A = np.array(doc[sub]["matrix"])
+            got = np.sort_complex(np.linalg.eigvals(A))
+            want = np.sort_complex([complex(e["real"], e["imag"]) for e in doc[sub]["eigenvalues"]])
+            np.testing.assert_allclose(got, want, atol=1e-9 * (1 + np.abs(want).max()))
+    assert "matrix" not in json.dumps(sh_json("modes", "--ch54", "--tether", "200ft")).replace('"matrix": null', "")
+
+
+def test_critical_length_json_follows_its_schema(schemas):
+    check_document(sh_json("critical-length", *F50), schemas["critical-length"])
+    check_document(sh_json("critical-length", *F50, "--tether", "4000ft"), schemas["critical-length"])
+    check_document(sh_json("critical-length", "--mass-ratio", "0.5", "--drag-weight", "1"), schemas["critical-length"])
+
+
+def test_simulate_json_follows_its_schema_with_real_imag_everywhere(schemas, tmp_path):
+    d = sh_json("simulate", "--ch54", "--tether", "200ft", "--perturb", "epsilon=0.01", "-o", tmp_path)
+    check_document(d, schemas["simulate"])
+    for z in [d["measured"], d["predicted"]] + [f[k] for f in d["subsystems"].values() for k in ("measured",
+                                                                                              "predicted")]:
+        assert set(z) == {"real", "imag"}
+    assert d["measured"]["real"] == pytest.approx(d["predicted"]["real"], rel=1e-3)
+    assert d["inputs"]["tether_length_ft"] == pytest.approx(200) and d["v_over_g_s"] > 5
+
+
+def test_shipped_configs_follow_the_config_schema(schemas):
+    import yaml
+
+    for path in sorted((ROOT / "configs").glob("*.yaml")):
+        validate(yaml.safe_load(path.read_text()), schemas["config"])
+    import jsonschema
+
+    bad = {"version": 1, "charts": [{"name": "x", "kind": "no-such-kind"}]}
+    with pytest.raises(jsonschema.ValidationError):
+        validate(bad, schemas["config"])
+
+
+def test_fail_if_unstable_exit_codes(tmp_path):
+    stable = ("--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1")
+    unstable = ("--ch54", "--tether", "15000ft")  # beyond the 9806 ft critical length: static divergence
+    sh("modes", *stable, "--fail-if-unstable", check_code=0)
+    r = sh("modes", *unstable, "--fail-if-unstable", "--json", check_code=1)
+    assert json.loads(r.stdout)["instability"] == ["static"] and r.stderr == ""
+    sh("modes", *unstable, check_code=0)
+    r = sh("simulate", *unstable, "--perturb", "epsilon=0.001", "-o", tmp_path, "--fail-if-unstable", "--json",
+           check_code=1)
+    assert json.loads(r.stdout)["stable_in_simulation"] is False
+    sh("simulate", "--ch54", "--tether", "200ft", "-o", tmp_path, "--fail-if-unstable", "-q", check_code=0)

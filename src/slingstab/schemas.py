@@ -37,7 +37,7 @@ def num(x) -> Optional[float]:
 
 
 class Model(BaseModel):
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", json_schema_serialization_defaults_required=True)
 
 
 class Document(Model):
