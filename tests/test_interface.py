@@ -169,3 +169,115 @@ def test_fail_if_unstable_exit_codes(tmp_path):
            check_code=1)
     assert json.loads(r.stdout)["stable_in_simulation"] is False
     sh("simulate", "--ch54", "--tether", "200ft", "-o", tmp_path, "--fail-if-unstable", "-q", check_code=0)
+
+
+# --------------------------------------------------------------------------
+# Command-line conventions
+# --------------------------------------------------------------------------
+def test_version_help_and_python_m():
+    v = sh("--version", check_code=0).stdout.strip()
+    assert v == f"slingstab {slingstab.__version__}"
+    h = sh("-h", check_code=0).stdout
+    assert h == sh("--help", check_code=0).stdout
+    r = subprocess.run([sys.executable, "-m", "slingstab", "--version"], capture_output=True, text=True)
+    assert r.returncode == 0 and r.stdout.strip() == v
+    assert "--show-completion" in h and "--install-completion" in h  # shell completion
+
+
+def test_no_arguments_prints_the_usual_help_and_command_list():
+    r = sh(check_code=0)
+    assert r.stdout.startswith("Usage: slingstab [OPTIONS] COMMAND") and r.stderr == ""
+    commands = r.stdout.split("Commands:")[1].split("\n\n")[0].strip().splitlines()
+    names = [line.split()[0] for line in commands]
+    assert names == ["modes", "critical-length", "validate", "chart", "sweep", "simulate", "schema", "example"]
+    assert all(not line.rstrip().endswith(("...", "Eqs.")) for line in commands)  # one full line each
+    assert "Exit codes: 0" in r.stdout
+
+
+@pytest.mark.parametrize("command, fragments", [
+    ("sweep", ["--engine <auto|compiled|hurwitz|eig>", "--mass-ratio START:STOP:NUM", "--output FILE",
+               "-q, --quiet"]),
+    ("simulate", ["--method <DOP853|RK45|RK23|Radau|BDF|LSODA>", "--perturb NAME=VALUE", "--tether QUANTITY",
+                  "-o, --out-dir DIR", "--format FMT[,FMT]", "--dpi DPI", "--fail-if-unstable", "-q, --quiet"]),
+    ("chart", ["-o, --out-dir DIR", "--format FMT[,FMT]", "--dpi DPI", "-q, --quiet"]),
+    ("critical-length", ["--helicopter-drag-area QUANTITY", "--tether QUANTITY", "--fail-if-unstable"]),
+    ("modes", ["--speed QUANTITY", "--matrices", "--fail-if-unstable", "--mass-ratio NUMBER"]),
+    ("schema", ["<config|modes|critical-length|simulate>"]),
+    ("example", ["<paper|ch54|general-b>", "-o, --out-dir DIR"]),
+])
+def test_help_shows_choices_and_metavars(command, fragments):
+    h = sh(command, "-h", check_code=0).stdout
+    flat = " ".join(h.split())
+    for f in fragments:
+        assert f in flat, (f, h)
+    assert "<str>" not in h.split("Options:")[1] and "list[str]" not in h
+
+
+def test_point_options_are_declared_once_and_shared():
+    from slingstab import cli
+
+    for command in ("modes", "critical-length", "simulate"):
+        h = " ".join(sh(command, "-h", check_code=0).stdout.split())
+        for name in cli.POINT_OPTIONS:
+            assert f"--{name.replace('_', '-')}" in h, (command, name)
+
+
+def test_writing_commands_print_their_paths_on_stdout_and_status_on_stderr(tmp_path):
+    small = tmp_path / "small.yaml"
+    small.write_text((ROOT / "configs" / "paper.yaml").read_text().split("\n  - name: fig2b")[0] + "\n")
+    r = sh("chart", small, "-o", tmp_path / "c", "--format", "svg,png", "--dpi", "150", check_code=0)
+    paths = r.stdout.splitlines()
+    assert [Path(p).name for p in paths] == ["fig2a.svg", "fig2a.png", "fig2a.csv", "fig2a.yaml"]
+    assert all(Path(p).is_file() for p in paths) and "chart(s)" in r.stderr
+    q = sh("chart", small, "-o", tmp_path / "c", "-q", check_code=0)
+    assert q.stderr == "" and [Path(p).name for p in q.stdout.splitlines()] == ["fig2a.png", "fig2a.csv",
+                                                                               "fig2a.yaml"]
+    r = sh("sweep", "--mass-ratio", "0.1:1:3", "--length", "1", "--drag-weight", "1", "--output",
+           tmp_path / "g.csv", check_code=0)
+    assert r.stdout == f"{tmp_path / 'g.csv'}\n" and "3 rows" in r.stderr and "engine hurwitz" in r.stderr
+    r = sh("sweep", "--mass-ratio", "0.1:1:3", "--length", "1", "--drag-weight", "1", "--output", "-", "-q",
+           check_code=0)
+    assert r.stdout.splitlines()[0].startswith("mass_ratio,") and len(r.stdout.splitlines()) == 4 and not r.stderr
+    r = sh("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "-o", tmp_path / "s",
+           "--format", "pdf", check_code=0)
+    assert [Path(p).name for p in r.stdout.splitlines()] == ["simulate.pdf", "simulate.csv"]
+    assert "measured" in r.stderr and "predicted" in r.stderr
+    r = sh("example", "ch54", "-o", tmp_path / "e", "-q", check_code=0)
+    assert r.stdout == f"{tmp_path / 'e' / 'ch54.yaml'}\n" and r.stderr == ""
+
+
+def test_figures_carry_version_and_resolution(tmp_path):
+    from PIL import Image
+
+    small = tmp_path / "small.yaml"
+    small.write_text((ROOT / "configs" / "ch54.yaml").read_text().split("\n  - name: ch54-speed-f50")[0] + "\n")
+    creator = f"slingstab {slingstab.__version__}"
+    sh("chart", small, "-o", tmp_path / "d", "-q", "--format", "png,svg,pdf", check_code=0)
+    with Image.open(tmp_path / "d" / "ch54-speed.png") as im:
+        assert im.info["Software"] == creator
+        assert im.info["dpi"][0] == pytest.approx(200, abs=0.5)  # the default: fit for a paper
+        width = im.size[0]
+    assert creator.encode() in (tmp_path / "d" / "ch54-speed.svg").read_bytes()
+    assert creator.encode() in (tmp_path / "d" / "ch54-speed.pdf").read_bytes()
+    sh("chart", small, "-o", tmp_path / "e", "-q", "--dpi", "100", check_code=0)
+    with Image.open(tmp_path / "e" / "ch54-speed.png") as im:
+        assert im.size[0] == pytest.approx(width / 2, abs=1) and im.info["dpi"][0] == pytest.approx(100, abs=0.5)
+    r = sh("chart", small, "-o", tmp_path / "f", "--format", "png,gif", check_code=2)
+    assert r.stderr == "slingstab: error: --format: 'gif': choose from png, svg, pdf\n"
+    assert not (tmp_path / "f").exists()
+
+
+def test_validate_lists_every_error_one_line_each(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("version: 1\ncharts:\n  - name: a\n    kind: stability-region\n    grid:\n"
+                   "      mass_ratio: {start: 0.1, stop: 3, num: 11}\n      length: {start: -1, stop: 20, num: 11}\n"
+                   "      drag_weight: -1\n      ballistic_ratio: 0\n"
+                   "  - name: b\n    kind: critical-lenght\n")
+    r = sh("validate", bad, check_code=2)
+    lines = r.stderr.splitlines()
+    assert len(lines) == 4 and all(line.startswith("slingstab: error: bad.yaml:") for line in lines), r.stderr
+    assert "bad.yaml:7: charts[0].grid.length: must be > 0" in lines[0] and "charts[0].grid.drag_weight" in lines[1]
+    assert "charts[0].grid.ballistic_ratio" in lines[2] and "did you mean 'critical-length'" in lines[3]
+    assert "more)" not in r.stderr and r.stdout == ""
+    r = sh("chart", bad, "-o", tmp_path / "out", check_code=2)
+    assert r.stderr.splitlines() == lines and not (tmp_path / "out").exists()

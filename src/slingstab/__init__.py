@@ -8,7 +8,7 @@ vectorized::
     >>> A = slingstab.longitudinal_matrix(0.5, 5.0, 1.0, 1.0)   # x = [u, γ, q, δ]
     >>> lon, lat, both = slingstab.verdicts(0.5, 5.0, 1.0, 1.0)
 """
-__version__ = "0.1.0"
+__version__ = "1.0.0"
 
 # Exports resolve on first use (PEP 562) so that the command line starts
 # without importing numpy.

@@ -272,7 +272,7 @@ def _print_point_header(p, veh):
         print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
 
 
-@point_command(short_help="Eigenvalues, damping, frequencies, mode shapes and verdicts at one point.")
+@point_command(short_help="Eigenvalues, damping, mode shapes and verdicts at a point.")
 def modes(
     point,
     matrices: Annotated[bool, typer.Option("--matrices", help="Add the longitudinal and lateral state matrices "
@@ -324,7 +324,7 @@ EQ_LON_B1 = "Eq. (13) (b = 1: the longitudinal and lateral static boundaries coi
 EQ_LON = "b ≠ 1 longitudinal static boundary (1+m̂)(b+m̂)/(m̂ sinθe tanθe (m̂ + cos²θe + b sin²θe))"
 
 
-@point_command("critical-length", short_help="Longest tether for static stability, Eqs. (13), (17), (18), b ≠ 1.")
+@point_command("critical-length", short_help="Longest statically stable tether, Eqs. (13)-(18), any b.")
 def critical_length(point, as_json: JsonOpt = False, fail_if_unstable: Annotated[bool, typer.Option(
         "--fail-if-unstable", help="With --tether or --length: exit with code 1 when that tether is unstable "
                                    "(static or dynamic verdict at that length).")] = False):
@@ -474,7 +474,7 @@ def _load_config(path):
 ConfigArg = Annotated[str, typer.Argument(metavar="CONFIG", help="YAML config file, e.g. configs/paper.yaml.")]
 
 
-@app.command(short_help="Check a chart config (schema, values, units) without running it; lists every error.")
+@app.command(short_help="Check a chart config without running it; every error.")
 def validate(config: ConfigArg):
     """Check a chart config (schema, values, units) without running it.
 
@@ -485,7 +485,7 @@ def validate(config: ConfigArg):
     print(f"{config}: OK, {len(conf.charts)} chart(s): {kinds}")
 
 
-@app.command(short_help="Draw every chart of a config: figures, a CSV of the data and a config copy each.")
+@app.command(short_help="Draw a config's charts: figures, CSV data, config copies.")
 def chart(
     config: ConfigArg,
     out_dir: OutDirOpt = "outputs",
@@ -516,9 +516,9 @@ RangeHelp = "a number (fixed) or START:STOP:NUM[:log]"
 RANGE = "START:STOP:NUM"
 
 
-@app.command(short_help="Verdicts on a grid as CSV (from a config or START:STOP:NUM flags), without a figure.")
+@app.command(short_help="Verdicts on a parameter grid as CSV, without a figure.")
 def sweep(
-    config: Annotated[Optional[str], typer.Argument(metavar="[CONFIG]",
+    config: Annotated[Optional[str], typer.Argument(metavar="CONFIG",
                                                     help="YAML config with one grid chart (or use the flags).")] = None,
     mass_ratio: Annotated[Optional[str], typer.Option("--mass-ratio", metavar=RANGE, help=f"m̂: {RangeHelp}.")] = None,
     length: Annotated[Optional[str], typer.Option("--length", metavar=RANGE, help=f"ℓ̂: {RangeHelp}.")] = None,
@@ -617,7 +617,7 @@ def _flag_axis(name, text):
     return v
 
 
-@point_command(short_help="Nonlinear time response from trim plus a perturbation; measured vs predicted rates.")
+@point_command(short_help="Nonlinear time response; measured vs predicted eigenvalue.")
 def simulate(
     point,
     perturb: Annotated[Optional[list[str]], typer.Option(
@@ -634,7 +634,8 @@ def simulate(
                     ] = 1e-12,
     out_dir: OutDirOpt = "outputs",
     name: Annotated[str, typer.Option("--name", metavar="STEM", help="File stem of the outputs.")] = "simulate",
-    formats: FormatOpt = None,
+    formats: Annotated[Optional[str], typer.Option(
+        "--format", metavar="FMT[,FMT]", help="Figure formats, comma-separated: png, svg, pdf (default png).")] = None,
     dpi: DpiOpt = None,
     as_json: JsonOpt = False,
     fail_if_unstable: Annotated[bool, typer.Option(
@@ -743,8 +744,8 @@ def _simulate_text(doc, p, veh, res):
 # --------------------------------------------------------------------------
 # schema, example
 # --------------------------------------------------------------------------
-@app.command(short_help="Print the JSON Schema of a config or of a --json document.")
-def schema(what: Annotated[SchemaName, typer.Argument(help="config, or the command whose --json output to describe.")]):
+@app.command(short_help="JSON Schema of a config or of a --json document.")
+def schema(what: Annotated[SchemaName, typer.Argument(metavar="NAME", help="config, or the command whose --json output to describe.")]):
     """Print the JSON Schema (draft 2020-12) of a chart config or of the --json document of modes,
     critical-length or simulate, generated from the models that build them.
     """
@@ -755,9 +756,9 @@ def schema(what: Annotated[SchemaName, typer.Argument(help="config, or the comma
     print(json.dumps(schemas.json_schema(what.value), indent=2, ensure_ascii=False))
 
 
-@app.command(short_help="Write a shipped example config (paper, ch54, general-b) to start from.")
+@app.command(short_help="Write a shipped example config: paper, ch54, general-b.")
 def example(
-    which: Annotated[ExampleName, typer.Argument(help="paper: Figs. 2, 3, 5; ch54: ℓc vs airspeed; general-b: b ≠ 1.")],
+    which: Annotated[ExampleName, typer.Argument(metavar="NAME", help="paper: Figs. 2, 3, 5; ch54: ℓc vs airspeed; general-b: b ≠ 1.")],
     out_dir: Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="Directory to write it to.")] = ".",
     force: Annotated[bool, typer.Option("--force", help="Replace an existing file of that name.")] = False,
     quiet: QuietOpt = False,
