@@ -142,7 +142,7 @@ def main():
     }
     if (ROOT / "configs" / "paper.yaml").exists():
         with tempfile.TemporaryDirectory() as tmp:
-            res["chart_paper_seconds"] = cli_seconds(["chart", str(ROOT / "configs" / "paper.yaml"), "--out", tmp],
+            res["chart_paper_seconds"] = cli_seconds(["chart", str(ROOT / "configs" / "paper.yaml"), "--out-dir", tmp],
                                                      max(1, rep // 2))
     if args.json:
         print(json.dumps(res, indent=2))

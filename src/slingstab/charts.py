@@ -8,6 +8,7 @@ gives byte-identical PNG and SVG.
 from __future__ import annotations
 
 import contextlib
+import io
 from pathlib import Path
 
 import matplotlib
@@ -74,18 +75,30 @@ def _metadata(fmt):
     }[fmt]
 
 
-def save(fig: Figure, path, dpi: int | None = None) -> Path:
+def save(fig: Figure, path, fileset=None, dpi: int | None = None) -> Path:
     """Atomically save ``fig`` (format from the suffix) with the version in its metadata and no dates.
 
     Parameters
     ----------
+    fileset : slingstab.outputs.FileSet, optional
+        The figure is then part of a set renamed together.
     dpi : int, optional
         Raster resolution [dots per inch]; default :data:`DPI`.
     """
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower()
     with style():
+        if fileset is not None:
+            return fileset.save_figure(fig, path, metadata=_metadata(fmt), dpi=dpi or DPI)
         return outputs.save_figure(fig, path, metadata=_metadata(fmt), dpi=dpi or DPI)
+
+
+def render(fig: Figure, fmt: str, dpi: int | None = None) -> bytes:
+    """The bytes :func:`save` would write for format ``fmt`` (for drawing in worker processes)."""
+    buf = io.BytesIO()
+    with style():
+        fig.savefig(buf, format=fmt, metadata=_metadata(fmt), dpi=dpi or DPI)
+    return buf.getvalue()
 
 
 def _fmt(x) -> str:

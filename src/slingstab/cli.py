@@ -13,18 +13,25 @@ the signal number for other signals).
 """
 from __future__ import annotations
 
-import functools
-import inspect
-import math
 import os
 import sys
-from enum import Enum
-from typing import Annotated, Optional
 
-import typer
+from .errors import InputError, install_signal_handlers
 
-from . import __version__
-from .errors import InputError
+# Run as the console script or with -m: catch Ctrl-C/SIGTERM/SIGHUP before the heavy imports below
+# (typer, then numpy), so that a signal at any moment is one line, not a traceback.
+if __name__ == "__main__" or os.path.basename(sys.argv[0] if sys.argv else "") == "slingstab":
+    install_signal_handlers()
+
+import functools  # noqa: E402
+import inspect  # noqa: E402
+import math  # noqa: E402
+from enum import Enum  # noqa: E402
+from typing import Annotated, Optional  # noqa: E402
+
+import typer  # noqa: E402
+
+from . import __version__  # noqa: E402
 
 EXIT_UNSTABLE = 1
 EPILOG = ("Exit codes: 0 done; 1 unstable (only with --fail-if-unstable); 2 refused input; "
@@ -259,6 +266,15 @@ def resolve_point(
 
 
 
+def check_stem(name, option):
+    """A plain file stem: no directory part, no leading dot, no control characters, fits NAME_MAX."""
+    from .config import NAME_RE, MAX_NAME_LENGTH
+
+    if not NAME_RE.match(name or "") or len(name) > MAX_NAME_LENGTH:
+        raise InputError(f"{option} must be a plain file stem of at most {MAX_NAME_LENGTH} letters, digits, "
+                         f"'_', '-', '.' (got {name[:40]!r})")
+
+
 def _time_units(p, veh):
     """(time scale [s] of one output unit, its name): seconds with dimensional inputs, else v/g."""
     return (p.unit_time, "s") if veh is not None else (1.0, "v/g")
@@ -481,6 +497,9 @@ def validate(config: ConfigArg):
     Every error is listed, one line each (file:line: field: problem), and the exit code is 2.
     """
     conf, _ = _load_config(config)
+    from . import pipeline
+
+    pipeline.check_sizes(conf)  # the same refusals as chart: validate OK means chart runs
     kinds = ", ".join(f"{c.name} ({c.kind})" for c in conf.charts)
     print(f"{config}: OK, {len(conf.charts)} chart(s): {kinds}")
 
@@ -509,7 +528,8 @@ def chart(
         if update is not None:
             base = [sum(sizes[:i]) for i in range(len(sizes))]
             progress = lambda i, done, n: update(base[i] + done)  # noqa: E731
-        pipeline.run(conf, raw, out_dir, progress=progress, log=print, formats=fmts, dpi=dpi)
+        pipeline.run(conf, raw, out_dir, progress=progress, log=print, protected=(config,), formats=fmts,
+                     dpi=dpi)
 
 
 RangeHelp = "a number (fixed) or START:STOP:NUM[:log]"
@@ -561,8 +581,11 @@ def sweep(
     path = None if output == "-" else Path(output)
     if path is not None:
         outputs.ensure_directory(path.parent if str(path.parent) else ".")
-    _status(quiet, f"sweeping {total:,} points, engine {ran}" + (
-        " (numba not installed: numpy)" if engine == Engine.auto and ran != "compiled" and not _have_numba() else ""))
+    fallback = engine == Engine.auto and total >= sw.COMPILED_THRESHOLD and ran != "compiled"
+    why = f"engine {ran}" + (" (numba is not installed: pip install 'slingstab[fast]')"
+                             if fallback and not _have_numba() else "")
+    if total >= PROGRESS_MIN_POINTS or fallback:  # small sweeps are quick: only the summary below
+        _status(quiet, f"sweeping {total:,} points, {why}")
     with _progress_bar(total) as update:
         progress = None if update is None else (lambda done, n: update(done))
         result = sw.sweep_response(*values, fields=fields, progress=progress, engine=ran)
@@ -572,7 +595,7 @@ def sweep(
     with outputs.atomic_path(path) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
         rows = sw.write_grid_csv(fh, result, fields=fields)
     print(output)
-    _status(quiet, f"{output}: {rows} rows")
+    _status(quiet, f"{output}: {rows} rows, {why}")
 
 
 def _have_numba():
@@ -652,15 +675,19 @@ def simulate(
 
     pert = simulation.parse_perturbations(perturb)
     fmts = _formats(formats) or ("png",)
-    if not name or "/" in name or name.startswith("."):
-        raise InputError(f"--name must be a plain file stem (got {name!r})")
-    directory = outputs.ensure_directory(out_dir)
+    check_stem(name, "--name")
+    simulation.check_options(duration=duration, method=method.value, rtol=rtol, atol=atol,
+                             time_scale=p.unit_time if veh is not None else 1.0)
+    directory = outputs.ensure_directory(out_dir)  # only once every input is known to be good
     res = simulation.simulate_response(p, pert, duration=duration, method=method.value, rtol=rtol, atol=atol,
                                        dimensional=veh is not None)
-    files = [str(outputs.write_text(directory / f"{name}.csv", simulation.history_csv(res)))]
     fig = timeplot.response_figure(res)
-    with charts.closing(fig):
-        files = [str(charts.save(fig, directory / f"{name}.{fmt}", dpi=dpi)) for fmt in fmts] + files
+    paths = [directory / f"{name}.{fmt}" for fmt in fmts] + [directory / f"{name}.csv"]
+    with charts.closing(fig), outputs.FileSet() as fileset:  # figures and CSV are one set: all new or all old
+        for path in paths[:-1]:
+            charts.save(fig, path, fileset=fileset, dpi=dpi)
+        fileset.write_text(paths[-1], simulation.history_csv(res))
+    files = [str(path) for path in paths]
     for w in res.warnings:
         print(f"slingstab: warning: {w}", file=sys.stderr)
     doc = _simulate_document(p, veh, res, files)
@@ -676,7 +703,7 @@ def simulate(
 
 
 def _simulate_document(p, veh, res, files):
-    from . import report, schemas
+    from . import report, schemas, simverdict
     from .schemas import num
 
     ts = res.time_scale
@@ -700,7 +727,7 @@ def _simulate_document(p, veh, res, files):
         v_over_g_s=p.unit_time if veh is not None else None, inputs=report.inputs_dict(veh, p),
         subsystem=res.dominant, measured=head.measured, predicted=head.predicted,
         predicted_mode=head.predicted_mode, relative_error=head.relative_error,
-        stable_in_simulation=None if res.fit.measured is None else bool(res.fit.measured.real < 0),
+        stable_in_simulation=simverdict.stable_in_simulation(res),
         subsystems=fits, perturbation=res.perturbation,
         duration=res.time[-1] * ts, duration_requested=res.duration * ts,
         method=res.method, rtol=res.rtol, atol=res.atol,
@@ -736,8 +763,9 @@ def _simulate_text(doc, p, veh, res):
                          f"fit residual {f.fit_residual:.2g}")
     lines.append(f"tension T/(m g): min {doc.tension_min:.4g}, max {doc.tension_max:.4g}, trim {doc.tension_trim:.4g}"
                  + ("  SLACK: the rigid-link model is invalid from there" if doc.slack else ""))
-    v = doc.stable_in_simulation
-    lines.append(f"simulation: {'no measurable motion' if v is None else ('decays (stable)' if v else 'grows (unstable)')}")
+    from . import simverdict
+
+    lines.append(f"simulation: {simverdict.verdict_text(doc.stable_in_simulation)}")
     _status(False, *lines)
 
 
@@ -778,40 +806,111 @@ def example(
     _status(quiet, f"next: slingstab validate {path} && slingstab chart {path}")
 
 
-def main(argv=None):
-    """Entry point: runs the app and turns every user error into one line."""
-    try:  # typer >= 0.22 vendors its own click
-        from typer._click import exceptions as click_exc
-    except ImportError:  # pragma: no cover
-        from click import exceptions as click_exc
+def _names(exc) -> set:
+    """Class names along the MRO: click's exceptions are matched by name, whichever click typer vendors."""
+    return {c.__name__ for c in type(exc).__mro__}
 
-    command = typer.main.get_command(app)
+
+def _say(text: str) -> None:
+    """One line on stderr; a closed stderr is not worth a second failure."""
     try:
-        code = command.main(args=argv, prog_name="slingstab", standalone_mode=False)
-    except InputError as exc:
-        print(f"slingstab: error: {' '.join(str(exc).split())}", file=sys.stderr)
-        raise SystemExit(2) from None
-    except click_exc.UsageError as exc:
-        print(f"slingstab: error: {' '.join(exc.format_message().split())}", file=sys.stderr)
-        raise SystemExit(2) from None
-    except (click_exc.Abort, KeyboardInterrupt):
-        print("slingstab: interrupted", file=sys.stderr)
-        raise SystemExit(130) from None
-    except click_exc.ClickException as exc:
-        print(f"slingstab: error: {exc.format_message()}", file=sys.stderr)
-        raise SystemExit(exc.exit_code) from None
-    except OSError as exc:
-        print(f"slingstab: error: {exc.strerror or exc}: {exc.filename or ''}".rstrip(": "), file=sys.stderr)
-        raise SystemExit(2) from None
-    except Exception as exc:  # a bug: say so in one line unless asked for the traceback
-        if os.environ.get("SLINGSTAB_DEBUG"):
-            raise
-        print(f"slingstab: internal error: {type(exc).__name__}: {exc} (set SLINGSTAB_DEBUG=1 for a traceback)",
-              file=sys.stderr)
-        raise SystemExit(3) from None
-    if code == 130:  # typer turns Ctrl-C into exit code 130 without a word
-        print("slingstab: interrupted", file=sys.stderr)
-    raise SystemExit(code if isinstance(code, int) else 0)
+        print(f"slingstab: {' '.join(text.split())}", file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
+def _silence_stdout() -> None:
+    """Point fd 1 at /dev/null, so the interpreter's final flush cannot fail a second time."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (OSError, ValueError, AttributeError):
+        pass
+
+
+def _exit_code(exc: BaseException) -> int:
+    """Report ``exc`` in (at most) one line and return the exit code (see :mod:`slingstab.errors`)."""
+    from . import errors
+    from .errors import Interrupted, OutputError
+
+    names = _names(exc)
+    if isinstance(exc, SystemExit):
+        return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
+    if isinstance(exc, Interrupted):
+        _say(errors.interrupted_message(exc.signum).split(": ", 1)[1])
+        return exc.exit_code
+    if isinstance(exc, KeyboardInterrupt):
+        _say("interrupted")
+        return 130
+    if isinstance(exc, InputError):
+        _say(f"error: {exc}")
+        return 2
+    if isinstance(exc, OutputError):
+        _say(f"error: {exc}")
+        return 1
+    if isinstance(exc, BrokenPipeError):  # stdout's reader went away (| head): quiet, as SIGPIPE would be
+        _silence_stdout()
+        return 141
+    if "NoArgsIsHelpError" in names:  # the help text itself, as click prints it
+        _say_raw(exc.format_message())
+        return 2
+    if "Exit" in names and hasattr(exc, "exit_code"):  # typer.Exit, --help
+        return int(exc.exit_code)
+    if "Abort" in names:  # typer.Abort, EOF at a prompt
+        _say("aborted")
+        return 1
+    if {"UsageError", "ClickException"} & names and hasattr(exc, "format_message"):
+        _say(f"error: {exc.format_message()}")
+        return int(getattr(exc, "exit_code", 2))
+    if isinstance(exc, OSError) and exc.filename is None and exc.errno is not None:
+        _silence_stdout()  # only stdout is written without a path: files go through outputs.OutputError
+        _say(f"error: cannot write to stdout: {exc.strerror}")
+        return 1
+    if isinstance(exc, OSError):
+        _say(f"error: {exc.strerror or exc}: {exc.filename}")
+        return 1
+    if isinstance(exc, MemoryError):
+        _say("error: out of memory")
+        return 1
+    if os.environ.get("SLINGSTAB_DEBUG"):
+        import traceback
+
+        traceback.print_exception(exc)
+    else:
+        _say(f"internal error: {type(exc).__name__}: {exc} (set SLINGSTAB_DEBUG=1 for the traceback)")
+    return 3
+
+
+def _say_raw(text: str) -> None:
+    try:
+        print(text, file=sys.stderr, flush=True)
+    except (OSError, ValueError):
+        pass
+
+
+def main(argv=None):
+    """Entry point: runs the app; every failure is one line and an exit code (see :mod:`slingstab.errors`)."""
+    from . import errors
+
+    # slingstab's dense linear algebra is on small matrices, where a multi-threaded OpenBLAS only
+    # contends for the cores (20x slower on a loaded 2-core machine); set before numpy loads.
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    previous = install_signal_handlers()  # a no-op when the module's top already did it
+    errors.running = True  # from here a signal unwinds (temporary files are removed on the way)
+    try:
+        command = typer.main.get_command(app)
+        args = sys.argv[1:] if argv is None else [str(a) for a in argv]
+        with command.make_context("slingstab", args) as ctx:  # public click API, no standalone handling
+            code = command.invoke(ctx)
+        sys.stdout.flush()  # a closed or full stdout fails here, inside the handler
+        code = code if isinstance(code, int) else 0
+    except BaseException as exc:  # noqa: B036 -- everything becomes one line and a code
+        code = _exit_code(exc)
+    finally:
+        errors.running = False
+        errors.restore_signal_handlers(previous)  # in-process callers (tests) get their own handlers back
+    raise SystemExit(code)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,140 @@
+"""Whole-command benchmark: what a user waits for, against the libraries' own start-up.
+
+    python benchmarks/bench_commands.py            # a table
+    python benchmarks/bench_commands.py --json     # one JSON object
+    python benchmarks/bench_commands.py -n 7       # best of 7 (default 5)
+
+Every entry is the best of N wall-clock times of a fresh subprocess (the
+installed ``slingstab`` console script, outputs into a temporary directory).
+Two references are measured in the same run: bare ``python -c pass`` and the
+*floor*, the import of what a plotting command cannot avoid
+(numpy, scipy.linalg, scipy.integrate, matplotlib with Agg and pyplot).
+Ratios measured in one run are the claim; absolute times move with the
+machine and its load.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+FLOOR = ("import numpy, scipy.linalg, scipy.integrate, matplotlib; matplotlib.use('Agg'); "
+         "import matplotlib.pyplot")
+MODES_DIMENSIONAL = ["modes", "--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--speed", "100kt",
+                     "--tether", "200ft", "--load-drag-area", "64ft^2", "--json"]
+SIMULATE = ["simulate", "--ch54", "--tether", "200ft", "--perturb", "delta=0.01,epsilon=0.01"]
+# (key, target description, target as (reference key, factor, offset [s]))
+TARGETS = {
+    "help_seconds": ("bare", 1.0, 0.10),
+    "ch54_seconds": ("bare", 1.0, 0.20),
+    "modes_dimensional_seconds": ("bare", 1.0, 0.30),
+    "chart_paper_seconds": ("floor", 1.8, 0.0),
+    "simulate_example_seconds": ("floor", 1.3, 0.0),
+}
+
+
+def slingstab_exe() -> str:
+    exe = Path(sys.executable).with_name("slingstab")
+    return str(exe) if exe.exists() else (shutil.which("slingstab") or "slingstab")
+
+
+def out_option(exe, command) -> str:
+    """The output-directory option a command accepts (``-o`` where it exists, else ``--out``)."""
+    text = subprocess.run([exe, command, "--help"], capture_output=True, text=True).stdout
+    return "-o" if any(tok.startswith("-o") for tok in text.replace(",", " ").split()) else "--out"
+
+
+def best_of(argv, n, cwd=None) -> float:
+    best = float("inf")
+    for _ in range(n):
+        t0 = time.perf_counter()
+        proc = subprocess.run(argv, capture_output=True, text=True, cwd=cwd)
+        dt = time.perf_counter() - t0
+        if proc.returncode != 0:
+            raise SystemExit(f"failed ({proc.returncode}): {' '.join(argv)}\n{proc.stderr}")
+        best = min(best, dt)
+    return best
+
+
+def commands(exe, tmp):
+    """key -> argv of every measured command."""
+    py = sys.executable
+    return {
+        "bare_seconds": [py, "-c", "pass"],
+        "floor_seconds": [py, "-c", FLOOR],
+        "help_seconds": [exe, "--help"],
+        "ch54_seconds": [exe, "critical-length", "--ch54"],
+        "modes_dimensional_seconds": [exe, *MODES_DIMENSIONAL],
+        "chart_paper_seconds": [exe, "chart", str(ROOT / "configs" / "paper.yaml"), out_option(exe, "chart"),
+                                str(Path(tmp) / "chart")],
+        "simulate_example_seconds": [exe, *SIMULATE, out_option(exe, "simulate"), str(Path(tmp) / "sim")],
+    }
+
+
+def measure(n: int, only=None) -> dict:
+    """Best of ``n`` of every command (or of the references and ``only``), interleaved.
+
+    The rounds are interleaved (every command once, then again) so that a
+    change of the machine's load during the run hits all entries alike.
+    """
+    with tempfile.TemporaryDirectory() as tmp:
+        argvs = commands(slingstab_exe(), tmp)
+        if only:
+            argvs = {k: v for k, v in argvs.items() if k in ("bare_seconds", "floor_seconds") or
+                     k.replace("_seconds", "") in only}
+        res = {k: float("inf") for k in argvs}
+        for _ in range(n):
+            for key, argv in argvs.items():
+                res[key] = min(res[key], best_of(argv, 1))
+    ratios, met = {}, {}
+    for key, (ref, factor, offset) in TARGETS.items():
+        if key not in res:
+            continue
+        base = res[f"{ref}_seconds"]
+        ratios[key.replace("_seconds", "_over_" + ref)] = res[key] / base
+        limit = factor * base + offset
+        met[key.replace("_seconds", "")] = {"seconds": res[key], "limit_seconds": limit, "met": res[key] <= limit}
+    res["ratios"] = ratios
+    res["targets"] = met
+    res["repeat"] = n
+    try:
+        load = os.getloadavg()
+    except OSError:  # pragma: no cover
+        load = None
+    res["machine"] = {"platform": platform.platform(), "machine": platform.machine(), "cpus": os.cpu_count(),
+                      "python": platform.python_version(), "loadavg": load}
+    return res
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", action="store_true", help="print one JSON object")
+    ap.add_argument("-n", "--repeat", type=int, default=5, help="best of N runs (default 5)")
+    ap.add_argument("--only", default="", help="comma-separated entries (e.g. simulate_example), with the references")
+    args = ap.parse_args(argv)
+    res = measure(args.repeat, [x for x in args.only.split(",") if x])
+    if args.json:
+        print(json.dumps(res, indent=2))
+        return
+    print(f"best of {args.repeat}; bare python {res['bare_seconds']:.3f} s, floor {res['floor_seconds']:.3f} s; "
+          f"load {res['machine']['loadavg']}")
+    for key, (ref, factor, offset) in TARGETS.items():
+        if key not in res:
+            continue
+        t = res["targets"][key.replace("_seconds", "")]
+        rel = f"{res[key] / res[ref + '_seconds']:.2f} x {ref}" if ref == "floor" else \
+            f"{ref} + {res[key] - res['bare_seconds']:.3f} s"
+        goal = f"<= {factor:g} x floor" if ref == "floor" else f"<= bare + {offset:.2f} s"
+        print(f"{key:28s} {res[key]:7.3f} s  = {rel:18s} target {goal:18s} {'ok' if t['met'] else 'MISSED'}")
+
+
+if __name__ == "__main__":
+    main()
