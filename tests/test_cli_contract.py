@@ -126,7 +126,9 @@ def test_internal_error_is_one_line_and_debug_gives_the_traceback():
 
 
 def test_usage_errors_are_one_line():
-    assert_refused(run("modes", "--no-such-option"), "No such option: --no-such-option")
+    r = run("modes", "--no-such-option")
+    assert_refused(r, "No such option")  # click words it "No such option: X" or "No such option 'X'"
+    assert "--no-such-option" in r.stderr
     assert_refused(run("no-such-command"), "No such command")
     assert_refused(run("modes", "--mass-ratio", "abc"), "--mass-ratio")
 

@@ -186,7 +186,8 @@ def test_version_help_and_python_m():
 
 def test_no_arguments_prints_the_usual_help_and_command_list():
     r = sh(check_code=0)
-    assert r.stdout.startswith("Usage: slingstab [OPTIONS] COMMAND") and r.stderr == ""
+    assert r.stdout.startswith("Usage: slingstab [OPTIONS]") and "COMMAND" in r.stdout.splitlines()[0]
+    assert r.stderr == ""
     commands = r.stdout.split("Commands:")[1].split("\n\n")[0].strip().splitlines()
     names = [line.split()[0] for line in commands]
     assert names == ["modes", "critical-length", "validate", "chart", "sweep", "simulate", "schema", "example"]
@@ -281,3 +282,44 @@ def test_validate_lists_every_error_one_line_each(tmp_path):
     assert "more)" not in r.stderr and r.stdout == ""
     r = sh("chart", bad, "-o", tmp_path / "out", check_code=2)
     assert r.stderr.splitlines() == lines and not (tmp_path / "out").exists()
+
+
+def test_shell_completion_completes_commands_and_choices():
+    env = {**os.environ, "_SLINGSTAB_COMPLETE": "complete_bash", "COMP_WORDS": "slingstab cri", "COMP_CWORD": "1"}
+    r = subprocess.run([SLINGSTAB], capture_output=True, text=True, env=env)
+    assert r.returncode == 0 and r.stdout.split() == ["critical-length"]
+    env.update(COMP_WORDS="slingstab sweep --engine ", COMP_CWORD="3")
+    r = subprocess.run([SLINGSTAB], capture_output=True, text=True, env=env)
+    assert r.stdout.split() == ["auto", "compiled", "hurwitz", "eig"]
+
+
+# --------------------------------------------------------------------------
+# Packaging: shipped examples, optional numba
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize("name", ["paper", "ch54", "general-b"])
+def test_packaged_examples_are_the_repository_configs(name, tmp_path):
+    from slingstab import examples
+
+    assert examples.text(name) == (ROOT / "configs" / f"{name}.yaml").read_text(encoding="utf-8")
+    r = sh("example", name, "--out-dir", tmp_path, check_code=0)
+    path = Path(r.stdout.strip())
+    assert path == tmp_path / f"{name}.yaml" and path.read_text() == examples.text(name)
+    r = sh("example", name, "--out-dir", tmp_path, check_code=2)  # never silently over a user's edits
+    assert r.stderr.startswith("slingstab: error: ") and "--force" in r.stderr
+    sh("example", name, "--out-dir", tmp_path, "--force", "-q", check_code=0)
+    sh("validate", path, check_code=0)
+
+
+def test_engines_with_and_without_numba(tmp_path):
+    from slingstab import kernels, sweep
+
+    args = ("sweep", "--mass-ratio", "0.1:1:3", "--length", "1", "--drag-weight", "1", "--output", tmp_path / "g.csv")
+    if kernels.available():
+        assert sweep.engine_for("auto", sweep.COMPILED_THRESHOLD) == "compiled"
+        assert "engine compiled" in sh(*args, "--engine", "compiled", check_code=0).stderr
+    else:
+        assert sweep.engine_for("auto", sweep.COMPILED_THRESHOLD) == "hurwitz"  # falls back to numpy
+        r = sh(*args, "--engine", "compiled", check_code=2)
+        assert r.stderr.count("\n") == 1 and "slingstab[fast]" in r.stderr and not (tmp_path / "g.csv").exists()
+    assert sweep.engine_for("auto", 10) == "hurwitz" and sweep.engine_for("auto", 10**7, ("growth_rate",)) == "hurwitz"
+    assert "engine hurwitz" in sh(*args, check_code=0).stderr

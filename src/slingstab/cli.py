@@ -34,6 +34,7 @@ import typer  # noqa: E402
 from . import __version__  # noqa: E402
 
 EXIT_UNSTABLE = 1
+COMPLETE_VAR = "_SLINGSTAB_COMPLETE"
 EPILOG = ("Exit codes: 0 done; 1 unstable (only with --fail-if-unstable); 2 refused input; "
           "130 interrupted (128 + signal). Run 'slingstab COMMAND -h' for a command's options.")
 
@@ -901,6 +902,8 @@ def main(argv=None):
     try:
         command = typer.main.get_command(app)
         args = sys.argv[1:] if argv is None else [str(a) for a in argv]
+        if COMPLETE_VAR in os.environ:  # shell completion (--install-completion): the library's own protocol
+            command.main(args=args, prog_name="slingstab", complete_var=COMPLETE_VAR)
         with command.make_context("slingstab", args) as ctx:  # public click API, no standalone handling
             code = command.invoke(ctx)
         sys.stdout.flush()  # a closed or full stdout fails here, inside the handler
