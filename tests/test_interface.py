@@ -196,17 +196,18 @@ def test_no_arguments_prints_the_usual_help_and_command_list():
 
 
 @pytest.mark.parametrize("command, fragments", [
-    ("sweep", ["--engine <auto|compiled|hurwitz|eig>", "--mass-ratio START:STOP:NUM", "--output FILE",
+    ("sweep", ["--engine", "auto|compiled|hurwitz|eig", "--mass-ratio START:STOP:NUM", "--output FILE",
                "-q, --quiet"]),
-    ("simulate", ["--method <DOP853|RK45|RK23|Radau|BDF|LSODA>", "--perturb NAME=VALUE", "--tether QUANTITY",
+    ("simulate", ["--method", "DOP853|RK45|RK23|Radau|BDF|LSODA", "--perturb NAME=VALUE", "--tether QUANTITY",
                   "-o, --out-dir DIR", "--format FMT[,FMT]", "--dpi DPI", "--fail-if-unstable", "-q, --quiet"]),
     ("chart", ["-o, --out-dir DIR", "--format FMT[,FMT]", "--dpi DPI", "-q, --quiet"]),
     ("critical-length", ["--helicopter-drag-area QUANTITY", "--tether QUANTITY", "--fail-if-unstable"]),
     ("modes", ["--speed QUANTITY", "--matrices", "--fail-if-unstable", "--mass-ratio NUMBER"]),
-    ("schema", ["<config|modes|critical-length|simulate>"]),
-    ("example", ["<paper|ch54|general-b>", "-o, --out-dir DIR"]),
+    ("schema", ["NAME is one of: config, modes, critical-length, simulate"]),
+    ("example", ["NAME is one of: paper (Figs. 2, 3, 5), ch54 (ℓc vs airspeed), general-b (b ≠ 1)", "-o, --out-dir DIR"]),
 ])
 def test_help_shows_choices_and_metavars(command, fragments):
+    # choices are shown as <a|b> by typer >= 0.2x and [a|b] by older ones: the list is the contract
     h = sh(command, "-h", check_code=0).stdout
     flat = " ".join(h.split())
     for f in fragments:

@@ -774,9 +774,11 @@ def _simulate_text(doc, p, veh, res):
 # schema, example
 # --------------------------------------------------------------------------
 @app.command(short_help="JSON Schema of a config or of a --json document.")
-def schema(what: Annotated[SchemaName, typer.Argument(metavar="NAME", help="config, or the command whose --json output to describe.")]):
-    """Print the JSON Schema (draft 2020-12) of a chart config or of the --json document of modes,
-    critical-length or simulate, generated from the models that build them.
+def schema(what: Annotated[SchemaName, typer.Argument(metavar="NAME", help="config, or the command whose --json document to describe.")]):
+    """Print the JSON Schema (draft 2020-12) of a chart config or of the --json document of a command,
+    generated from the models that build them.
+
+    NAME is one of: config, modes, critical-length, simulate.
     """
     import json
 
@@ -787,12 +789,14 @@ def schema(what: Annotated[SchemaName, typer.Argument(metavar="NAME", help="conf
 
 @app.command(short_help="Write a shipped example config: paper, ch54, general-b.")
 def example(
-    which: Annotated[ExampleName, typer.Argument(metavar="NAME", help="paper: Figs. 2, 3, 5; ch54: ℓc vs airspeed; general-b: b ≠ 1.")],
+    which: Annotated[ExampleName, typer.Argument(metavar="NAME", help="Which example.")],
     out_dir: Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="Directory to write it to.")] = ".",
     force: Annotated[bool, typer.Option("--force", help="Replace an existing file of that name.")] = False,
     quiet: QuietOpt = False,
 ):
     """Write a shipped example config, e.g. 'slingstab example paper && slingstab chart paper.yaml'.
+
+    NAME is one of: paper (Figs. 2, 3, 5), ch54 (ℓc vs airspeed), general-b (b ≠ 1).
 
     The file is NAME.yaml in --out-dir; its path goes to stdout. An existing file is kept unless --force.
     """
