@@ -176,11 +176,24 @@ def point_command(name=None, *, short_help):
 
 
 def _check(name, value, *, allow_zero=False):
+    """A nondimensional option inside its documented domain (:mod:`slingstab.domain`)."""
     if value is None:
         return
-    ok = math.isfinite(value) and (value >= 0 if allow_zero else value > 0)
-    if not ok:
-        raise InputError(f"--{name} must be a finite number {'>= 0' if allow_zero else '> 0'} (got {value:g})")
+    from . import domain
+
+    domain.check(name.replace("-", "_"), value, f"--{name}")
+
+
+def _check_point(p, dimensional):
+    """The nondimensional point, however it was given, inside the domain (one line naming its source)."""
+    from . import domain
+
+    for name, value in zip(domain.DOMAINS, p.params):
+        if name == "length" and math.isnan(value):
+            continue
+        where = (f"the {name.replace('_', ' ')} {domain.SYMBOLS[name]} from the dimensional inputs" if dimensional
+                 else f"--{name.replace('_', '-')}")
+        domain.check(name, value, where)
 
 
 def _status(quiet, *lines):
@@ -256,6 +269,7 @@ def resolve_point(
                                      p.unit_length, p.unit_time)
         if need_length and math.isnan(p.length):
             raise InputError("--tether is needed (the tether length)")
+        _check_point(p, dimensional=True)
         return p, veh
     missing = [n for n, v in (("--mass-ratio", mass_ratio), ("--length", length), ("--drag-weight", drag_weight))
                if v is None and (n != "--length" or need_length)]
@@ -560,8 +574,6 @@ def sweep(
 
     The grid comes from a config's grid chart or from the parameter flags. The engine that ran is said on stderr.
     """
-    import numpy as np
-
     from . import outputs
     from . import sweep as sw
 
@@ -570,12 +582,11 @@ def sweep(
     if config is not None:
         if any(v is not None for v in flags.values()):
             raise InputError("give a config or the parameter flags, not both")
-        values = _config_grid(config, chart_name)
+        values = _config_grid(config, chart_name, growth)
     else:
-        values = [_flag_axis(name, text) for name, text in flags.items()]
-    total = int(np.prod([len(v) for v in values]))
+        values = _sweep_axes(flags, growth)
+    total = math.prod(len(v) for v in values)
     fields = ("growth_rate",) if growth else ()
-    sw.check_size(total, len(fields))
     ran = sw.engine_for(engine.value, total, fields)
     from pathlib import Path
 
@@ -605,9 +616,10 @@ def _have_numba():
     return kernels.available()
 
 
-def _config_grid(config, chart_name):
+def _config_grid(config, chart_name, growth):
     from . import config as cfg
     from . import pipeline
+    from . import sweep as sw
 
     conf, _ = _load_config(config)
     grids = [c for c in conf.charts if isinstance(c, cfg.GridChart)]
@@ -617,28 +629,38 @@ def _config_grid(config, chart_name):
             raise InputError(f"{config}: no grid chart named {chart_name!r}")
     elif len(grids) != 1:
         raise InputError(f"{config}: has {len(grids)} grid charts; choose one with --chart NAME")
+    sw.check_size(pipeline.grid_size(grids[0]), 1 if growth else 0)  # counted before anything is allocated
     return [pipeline.axis_values(getattr(grids[0].grid, p)) for p in cfg.PARAMETERS]
 
 
-def _flag_axis(name, text):
+def _sweep_axes(flags, growth):
+    """The four axes of a flag-driven sweep: parsed, range-checked and size-checked before allocating."""
     import numpy as np
 
+    from . import domain
     from . import sweep as sw
 
-    flag = name.replace("_", "-")
-    if text is None:
-        if name == "ballistic_ratio":
-            return np.array([1.0])
-        raise InputError(f"--{flag} is needed (a number or start:stop:num)")
-    try:
-        v = np.atleast_1d(sw.parse_range(text, flag))
-    except ValueError as exc:
-        raise InputError(str(exc)) from None
-    lo_ok = np.isfinite(v) & ((v >= 0) if name == "drag_weight" else (v > 0))
-    if not lo_ok.all():
-        raise InputError(f"--{flag} must be {'>= 0' if name == 'drag_weight' else '> 0'} "
-                         f"and finite (got {v[~lo_ok][0]:g})")
-    return v
+    specs = {}
+    for name, text in flags.items():
+        option = f"--{name.replace('_', '-')}"
+        if text is None:
+            if name != "ballistic_ratio":
+                raise InputError(f"{option} is needed (a number or start:stop:num)")
+            text = "1"
+        try:
+            specs[name] = sw.parse_range_spec(text, name.replace("_", "-"))
+        except ValueError as exc:
+            raise InputError(str(exc)) from None
+        for v in specs[name][:2]:  # both ends inside the domain: every point between them is too
+            domain.check(name, v, option)
+    sw.check_size(math.prod(spec[2] for spec in specs.values()), 1 if growth else 0)  # Python ints
+    values = []
+    for name, spec in specs.items():
+        try:
+            values.append(np.atleast_1d(sw.range_values(spec)))
+        except ValueError as exc:
+            raise InputError(f"--{name.replace('_', '-')}: {exc}") from None
+    return values
 
 
 @point_command(short_help="Nonlinear time response; measured vs predicted eigenvalue.")
@@ -699,7 +721,8 @@ def simulate(
             print(f)
         if not quiet:
             _simulate_text(doc, p, veh, res)
-    if fail_if_unstable and doc.stable_in_simulation is False:
+    if fail_if_unstable and (doc.verdict.kind == "grows"
+                             or (doc.verdict.kind == "nonlinear" and not doc.verdict.linear_model_stable)):
         raise typer.Exit(EXIT_UNSTABLE)
 
 
@@ -718,7 +741,7 @@ def _simulate_document(p, veh, res, files):
             relative_error=num(f.relative_error), rate_error=num(f.rate_error),
             frequency_error=num(f.frequency_error),
             identified=[lam(z) for z in f.identified], predicted_all=[lam(z) for z in f.predicted_all],
-            fit_residual=num(f.residual), excitation_share=num(f.participation),
+            fit_residual=num(f.residual), excitation_share=num(f.participation), fit_discarded=f.discarded,
         )
         for sub, f in res.fits.items()
     }
@@ -729,6 +752,7 @@ def _simulate_document(p, veh, res, files):
         subsystem=res.dominant, measured=head.measured, predicted=head.predicted,
         predicted_mode=head.predicted_mode, relative_error=head.relative_error,
         stable_in_simulation=simverdict.stable_in_simulation(res),
+        verdict=res.verdict.as_dict(),
         subsystems=fits, perturbation=res.perturbation,
         duration=res.time[-1] * ts, duration_requested=res.duration * ts,
         method=res.method, rtol=res.rtol, atol=res.atol,
@@ -753,7 +777,9 @@ def _simulate_text(doc, p, veh, res):
         pr = f.predicted
         lines += [f"{sub}:", f"  predicted  ({f.predicted_mode}): rate {pr.real:+.6g} 1/{unit}, "
                              f"frequency {pr.imag:.6g} rad/{unit}"]
-        if f.measured is None:
+        if f.fit_discarded:
+            lines.append(f"  measured   : none ({f.fit_discarded})")
+        elif f.measured is None:
             lines.append("  measured   : none (no non-structural motion)")
         else:
             me = f.measured
@@ -766,7 +792,7 @@ def _simulate_text(doc, p, veh, res):
                  + ("  SLACK: the rigid-link model is invalid from there" if doc.slack else ""))
     from . import simverdict
 
-    lines.append(f"simulation: {simverdict.verdict_text(doc.stable_in_simulation)}")
+    lines.append(f"simulation: {simverdict.verdict_text(res)}")
     _status(False, *lines)
 
 
@@ -898,10 +924,14 @@ def main(argv=None):
     """Entry point: runs the app; every failure is one line and an exit code (see :mod:`slingstab.errors`)."""
     from . import errors
 
+    import warnings
+
     # slingstab's dense linear algebra is on small matrices, where a multi-threaded OpenBLAS only
     # contends for the cores (20x slower on a loaded 2-core machine); set before numpy loads.
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     previous = install_signal_handlers()  # a no-op when the module's top already did it
+    warnings.filterwarnings("ignore", category=RuntimeWarning)  # numerics are checked by domain, not warnings
+    warnings.filterwarnings("ignore", category=UserWarning)  # library chatter is not the user's business
     errors.running = True  # from here a signal unwinds (temporary files are removed on the way)
     try:
         command = typer.main.get_command(app)

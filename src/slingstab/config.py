@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import difflib
 import math
+import os
 import re
+import stat
 from pathlib import Path
 from typing import Annotated, Any, Literal, Optional, Union
 
@@ -57,22 +59,58 @@ class LineList(list):
 
 
 class LineLoader(yaml.SafeLoader):
-    """SafeLoader that returns :class:`LineDict` / :class:`LineList`."""
+    """SafeLoader that returns :class:`LineDict` / :class:`LineList`, with YAML 1.2 numbers.
+
+    YAML 1.1 (pyyaml's default) reads ``1:30`` as the sexagesimal 90, ``017`` as
+    octal 15 and ``1_000`` as 1000, and ``1e3`` as a string; here only YAML 1.2
+    core numbers are numbers (``1e3`` included) and everything else is a string.
+    """
+
+
+_INT_TAG, _FLOAT_TAG = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+LineLoader.yaml_implicit_resolvers = {
+    first: [(tag, rx) for tag, rx in resolvers if tag not in (_INT_TAG, _FLOAT_TAG)]
+    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
+}
+LineLoader.add_implicit_resolver(_INT_TAG, re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$"),
+                                 list("-+0123456789"))
+LineLoader.add_implicit_resolver(
+    _FLOAT_TAG,
+    re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)"
+               r"|\.(?:nan|NaN|NAN))$"),
+    list("-+0123456789."))
+#: Longest integer literal read (Python refuses to convert more than 4300 digits anyway).
+MAX_INT_DIGITS = 30
+
+
+def _construct_int(loader, node):
+    text = loader.construct_scalar(node)
+    digits = text.lstrip("+-")
+    if len(digits) > MAX_INT_DIGITS:
+        raise yaml.constructor.ConstructorError(None, None, f"an integer of {len(digits)} digits is too long "
+                                                f"(at most {MAX_INT_DIGITS})", node.start_mark)
+    if digits[:2] in ("0o", "0x"):
+        return int(text, 0)
+    return int(text, 10)
 
 
 def _construct_mapping(loader, node):
-    loader.flatten_mapping(node)
+    explicit = {id(k) for k, _ in node.value if k.tag != "tag:yaml.org,2002:merge"}
+    loader.flatten_mapping(node)  # merge keys (<<: *base): merged pairs first, then this mapping's own
     out = LineDict()
     out.line = node.start_mark.line + 1
     out.key_lines = {}
+    own = set()
     for key_node, value_node in node.value:
         key = loader.construct_object(key_node, deep=True)
         try:
             hash(key)
         except TypeError:
             raise yaml.constructor.ConstructorError(None, None, "unhashable key", key_node.start_mark) from None
-        if key in out:
+        if key in own and id(key_node) in explicit:
             raise InputError(f"{{file}}:{key_node.start_mark.line + 1}: duplicate key {key!r}")
+        if id(key_node) in explicit:
+            own.add(key)  # a key of this mapping overrides a merged one, as YAML says
         out[key] = loader.construct_object(value_node, deep=True)
         out.key_lines[key] = key_node.start_mark.line + 1
     return out
@@ -87,6 +125,7 @@ def _construct_sequence(loader, node):
 
 LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
+LineLoader.add_constructor(_INT_TAG, _construct_int)
 
 
 def plain(obj):
@@ -104,7 +143,7 @@ def plain(obj):
 class Strict(BaseModel):
     """Base: unknown keys are errors that suggest the closest valid key."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True)  # true and "1e3" are not numbers
 
     @model_validator(mode="before")
     @classmethod
@@ -182,20 +221,16 @@ class Grid(Strict):
     drag_weight: Optional[ParamSpec] = None
     ballistic_ratio: ParamSpec = 1.0
 
-    @field_validator("mass_ratio", "length", "ballistic_ratio")
+    @field_validator("mass_ratio", "length", "drag_weight", "ballistic_ratio")
     @classmethod
-    def _positive(cls, v):
-        if v is not None and not all(math.isfinite(x) and x > 0 for x in spec_values(v)):
-            bad = next(x for x in spec_values(v) if not (math.isfinite(x) and x > 0))
-            raise ValueError(f"must be > 0 (got {bad:g})")
-        return v
+    def _in_domain(cls, v, info):
+        """Every number inside the parameter's domain (:mod:`slingstab.domain`); a range's ends suffice."""
+        from . import domain
 
-    @field_validator("drag_weight")
-    @classmethod
-    def _nonnegative(cls, v):
-        if v is not None and not all(math.isfinite(x) and x >= 0 for x in spec_values(v)):
-            bad = next(x for x in spec_values(v) if not (math.isfinite(x) and x >= 0))
-            raise ValueError(f"must be >= 0 (got {bad:g})")
+        for x in spec_values(v) if v is not None else ():
+            why = domain.problem(info.field_name, x)
+            if why is not None:
+                raise ValueError(why)
         return v
 
     def ranges(self) -> list[str]:
@@ -212,10 +247,42 @@ MAX_NAME_LENGTH = 200
 Format = Literal["png", "svg", "pdf"]
 
 
+#: Longest title: one line above a figure (a 900 000-character title took minutes to lay out).
+MAX_TITLE_LENGTH = 200
+
+
+def check_mathtext(text: str) -> None:
+    """Raise ValueError if matplotlib would fail to draw ``text`` (a ``$…$`` that is not valid mathtext)."""
+    unescaped = re.sub(r"\\\$", "", text)
+    if unescaped.count("$") < 2:
+        return  # plain text: matplotlib draws a lone $ as is
+    from matplotlib.mathtext import MathTextParser
+
+    parts = unescaped.split("$")
+    if len(parts) % 2 == 0:
+        return  # an odd number of '$': matplotlib draws the text as it is, no mathtext
+    parser = MathTextParser("path")
+    for math_part in parts[1::2]:
+        try:
+            parser.parse(f"${math_part}$")
+        except Exception as exc:  # matplotlib raises ValueError with a multi-line caret diagram
+            first = next((ln.strip() for ln in str(exc).splitlines() if ln.strip()), "")
+            raise ValueError(f"is not valid mathtext: ${math_part[:40]}$ ({first[:60]})") from None
+
+
 class ChartBase(Strict):
     name: str
-    title: Optional[str] = None
+    title: Optional[str] = Field(None, max_length=MAX_TITLE_LENGTH)
     formats: list[Format] = Field(default_factory=lambda: ["png"], min_length=1)
+
+    @field_validator("title")
+    @classmethod
+    def _title(cls, v):
+        if v is not None:
+            if any(ord(c) < 32 for c in v):
+                raise ValueError("must be one line of text (no control characters)")
+            check_mathtext(v)
+        return v
 
     @field_validator("name")
     @classmethod
@@ -257,6 +324,9 @@ class GridChart(ChartBase):
             raise PydanticCustomError(
                 "located", "exactly two parameters must be ranges (start/stop/num), got {n}{which}",
                 {"loc": ("grid",), "n": len(ranges), "which": f" ({', '.join(ranges)})" if ranges else ""})
+        if self.x is not None and self.x == self.y:
+            raise PydanticCustomError("located", "x and y are both '{name}'; give two different ranges",
+                                      {"loc": ("y",), "name": self.x})
         for axis in ("x", "y"):
             name = getattr(self, axis)
             if name is not None and name not in ranges:
@@ -335,8 +405,21 @@ class VehicleSpec(Strict):
     speed: Optional[str] = None
     load_drag_area: Optional[str] = None
     helicopter_drag_area: Optional[str] = None
-    drag_weight: Optional[float] = Field(None, ge=0)
+    drag_weight: Optional[float] = None
     air_density: Optional[str] = None
+
+    @field_validator("drag_weight")
+    @classmethod
+    def _drag_weight(cls, v):
+        from . import domain
+
+        if v is not None:
+            if v == 0:
+                raise ValueError("must be > 0: with no load drag there is no critical length (Case II)")
+            why = domain.problem("drag_weight", v)
+            if why is not None:
+                raise ValueError(why)
+        return v
 
     @field_validator("helicopter_mass", "load_mass", "speed", "load_drag_area", "helicopter_drag_area",
                      "air_density", mode="before")
@@ -431,6 +514,28 @@ class CriticalLengthSpeedChart(ChartBase):
     speed: SpeedRange
     overlay_analytic: bool = True
 
+    @model_validator(mode="after")
+    def _in_domain(self):
+        """m̂, D/W at both ends of the speed range and b inside their domains (what chart will compute)."""
+        from . import domain
+
+        try:
+            veh = self.vehicle.build()
+        except InputError as exc:
+            raise PydanticCustomError("located", "{msg}", {"loc": ("vehicle",), "msg": str(exc)}) from None
+        for end in ("start", "stop"):
+            from . import units
+
+            p = veh.at_speed(units.parse(getattr(self.speed, end), "speed", end)).nondimensional()
+            for name in ("mass_ratio", "drag_weight", "ballistic_ratio"):
+                why = domain.problem(name, getattr(p, name))
+                if why is not None:
+                    raise PydanticCustomError(
+                        "located", "{what} at {speed} is outside its domain: {why}",
+                        {"loc": ("speed", end), "what": name.replace("_", " "), "speed": getattr(self.speed, end),
+                         "why": why})
+        return self
+
 
 Chart = Annotated[
     Union[StabilityRegionChart, GrowthRateChart, CriticalLengthChart, CriticalLengthSpeedChart],
@@ -449,7 +554,9 @@ class Config(Strict):
         if isinstance(v, bool) or not isinstance(v, int):
             raise ValueError(f"must be the integer {SUPPORTED_VERSION}")
         if v > SUPPORTED_VERSION:
-            raise ValueError(f"{v} is newer than this slingstab supports (version {SUPPORTED_VERSION}); upgrade slingstab")
+            shown = str(v) if v < 10**6 else "a number"
+            raise ValueError(f"{shown} is newer than this slingstab supports (version {SUPPORTED_VERSION}); "
+                             f"upgrade slingstab")
         if v < 1:
             raise ValueError(f"must be {SUPPORTED_VERSION}")
         return v
@@ -512,6 +619,12 @@ def _message(err) -> tuple[tuple, str]:
         return loc, "missing"
     if typ == "literal_error" and "expected" in ctx:
         return loc, f"must be {ctx['expected']} (got {err.get('input')!r})"
+    if typ.endswith("_type") and "input" in err:  # strict types: say what was there instead
+        shown = repr(err["input"])
+        msg = f"{msg} (got {shown if len(shown) <= 40 else shown[:37] + '...'}" + (
+            ", a boolean" if isinstance(err["input"], bool) else
+            ", a string: write numbers unquoted" if isinstance(err["input"], str) and typ in ("float_type", "int_type")
+            else "") + ")"
     msg = re.sub(r"^(Value error|Assertion failed), ", "", msg)
     if msg and msg[0].isupper() and not msg[:2].isupper():
         msg = msg[0].lower() + msg[1:]
@@ -524,12 +637,21 @@ MAX_CONFIG_BYTES = 1 << 20
 MAX_NODES = 100_000
 
 
-def _expanded_nodes(root) -> int:
-    """Number of nodes after alias expansion, without expanding (memoized on node identity)."""
+#: Deepest nesting of mappings and sequences a config may have.
+MAX_DEPTH = 64
+
+
+def _check_nodes(root) -> None:
+    """Refuse, before anything is built, a composed YAML graph that is cyclic, too deep or too large.
+
+    Counts nodes as they would be after alias expansion, without expanding
+    (memoized on node identity); iterative, so no nesting depth can exhaust the stack.
+    """
     sizes: dict[int, int] = {}
-    stack = [(root, False)]
+    open_nodes: set[int] = set()  # on the current path: meeting one again is a self-referencing alias
+    stack = [(root, False, 1)]
     while stack:
-        node, done = stack.pop()
+        node, done, depth = stack.pop()
         if id(node) in sizes:
             continue
         if isinstance(node, yaml.MappingNode):
@@ -540,11 +662,22 @@ def _expanded_nodes(root) -> int:
             sizes[id(node)] = 1
             continue
         if done:
+            open_nodes.discard(id(node))
             sizes[id(node)] = min(1 + sum(sizes[id(c)] for c in children), MAX_NODES + 1)
-        else:
-            stack.append((node, True))
-            stack.extend((c, False) for c in children if id(c) not in sizes)
-    return sizes[id(root)]
+            continue
+        if depth > MAX_DEPTH:
+            raise InputError(f"{{file}}:{node.start_mark.line + 1}: nested more than {MAX_DEPTH} levels deep; refused")
+        open_nodes.add(id(node))
+        stack.append((node, True, depth))
+        for c in children:
+            if id(c) in open_nodes:
+                raise InputError(f"{{file}}:{c.start_mark.line + 1}: an alias refers to the node that contains "
+                                 f"it (a recursive structure); refused")
+            if id(c) not in sizes:
+                stack.append((c, False, depth + 1))
+    if sizes[id(root)] > MAX_NODES:
+        raise InputError(f"{{file}}:{root.start_mark.line + 1}: the config expands to more than {MAX_NODES:,} "
+                         f"YAML nodes (nested aliases?); refused")
 
 
 def _load_yaml(text: str):
@@ -553,10 +686,7 @@ def _load_yaml(text: str):
         node = loader.get_single_node()
         if node is None:
             return None
-        n = _expanded_nodes(node)
-        if n > MAX_NODES:
-            raise InputError(f"{{file}}:{node.start_mark.line + 1}: the config expands to more than {MAX_NODES:,} "
-                             f"YAML nodes (nested aliases?); refused")
+        _check_nodes(node)
         return loader.construct_document(node)
     finally:
         loader.dispose()
@@ -570,6 +700,8 @@ def parse_yaml(text: str, filename: str = "<config>"):
     """
     try:
         raw = _load_yaml(text)
+    except RecursionError:  # pyyaml's composer recurses once per nesting level
+        raise InputError(f"{filename}: nested too deeply to read (at most {MAX_DEPTH} levels); refused") from None
     except InputError as exc:
         raise InputError(str(exc).replace("{file}", filename)) from None
     except yaml.MarkedYAMLError as exc:
@@ -601,7 +733,8 @@ class ConfigErrors(InputError):
 def validate(raw, filename: str = "<config>") -> Config:
     """Validate a parsed config; errors become a :class:`ConfigErrors` listing each, in file order."""
     try:
-        return Config.model_validate(raw)
+        # top-level keys starting with "x-" are the user's (a place for anchors to merge with <<: *name)
+        return Config.model_validate({k: v for k, v in raw.items() if not (isinstance(k, str) and k.startswith("x-"))})
     except ValidationError as exc:
         located = []
         for err in exc.errors(include_url=False):
@@ -624,11 +757,15 @@ def load(path) -> tuple[Config, Any]:
     """
     path = Path(path)
     try:
-        size = path.stat().st_size
-        if size > MAX_CONFIG_BYTES:
-            raise InputError(f"{path.name}: {size / 2**20:.1f} MiB is too large for a config "
-                             f"(at most {MAX_CONFIG_BYTES >> 20} MiB)")
-        text = path.read_text(encoding="utf-8")
+        with open(path, "rb") as fh:  # a FIFO or /dev/zero works too: never more than the limit is read
+            size = os.fstat(fh.fileno()).st_size
+            if stat.S_ISREG(os.fstat(fh.fileno()).st_mode) and size > MAX_CONFIG_BYTES:
+                raise InputError(f"{path.name}: {size / 2**20:.1f} MiB is too large for a config "
+                                 f"(at most {MAX_CONFIG_BYTES >> 20} MiB)")
+            data = fh.read(MAX_CONFIG_BYTES + 1)
+        if len(data) > MAX_CONFIG_BYTES:
+            raise InputError(f"{path.name}: more than {MAX_CONFIG_BYTES >> 20} MiB, too large for a config")
+        text = data.decode("utf-8")
     except FileNotFoundError:
         raise InputError(f"config file not found: {str(path)!r}") from None
     except UnicodeDecodeError as exc:

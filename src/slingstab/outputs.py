@@ -88,7 +88,7 @@ class FileSet:
             return real
         suffix = suffix or real.suffix or ".tmp"
         prefix = f".{real.name}." if len(real.name) + len(suffix) + TEMP_OVERHEAD <= NAME_MAX else ".slingstab."
-        with blocked_signals():  # a signal between creating and recording the temporary would leak it
+        with blocked_signals():  # a signal between creating and recording it would orphan the file
             try:
                 fd, tmp = tempfile.mkstemp(prefix=prefix, suffix=suffix[:16], dir=real.parent)
             except OSError as exc:

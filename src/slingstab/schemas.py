@@ -47,8 +47,19 @@ class Document(Model):
     slingstab_version: str = Field(__version__, description="The slingstab that wrote it.")
 
     def dump(self) -> str:
-        """The document as indented JSON text."""
-        return json.dumps(self.model_dump(mode="json"), indent=2, ensure_ascii=False)
+        """The document as indented JSON text (never NaN or Infinity: they are not JSON)."""
+        return json.dumps(_finite(self.model_dump(mode="json")), indent=2, ensure_ascii=False, allow_nan=False)
+
+
+def _finite(x):
+    """Undefined numbers (NaN, ±inf) become null, at any depth."""
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_finite(v) for v in x]
+    return x
 
 
 class Complex(Model):
@@ -184,6 +195,24 @@ class SubsystemFit(Model):
     predicted_all: list[Complex]
     fit_residual: Optional[float]
     excitation_share: Optional[float]
+    fit_discarded: Optional[str] = Field(description="why a fit was withdrawn (it measured no eigenvalue)")
+
+
+class Departure(Model):
+    """The deviation from trim that left the linear range furthest."""
+
+    state: Literal["gamma", "u", "delta", "swing"]
+    value: float = Field(description="largest deviation [rad, or fraction of speed for u]")
+    time: float = Field(description="when it was reached [time_unit]")
+
+
+class SimulationVerdict(Model):
+    """What the run showed (see slingstab.simverdict)."""
+
+    kind: Literal["decays", "grows", "nonlinear", "no-motion"]
+    text: str
+    departure: Optional[Departure]
+    linear_model_stable: bool
 
 
 class SimulateDocument(Document):
@@ -199,6 +228,7 @@ class SimulateDocument(Document):
     predicted_mode: str
     relative_error: Optional[float]
     stable_in_simulation: Optional[bool] = Field(description="null when no motion could be measured")
+    verdict: SimulationVerdict
     subsystems: dict[str, SubsystemFit]
     perturbation: dict[str, float]
     duration: float

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from dataclasses import dataclass, field
 from typing import Callable, Optional
 
@@ -19,7 +20,9 @@ import numpy as np
 from . import analytic, model, stability
 from .errors import InputError
 
-PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio")
+PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag")
+#: Value of each parameter when a sweep does not give it (τ̂ = 0: the paper's thrust law).
+DEFAULTS = {"ballistic_ratio": 1.0, "thrust_lag": 0.0}
 CHUNK_SIZE = 2_000_000
 
 #: Continuous fields a sweep can return (all zero on a boundary):
@@ -28,6 +31,12 @@ CHUNK_SIZE = 2_000_000
 #: * ``hurwitz``: a₂a₁ − a₀ of that cubic, NaN where it has no complex pair
 #:   (dynamic boundary: the pair's real part changes sign with it);
 #: * ``c0``, ``c1``: the lateral quadratic s² + c₁s + c₀ (static, dynamic);
+#: * with a thrust lag τ̂ > 0 the same four names hold the lag polynomials'
+#:   counterparts, scaled to be continuous in τ̂ (they tend to the above as
+#:   τ̂ → 0): P(0) τ̂/(1+τ̂) for ``a0``/``c0``, the last Hurwitz determinant
+#:   before the constant (quartic H₃, cubic c₂c₁ − c₀) times (τ̂/(1+τ̂))³ or
+#:   (τ̂/(1+τ̂))² for ``hurwitz``/``c1``, NaN where every root is real;
+#:   ``lon_split``/``lat_split`` are NaN there;
 #: * ``lon_split``, ``lat_split``: discriminant of the cubic / quadratic where it
 #:   divides a dynamic from a static instability (two real positive roots
 #:   meeting as a growing complex pair), NaN elsewhere;
@@ -48,8 +57,9 @@ class SweepResult:
     Attributes
     ----------
     axes : dict[str, ndarray]
-        1-D values of m̂, ℓ̂, D/W, b (in :data:`PARAMETERS` order).
-    longitudinal, lateral, combined : ndarray of uint8, shape (n_m, n_ℓ, n_D/W, n_b)
+        1-D values of m̂, ℓ̂, D/W, b and, when the sweep was given one, τ̂
+        (in :data:`PARAMETERS` order).
+    longitudinal, lateral, combined : ndarray of uint8, shape (n_m, n_ℓ, n_D/W, n_b[, n_τ])
         Verdict codes (:mod:`slingstab.stability` flags).
     fields : dict[str, ndarray]
         Requested continuous fields, same shape as the verdicts.
@@ -62,12 +72,18 @@ class SweepResult:
     fields: dict = field(default_factory=dict)
 
     @property
+    def parameters(self) -> tuple[str, ...]:
+        """Names of the array dimensions: :data:`PARAMETERS`, or its first four
+        for a sweep without a ``thrust_lag`` axis (τ̂ = 0, the paper)."""
+        return PARAMETERS if "thrust_lag" in self.axes else PARAMETERS[:4]
+
+    @property
     def shape(self) -> tuple[int, ...]:
-        return tuple(len(self.axes[p]) for p in PARAMETERS)
+        return tuple(len(self.axes[p]) for p in self.parameters)
 
     @property
     def size(self) -> int:
-        return int(np.prod(self.shape))
+        return math.prod(self.shape)  # Python ints: no silent overflow
 
     def verdict(self, subsystem: str) -> np.ndarray:
         """Verdict array of ``"longitudinal"``, ``"lateral"`` or ``"combined"``."""
@@ -81,8 +97,10 @@ def _axis(values, name) -> np.ndarray:
     return a
 
 
-def _fields(names, m, l, t, b, lon, lat):
+def _fields(names, m, l, t, b, lon, lat, tau=None):
     """Continuous fields at flat parameter arrays (``lon``, ``lat``: verdicts there)."""
+    if tau is not None and np.any(tau != 0):
+        return _fields_lag(names, m, l, t, b, lon, lat, tau)
     out = {}
     need_lon = {"a0", "hurwitz", "lon_split"} & set(names)
     if need_lon:
@@ -121,6 +139,35 @@ def _fields(names, m, l, t, b, lon, lat):
     return {k: out[k] for k in names}
 
 
+def _lag_boundary_fields(m, l, t, b, tau):
+    """Static and dynamic boundary fields of the lag polynomials, continuous in τ̂ (see :data:`FIELDS`)."""
+    (a3, a2, a1, a0), (c2, c1, c0) = model.lag_coefficients(m, l, t, b, tau)
+    w = 1.0 / (1.0 + model.lag_rate(tau))  # τ̂/(1+τ̂), 1 at τ̂ = inf
+    h3 = (a1 * (a3 * a2 - a1) - a3 * a3 * a0) * w**3
+    all_real_lon = stability.real_roots([np.ones_like(a0), a3, a2, a1, a0]) == 4
+    all_real_lat = stability.cubic_discriminant(c2, c1, c0) >= 0
+    return {"a0": a0 * w, "hurwitz": np.where(all_real_lon, np.nan, h3),
+            "c0": c0 * w, "c1": np.where(all_real_lat, np.nan, (c2 * c1 - c0) * w * w)}
+
+
+def _fields_lag(names, m, l, t, b, lon, lat, tau):
+    """:func:`_fields` where some points have τ̂ > 0: those take the lag versions."""
+    out = _fields(names, m, l, t, b, lon, lat)
+    lagged = tau != 0
+    bound = {"a0", "hurwitz", "c0", "c1"} & set(names)
+    if bound:
+        lag = _lag_boundary_fields(*(x[lagged] for x in (m, l, t, b, tau)))
+        for name in bound:
+            out[name][lagged] = lag[name]
+    for name in {"lon_split", "lat_split"} & set(names):
+        out[name][lagged] = np.nan
+    for name in {"growth_rate", "growth_rate_longitudinal", "growth_rate_lateral"} & set(names):
+        sub = {"growth_rate": "both"}.get(name, name.replace("growth_rate_", ""))
+        out[name][lagged] = stability.growth_rate(*(x[lagged] for x in (m, l, t, b)), subsystem=sub,
+                                                  thrust_lag=tau[lagged])
+    return out
+
+
 #: Grids at least this large use the compiled kernel when ``engine="auto"``;
 #: below it numpy is fast enough and numba's import is not worth paying.
 COMPILED_THRESHOLD = 1_000_000
@@ -138,7 +185,12 @@ def physical_memory() -> int:
 
 def result_bytes(total: int, n_fields: int = 0) -> int:
     """Memory a sweep result takes: three uint8 verdicts plus float64 fields per point."""
-    return total * (3 + 8 * n_fields)
+    return int(total) * (3 + 8 * n_fields)
+
+
+#: Most points on one axis of a ``sweep`` given by flags (the axis, its CSV text and its index arrays
+#: cost about 100 bytes a point).
+MAX_AXIS_POINTS = 1_000_000
 
 
 def check_size(total: int, n_fields: int = 0, memory_limit: Optional[int] = None) -> None:
@@ -197,6 +249,7 @@ def sweep_response(
     length,
     drag_weight,
     ballistic_ratio=1.0,
+    thrust_lag=None,
     *,
     fields: tuple[str, ...] = (),
     engine: str = "auto",
@@ -204,12 +257,16 @@ def sweep_response(
     progress: Optional[Callable[[int, int], None]] = None,
     memory_limit: Optional[int] = None,
 ) -> SweepResult:
-    """Verdicts on the Cartesian product of the four parameter arrays.
+    """Verdicts on the Cartesian product of the five parameter arrays.
 
     Parameters
     ----------
     mass_ratio, length, drag_weight, ballistic_ratio : float or 1-D array_like
         m̂ > 0, ℓ̂ > 0, D/W ≥ 0, b > 0 [-]; a number is a fixed value.
+    thrust_lag : float or 1-D array_like, optional
+        τ̂ = τ g/v ≥ 0 [-], inf allowed.  When given, the result has a fifth
+        dimension for it; when not, τ̂ = 0 (the paper's thrust law) and the
+        result is four-dimensional, exactly as without the lag.
     fields : tuple of str
         Continuous fields to return too, see :data:`FIELDS`.
     engine : {"auto", "compiled", "hurwitz", "eig"}
@@ -237,9 +294,10 @@ def sweep_response(
     unknown = set(fields) - set(FIELDS)
     if unknown:
         raise ValueError(f"unknown sweep fields: {sorted(unknown)}")
-    axes = {p: _axis(v, p) for p, v in zip(PARAMETERS, (mass_ratio, length, drag_weight, ballistic_ratio))}
+    given = (mass_ratio, length, drag_weight, ballistic_ratio) + (() if thrust_lag is None else (thrust_lag,))
+    axes = {p: _axis(v, p) for p, v in zip(PARAMETERS, given)}
     shape = tuple(len(a) for a in axes.values())
-    total = int(np.prod(shape))
+    total = math.prod(shape)  # Python ints: four 65536-point axes do not wrap to 0
     check_size(total, len(fields), memory_limit)
     engine = _resolve_engine(engine, total)
     if engine == "compiled" and not fields:
@@ -253,10 +311,11 @@ def sweep_response(
     for start in range(0, total, chunk):
         stop = min(total, start + chunk)
         idx = np.unravel_index(np.arange(start, stop), shape)
-        m, l, t, b = (axes[p][i] for p, i in zip(PARAMETERS, idx))
-        lo, la, _ = stability.verdicts(m, l, t, b, engine=engine)
+        m, l, t, b = (axes[p][i] for p, i in zip(PARAMETERS[:4], idx))
+        tau = axes["thrust_lag"][idx[4]] if thrust_lag is not None else 0.0
+        lo, la, _ = stability.verdicts(m, l, t, b, engine=engine, thrust_lag=tau)
         lon[start:stop], lat[start:stop] = lo, la
-        for name, value in _fields(fields, m, l, t, b, lo, la).items():
+        for name, value in _fields(fields, m, l, t, b, lo, la, None if thrust_lag is None else tau).items():
             out_fields[name][start:stop] = value
         if progress is not None:
             progress(stop, total)
@@ -271,19 +330,25 @@ def sweep_response(
 
 
 def _compiled_grid(axes, shape, progress):
-    """Verdicts only, by the compiled kernel, one D/W slice at a time."""
+    """Verdicts only, by the compiled kernel, one (τ̂, D/W) slice at a time."""
     from . import kernels
 
-    n_m, n_l, n_t, n_b = shape
-    stored = (n_t, n_b, n_m, n_l)
+    n_m, n_l, n_t, n_b = shape[:4]
+    tau = axes.get("thrust_lag", np.zeros(1))
+    n_k = tau.size
+    stored = (n_k, n_t, n_b, n_m, n_l)
     out = tuple(np.empty(stored, np.uint8) for _ in range(3))
-    m, l, t, b = (axes[p] for p in PARAMETERS)
+    m, l, t, b = (axes[p] for p in PARAMETERS[:4])
     per_slice = n_b * n_m * n_l
-    for it in range(n_t):
-        kernels.classify_grid(m, l, t[it:it + 1], b, out=tuple(a[it:it + 1] for a in out))
-        if progress is not None:
-            progress((it + 1) * per_slice, n_t * per_slice)
-    lon, lat, both = (a.transpose(2, 3, 0, 1) for a in out)
+    for ik in range(n_k):
+        for it in range(n_t):
+            kernels.classify_grid(m, l, t[it:it + 1], b, out=tuple(a[ik, it:it + 1] for a in out),
+                                  thrust_lag=float(tau[ik]))
+            if progress is not None:
+                progress((ik * n_t + it + 1) * per_slice, n_k * n_t * per_slice)
+    lon, lat, both = (a.transpose(3, 4, 1, 2, 0) for a in out)
+    if "thrust_lag" not in axes:
+        lon, lat, both = (a[..., 0] for a in (lon, lat, both))
     return SweepResult(axes=axes, longitudinal=lon, lateral=lat, combined=both, fields={})
 
 
@@ -396,18 +461,30 @@ GRID_COLUMNS = PARAMETERS + ("longitudinal", "lateral", "combined")
 
 
 def _fmt(values) -> np.ndarray:
-    return np.array([f"{x:.10g}" for x in np.asarray(values, dtype=float)], dtype=object)
+    """Numbers as CSV text; NaN and ±inf (an undefined field, e.g. hurwitz without a complex pair) are empty."""
+    return np.array([f"{x:.10g}" if math.isfinite(x) else "" for x in np.asarray(values, dtype=float).tolist()],
+                    dtype=object)
+
+
+def _fmt_parameter(values) -> np.ndarray:
+    """Parameter values as CSV text: an input, never undefined, so τ̂ = ∞ (thrust fixed in inertial axes) is ``inf``."""
+    v = np.asarray(values, dtype=float)
+    return np.array(["inf" if x == math.inf else f"{x:.10g}" for x in v.tolist()], dtype=object)
 
 
 def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_rows: int = 200_000) -> int:
-    """One row per grid point: the four parameters, three verdicts, then ``fields``.
+    """One row per grid point: the parameters, three verdicts, then ``fields``.
+
+    The ``thrust_lag`` column is written when the sweep has a thrust-lag axis,
+    so the paper's sweeps keep their exact columns.
 
     Returns
     -------
     rows : int
     """
-    fh.write(",".join(GRID_COLUMNS + tuple(fields)) + "\n")
-    axis_text = [_fmt(result.axes[p]) for p in PARAMETERS]
+    params = result.parameters
+    fh.write(",".join(params + GRID_COLUMNS[len(PARAMETERS):] + tuple(fields)) + "\n")
+    axis_text = [_fmt_parameter(result.axes[p]) for p in params]
     flat = [result.longitudinal.ravel(), result.lateral.ravel(), result.combined.ravel()]
     extra = [result.fields[f].ravel() for f in fields]
     total = result.size
@@ -433,6 +510,67 @@ def write_rows_csv(fh, columns: dict) -> int:
     return n
 
 
+#: A number as the command line accepts it: ASCII digits only (``float()`` would also take ``٣``,
+#: ``1_000`` and ``infinity``).
+_NUMBER = re.compile(r"\s*[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\s*\Z")
+_INTEGER = re.compile(r"\s*[0-9]{1,12}\s*\Z")
+
+
+def parse_number(text: str) -> float:
+    """A decimal or scientific number in ASCII digits; ValueError otherwise (NaN, inf, ``٣``)."""
+    if not _NUMBER.match(text):
+        raise ValueError(text)
+    return float(text)
+
+
+def parse_range_spec(text: str, name: str):
+    """``"start:stop:num[:log]"`` or a number → (start, stop, num, spacing), nothing allocated.
+
+    Raises
+    ------
+    ValueError
+        With a one-line explanation.
+    """
+    parts = str(text).strip().split(":")
+    try:
+        if len(parts) not in (1, 3, 4):
+            raise ValueError
+        start = stop = parse_number(parts[0])
+        num, spacing = 1, "value"
+        if len(parts) > 1:
+            stop = parse_number(parts[1])
+            if not _INTEGER.match(parts[2]):
+                raise ValueError
+            num, spacing = int(parts[2]), (parts[3] if len(parts) == 4 else "linear")
+    except ValueError:
+        raise ValueError(f"--{name}: cannot read {text!r}; give a number or start:stop:num[:log] "
+                         f"in digits 0-9, e.g. 0.05:3:60") from None
+    if spacing not in ("linear", "log", "value"):
+        raise ValueError(f"--{name}: spacing must be 'linear' or 'log' (got {spacing!r})")
+    if not (math.isfinite(start) and math.isfinite(stop)):
+        raise ValueError(f"--{name}: {'start and stop' if num > 1 or spacing != 'value' else 'the value'} "
+                         f"must be finite")
+    if not 1 <= num <= MAX_AXIS_POINTS:
+        raise ValueError(f"--{name}: num must be from 1 to {MAX_AXIS_POINTS:,} (got {num:,})")
+    if spacing == "log" and (start <= 0 or stop <= 0):
+        raise ValueError(f"--{name}: log spacing needs start > 0 and stop > 0")
+    return start, stop, num, spacing
+
+
+def range_values(spec):
+    """The values of a :func:`parse_range_spec` result: float or 1-D array."""
+    start, stop, num, spacing = spec
+    if spacing == "value":
+        return start
+    if spacing == "log":
+        return np.geomspace(start, stop, num)
+    with np.errstate(over="ignore", invalid="ignore"):
+        values = np.linspace(start, stop, num)  # 1e308:-1e308 overflows stop - start
+    if not np.isfinite(values).all():
+        raise ValueError("the range's span overflows; give start and stop of smaller magnitude")
+    return values
+
+
 def parse_range(text: str, name: str):
     """``"start:stop:num"`` (linear), ``"start:stop:num:log"`` or a single number.
 
@@ -445,28 +583,8 @@ def parse_range(text: str, name: str):
     ValueError
         With a one-line explanation.
     """
-    parts = str(text).strip().split(":")
     try:
-        if len(parts) == 1:
-            value = float(parts[0])
-            if not math.isfinite(value):
-                raise ValueError
-            return value
-        if len(parts) not in (3, 4):
-            raise ValueError
-        start, stop, num = float(parts[0]), float(parts[1]), int(parts[2])
-    except ValueError:
-        raise ValueError(f"--{name}: cannot read {text!r}; give a number or start:stop:num[:log], "
-                         f"e.g. 0.05:3:60") from None
-    spacing = parts[3] if len(parts) == 4 else "linear"
-    if spacing not in ("linear", "log"):
-        raise ValueError(f"--{name}: spacing must be 'linear' or 'log' (got {spacing!r})")
-    if not (math.isfinite(start) and math.isfinite(stop)):
-        raise ValueError(f"--{name}: start and stop must be finite")
-    if num < 1:
-        raise ValueError(f"--{name}: num must be >= 1 (got {num})")
-    if spacing == "log":
-        if start <= 0 or stop <= 0:
-            raise ValueError(f"--{name}: log spacing needs start > 0 and stop > 0")
-        return np.geomspace(start, stop, num)
-    return np.linspace(start, stop, num)
+        return range_values(parse_range_spec(text, name))
+    except ValueError as exc:
+        msg = str(exc)
+        raise ValueError(msg if msg.startswith("--") else f"--{name}: {msg}") from None
