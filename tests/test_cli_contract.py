@@ -36,12 +36,12 @@ def argv(command, *args):
 
 
 def out_dir_option():
-    return "--out"
+    return "--out-dir"
 
 
 def sweep_args(mass_ratio="0.1:2:5", length="1:5:5", drag_weight="1", out=None, *extra):
     args = ["--mass-ratio", mass_ratio, "--length", length, "--drag-weight", drag_weight, *extra]
-    return args + (["--out", str(out)] if out is not None else [])
+    return args + (["--output", str(out)] if out is not None else [])
 
 
 def run(command, *args, timeout=60, **kw):
@@ -60,6 +60,14 @@ def assert_one_line(err: str, start="slingstab: error: ", fragment=""):
 def assert_refused(r, fragment="", code=2):
     assert r.returncode == code, (r.returncode, r.stderr)
     assert_one_line(r.stderr, fragment=fragment)
+
+
+def assert_config_refused(r, fragment=""):
+    """A refused config: one line per error (validate and chart list every one), the first as expected."""
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    lines = r.stderr.splitlines(keepends=True)
+    assert lines and all(line.startswith("slingstab: error: ") and line.endswith("\n") for line in lines), r.stderr
+    assert "Traceback" not in r.stderr and fragment in lines[0], r.stderr
 
 
 def snapshot(directory: Path) -> dict:
@@ -127,7 +135,9 @@ def test_internal_error_is_one_line_and_debug_gives_the_traceback():
 
 
 def test_usage_errors_are_one_line():
-    assert_refused(run("modes", "--no-such-option"), "No such option: --no-such-option")
+    r = run("modes", "--no-such-option")
+    assert_refused(r, "No such option")  # click words it "No such option: X" or "No such option 'X'"
+    assert "--no-such-option" in r.stderr
     assert_refused(run("no-such-command"), "No such command")
     assert_refused(run("modes", "--mass-ratio", "abc"), "--mass-ratio")
 
@@ -455,7 +465,7 @@ def test_bad_config_is_one_line_for_validate(tmp_path, case):
     path = tmp_path / "c.yaml"
     path.write_text(text)
     r = run("validate", path, timeout=30)
-    assert_refused(r, "slingstab: error: " + fragment if fragment.startswith("c.yaml") else fragment)
+    assert_config_refused(r, "slingstab: error: " + fragment if fragment.startswith("c.yaml") else fragment)
 
 
 @pytest.mark.parametrize("case", ["self-alias", "mathtext", "vehicle-dw-0", "long-name"])
@@ -464,7 +474,7 @@ def test_chart_refuses_what_validate_refuses_and_writes_nothing(tmp_path, case):
     path = tmp_path / "c.yaml"
     path.write_text(text)
     r = run("chart", path, out_dir_option(), tmp_path / "out", timeout=30)
-    assert_refused(r, fragment)
+    assert_config_refused(r, fragment)
     assert not (tmp_path / "out").exists()
 
 
@@ -535,7 +545,7 @@ def test_config_from_an_endless_source_reads_at_most_the_limit(tmp_path, special
 ])
 def test_sweep_refuses_before_allocating(tmp_path, args, fragment):
     out = tmp_path / "g.csv"
-    r = run("sweep", *args, "--out", out, timeout=30)
+    r = run("sweep", *args, "--output", out, timeout=30)
     assert_refused(r, fragment)
     assert not out.exists()
 
@@ -569,7 +579,7 @@ def test_critical_length_at_the_domain_corners_matches_eq13(m, dw):
     d = json.loads(r.stdout)  # strict JSON: no NaN or Infinity anywhere
     sin, tan = dw / (1 + dw * dw) ** 0.5, dw
     assert d["critical_length"] == pytest.approx((1 + m) / (m * sin * tan), rel=1e-12)  # Eq. (13)
-    assert d["critical_length_longitudinal"] == pytest.approx(d["critical_length"], rel=1e-12)  # b = 1
+    assert d["longitudinal"]["critical_length"] == pytest.approx(d["critical_length"], rel=1e-12)  # b = 1
     assert d["asymptote"] == pytest.approx((1 + m) / (m * dw), rel=1e-12)
 
 
@@ -595,7 +605,7 @@ def test_modes_at_a_domain_corner_is_clean_json():
 
 
 def test_sweep_csv_has_no_nan_or_inf(tmp_path):
-    r = run("sweep", *sweep_args("1e-6:1e6:4:log", "1e-6:1e6:4:log", "0"), "--growth-rate", "--out", "-")
+    r = run("sweep", *sweep_args("1e-6:1e6:4:log", "1e-6:1e6:4:log", "0"), "--growth-rate", "--output", "-")
     assert r.returncode == 0 and r.stderr == "", r.stderr
     text = r.stdout.lower()
     assert "nan" not in text and "inf" not in text and len(text.splitlines()) == 17

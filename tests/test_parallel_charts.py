@@ -100,7 +100,7 @@ def _interrupt_lateral(monkeypatch, action):
 def test_failure_in_a_worker_keeps_previous_outputs(tmp_path, config_file, run_cli, monkeypatch, what):
     monkeypatch.setenv("SLINGSTAB_JOBS", "2")
     out = tmp_path / "out"
-    code, _, err = run_cli("chart", config_file, "--out", out, "--quiet")
+    code, _, err = run_cli("chart", config_file, "--out-dir", out, "--quiet")
     assert code == 0, err
     before = {p.name: p.read_bytes() for p in out.iterdir()}
 
@@ -108,7 +108,7 @@ def test_failure_in_a_worker_keeps_previous_outputs(tmp_path, config_file, run_c
         raise KeyboardInterrupt
 
     _interrupt_lateral(monkeypatch, interrupt if what == "interrupt" else (lambda: os._exit(7)))
-    code, _, err = run_cli("chart", config_file, "--out", out, "--quiet")
+    code, _, err = run_cli("chart", config_file, "--out-dir", out, "--quiet")
     if what == "interrupt":
         assert code == 130 and "interrupted" in err
     else:

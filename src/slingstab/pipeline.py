@@ -92,6 +92,12 @@ def figure(chart, data):
                                              overlay_analytic=chart.overlay_analytic, title=chart.title)
 
 
+def governing(lateral, longitudinal) -> np.ndarray:
+    """Which boundary is the shorter: "longitudinal" or "lateral" (the latter when equal, b = 1)."""
+    lat, lon = np.asarray(lateral), np.asarray(longitudinal)
+    return np.where(lon < lat * (1 - 1e-12), "longitudinal", "lateral")
+
+
 def write_csv(path, chart, data, fileset=None) -> Path:
     """The plotted data of one chart as CSV (atomic, or part of ``fileset``)."""
     with contextlib.ExitStack() as stack:
@@ -109,22 +115,29 @@ def csv_to(fh, chart, data) -> None:
         sweep.write_grid_csv(fh, data, fields=extra)
     elif isinstance(chart, cfg.CriticalLengthChart):
         k, n = data.lateral.shape
+        lat, lon = data.lateral.ravel(), data.longitudinal.ravel()
         sweep.write_rows_csv(fh, {
             "drag_weight": np.tile(data.drag_weight, k),
             "mass_ratio": np.repeat(data.mass_ratio, n),
             "ballistic_ratio": np.repeat(data.ballistic_ratio, n),
-            "critical_length_lateral": data.lateral.ravel(),
-            "critical_length_longitudinal": data.longitudinal.ravel(),
+            "critical_length": np.minimum(lat, lon),  # the governing (shortest, safe) length
+            "governing": governing(lat, lon),
+            "critical_length_lateral": lat,
+            "critical_length_longitudinal": lon,
         })
     else:
         from .vehicle import FOOT, KNOT
 
         n = data.speed.size
+        shortest = np.minimum(data.lateral, data.longitudinal)
         sweep.write_rows_csv(fh, {
             "speed_kt": data.speed / KNOT,
             "speed_m_s": data.speed,
             "drag_weight": data.drag_weight,
             "ballistic_ratio": np.full(n, data.ballistic_ratio),
+            "critical_length_ft": shortest / FOOT,  # the governing (shortest, safe) length
+            "critical_length_m": shortest,
+            "governing": governing(data.lateral, data.longitudinal),
             "critical_length_lateral_ft": data.lateral / FOOT,
             "critical_length_longitudinal_ft": data.longitudinal / FOOT,
             "critical_length_lateral_m": data.lateral,
@@ -175,10 +188,11 @@ def check_targets(config: cfg.Config, out_dir, protected=()) -> None:
                     same = os.path.samefile(f, p)
                 if same:
                     raise InputError(f"{f}: would overwrite the input config {str(p)!r}; "
-                                     f"choose another --out or chart name")
+                                     f"choose another --out-dir or chart name")
 
 
-def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(), jobs=None) -> list[Path]:
+def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(), jobs=None, formats=None,
+        dpi=None) -> list[Path]:
     """Compute and write every chart of an already validated config.
 
     Each chart's files are a set: all are written to temporary files, then
@@ -187,6 +201,10 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
 
     Parameters
     ----------
+    formats : sequence of {"png", "svg", "pdf"}, optional
+        Figure formats of every chart, overriding the config's ``formats``.
+    dpi : int, optional
+        Raster resolution [dpi], default :data:`slingstab.charts.DPI`.
     progress : callable(chart_index, done, total), optional
     log : callable(str), optional
         Told about each file written.
@@ -198,6 +216,9 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
         one per core up to the number of charts).  The workers only compute
         and render into memory; every file is written here, in chart order.
     """
+    if formats:  # the command line's --format overrides every chart's own
+        config = config.model_copy(update={"charts": [c.model_copy(update={"formats": list(formats)})
+                                                      for c in config.charts]})
     check_sizes(config)
     check_targets(config, out_dir, protected)
     out = outputs.ensure_directory(out_dir)
@@ -205,7 +226,7 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
     n_jobs = parallel_jobs(config, jobs)
     written = []
     if n_jobs > 1:
-        for i, contents in _render_in_workers(config, raw, n_jobs):
+        for i, contents in _render_in_workers(config, raw, n_jobs, dpi):
             with outputs.FileSet() as fileset:
                 for f, content in zip(all_files[i], contents):
                     with fileset.writing(f) as tmp, open(tmp, "wb") as fh:
@@ -220,7 +241,7 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
         fig = figure(chart, data)
         with charts.closing(fig), outputs.FileSet() as fileset:
             for f in files[:-2]:
-                charts.save(fig, f, fileset=fileset)
+                charts.save(fig, f, fileset=fileset, dpi=dpi)
             write_csv(files[-2], chart, data, fileset=fileset)
             fileset.write_text(files[-1], cfg.chart_yaml(raw, i))
         _done(i, files, written, None, log, 0)
@@ -276,7 +297,7 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
     return jobs
 
 
-def _worker(conn, config, raw):
+def _worker(conn, config, raw, dpi=None):
     """Body of a forked drawing process: render the chart indices it is sent until it gets None."""
     import signal
 
@@ -287,7 +308,7 @@ def _worker(conn, config, raw):
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     while (i := conn.recv()) is not None:
         try:
-            conn.send((i, _render(config, raw, i), None))
+            conn.send((i, _render(config, raw, i, dpi), None))
         except BaseException as exc:  # noqa: B036 -- every failure goes back to the parent to be reported
             conn.send((i, None, _portable(exc)))
     conn.close()
@@ -304,7 +325,7 @@ def _portable(exc):
         return RuntimeError(f"{type(exc).__name__}: {exc}")
 
 
-def _render(config, raw, i):
+def _render(config, raw, i, dpi=None):
     """Chart ``i`` of the config as bytes: each figure format, the CSV, the config copy."""
     import io
 
@@ -314,7 +335,7 @@ def _render(config, raw, i):
     data = compute(chart)
     fig = figure(chart, data)
     with charts.closing(fig):
-        contents = [charts.render(fig, fmt.lower()) for fmt in chart.formats]
+        contents = [charts.render(fig, fmt.lower(), dpi=dpi) for fmt in chart.formats]
     buf = io.StringIO(newline="")
     csv_to(buf, chart, data)
     contents.append(buf.getvalue().encode("utf-8"))
@@ -322,7 +343,7 @@ def _render(config, raw, i):
     return contents
 
 
-def _render_in_workers(config, raw, n_jobs):
+def _render_in_workers(config, raw, n_jobs, dpi=None):
     """Yield (chart index, contents) in chart order, drawn by ``n_jobs`` forked processes.
 
     Each worker is handed the next chart as soon as it is done with one.  A
@@ -340,7 +361,7 @@ def _render_in_workers(config, raw, n_jobs):
     try:
         for _ in range(n_jobs):
             parent, child = ctx.Pipe()
-            proc = ctx.Process(target=_worker, args=(child, config, raw), daemon=True)
+            proc = ctx.Process(target=_worker, args=(child, config, raw, dpi), daemon=True)
             proc.start()
             child.close()
             procs.append(proc)
