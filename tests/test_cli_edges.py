@@ -76,7 +76,7 @@ def _wait_for_handlers(proc, timeout=60.0):
 def test_signal_while_modules_load_is_one_line(tmp_path, sig, delay):
     """A signal once the entry point has run (typer, numpy, matplotlib still loading) is one line, 128+n."""
     proc = subprocess.Popen([SCRIPT, "chart", str(Path(__file__).parents[1] / "configs" / "paper.yaml"),
-                             "--out", str(tmp_path / "o"), "-q"],
+                             "--out-dir", str(tmp_path / "o"), "-q"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     assert _wait_for_handlers(proc)
     time.sleep(delay)
@@ -133,23 +133,23 @@ def test_sweep_never_overwrites_its_config(tmp_path):
     conf = tmp_path / "one.yaml"
     text = (CONFIGS / "paper.yaml").read_text()
     conf.write_text(text)
-    r = run("sweep", conf, "--chart", "fig2a", "--out", conf)
+    r = run("sweep", conf, "--chart", "fig2a", "--output", conf)
     refused(r, "would overwrite the input config")
     assert conf.read_text() == text
     link = tmp_path / "link.csv"
     link.symlink_to(conf)
-    refused(run("sweep", conf, "--chart", "fig2a", "--out", link), "would overwrite the input config")
+    refused(run("sweep", conf, "--chart", "fig2a", "--output", link), "would overwrite the input config")
     assert conf.read_text() == text
 
 
 def test_sweep_on_a_config_without_grid_chart_says_so(tmp_path):
-    r = run("sweep", CONFIGS / "ch54.yaml", "--out", tmp_path / "x.csv")
+    r = run("sweep", CONFIGS / "ch54.yaml", "--output", tmp_path / "x.csv")
     refused(r, "has no grid chart")
     assert "choose one with --chart" not in r.stderr and list(tmp_path.iterdir()) == []
 
 
 def test_sweep_output_with_trailing_slash_is_refused(tmp_path):
-    r = run("sweep", *POINT[:2], "--length", "1:2:3", "--drag-weight", "1", "--out", f"{tmp_path}/x.csv/")
+    r = run("sweep", *POINT[:2], "--length", "1:2:3", "--drag-weight", "1", "--output", f"{tmp_path}/x.csv/")
     refused(r, "is a directory")
     assert list(tmp_path.iterdir()) == []
 
@@ -163,7 +163,7 @@ def _shell(cmd: str):
 
 @pytest.mark.parametrize("args", [["modes", *POINT], ["critical-length", "--ch54"],
                                   ["sweep", "--mass-ratio", "0.1:3:5", "--length", "2", "--drag-weight", "1",
-                                   "--out", "-"]])
+                                   "--output", "-"]])
 def test_closed_stdout_is_a_quiet_closed_pipe(args):
     r = _shell(" ".join([SCRIPT, *args]) + " >&-")
     assert (r.returncode, r.stderr) == (141, "")
@@ -173,8 +173,8 @@ def test_closed_stderr_never_sends_messages_to_stdout(tmp_path):
     r = _shell(f"{SCRIPT} modes --mass-ratio -1 --length 2 --drag-weight 1 2>&-")
     assert (r.returncode, r.stdout) == (2, "")
     out = tmp_path / "s.csv"
-    r = _shell(f"{SCRIPT} sweep --mass-ratio 0.1:3:5 --length 2 --drag-weight 1 --out {out} 2>&-")
-    assert (r.returncode, r.stdout) == (0, "")
+    r = _shell(f"{SCRIPT} sweep --mass-ratio 0.1:3:5 --length 2 --drag-weight 1 --output {out} 2>&-")
+    assert (r.returncode, r.stdout) == (0, f"{out}\n")  # the path, as with stderr open: no message
     assert out.read_text().count("\n") == 6  # header and 5 rows, no stray message inside
 
 
@@ -199,7 +199,7 @@ def test_extreme_vehicle_speed_range_refused_at_validate(tmp_path):
     conf.write_text("version: 1\ncharts:\n  - name: vs\n    kind: critical-length-speed\n"
                     "    vehicle: {preset: ch54}\n    speed: {start: 1e-300 kt, stop: 1e300 kt, num: 20}\n")
     for command in ("validate", "chart"):
-        r = run(command, conf, *(["--out", tmp_path / "o"] if command == "chart" else []))
+        r = run(command, conf, *(["--out-dir", tmp_path / "o"] if command == "chart" else []))
         refused(r, "vs.yaml:6: charts[0].speed.start: an airspeed of 1e-300 kt")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["vs.yaml"]
 
@@ -209,14 +209,14 @@ def test_extreme_vehicle_speed_range_refused_at_validate(tmp_path):
 # --------------------------------------------------------------------------
 @pytest.mark.parametrize("perturb", ["delta=10", "u=-1"])
 def test_refused_simulate_creates_no_directory(tmp_path, perturb):
-    r = run("simulate", *POINT, "--perturb", perturb, "--out", tmp_path / "a" / "b")
+    r = run("simulate", *POINT, "--perturb", perturb, "--out-dir", tmp_path / "a" / "b")
     refused(r, "outside the model's range")
     assert list(tmp_path.iterdir()) == []
 
 
 def test_simulate_into_a_file_path_is_refused_before_the_run(tmp_path):
     (tmp_path / "f").write_text("x")
-    r = run("simulate", *POINT, "--out", tmp_path / "f" / "sub")
+    r = run("simulate", *POINT, "--out-dir", tmp_path / "f" / "sub")
     refused(r, "is not a directory")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["f"]
 
