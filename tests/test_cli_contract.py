@@ -534,7 +534,7 @@ def test_config_from_an_endless_source_reads_at_most_the_limit(tmp_path, special
 # 2, 4, 8, 10. Command-line numbers: sizes, domains, digits
 # --------------------------------------------------------------------------
 @pytest.mark.parametrize("args, fragment", [
-    (sweep_args("1:2:1000000000"), "--mass-ratio: num must be from 1 to 1,000,000 (got 1,000,000,000)"),
+    (sweep_args("1:2:1000000000"), "--mass-ratio: num must be from 2 to 1,000,000 (got 1,000,000,000)"),
     (sweep_args("0.1:2:65536", "1:5:65536", "0.1:1:65536", None, "-b", "0.5:2:65536"),
      "a grid of 18,446,744,073,709,551,616 points needs"),
     (sweep_args("1e308:-1e308:3"), "--mass-ratio must be from 1e-06 to 1e+06, slingstab's domain for it (got 1e+308)"),

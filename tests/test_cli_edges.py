@@ -150,7 +150,7 @@ def test_sweep_on_a_config_without_grid_chart_says_so(tmp_path):
 
 def test_sweep_output_with_trailing_slash_is_refused(tmp_path):
     r = run("sweep", *POINT[:2], "--length", "1:2:3", "--drag-weight", "1", "--output", f"{tmp_path}/x.csv/")
-    refused(r, "is a directory")
+    refused(r, "a directory path; give a CSV file name")
     assert list(tmp_path.iterdir()) == []
 
 
@@ -237,3 +237,40 @@ def test_integration_work_is_bounded(monkeypatch):
     monkeypatch.setattr(simulation, "MAX_EVALUATIONS", 100)  # this run needs about 650
     with pytest.raises(InputError, match="more than 100 steps"):
         simulation.simulate_response(model.Nondimensional(0.5, 2.0, 1.0, 1.0), {"delta": 1e-3})
+
+
+# --------------------------------------------------------------------------
+# red-team #10: chart checks every target before writing the first
+# --------------------------------------------------------------------------
+def test_chart_checks_every_target_before_the_first(tmp_path):
+    out = tmp_path / "o"
+    (out / "fig5b.png").mkdir(parents=True)  # the fifth chart's figure: a directory in the way
+    r = run("chart", CONFIGS / "paper.yaml", "--out-dir", out)
+    refused(r, f"cannot write {str(out / 'fig5b.png')!r}: Is a directory", code=1)
+    assert sorted(p.name for p in out.iterdir()) == ["fig5b.png"]  # not one of the earlier charts' files
+
+
+# --------------------------------------------------------------------------
+# red-team #12: minor consistencies
+# --------------------------------------------------------------------------
+@pytest.mark.parametrize("spec,fragment", [("0.1:0.1:5", "--mass-ratio: start and stop must differ (got 0.1:0.1)"),
+                                           ("0.1:3:1", "--mass-ratio: num must be from 2 to")])
+def test_sweep_ranges_refused_as_in_configs(tmp_path, spec, fragment):
+    r = run("sweep", "--mass-ratio", spec, "--length", "2", "--drag-weight", "1", "--output", tmp_path / "x.csv")
+    refused(r, fragment)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("text", ["1_0", "\u0663"])
+def test_point_numbers_refuse_underscores_and_other_digits(text):
+    refused(run("modes", "--mass-ratio", text, "--length", "2", "--drag-weight", "1"),
+            f"'--mass-ratio': {text!r} is not a valid float")
+
+
+def test_negative_tether_names_the_option_and_the_value():
+    refused(run("modes", "--ch54", "--tether", "-5ft"), "--tether must be > 0 (got '-5ft')")
+
+
+def test_config_file_errors_name_the_path_as_given():
+    refused(run("validate", "/dev/zero"), "/dev/zero: more than 1 MiB")
+    refused(run("validate", ""), "'': cannot read config")

@@ -22,7 +22,8 @@ def check_refused(run_cli, tmp_path, path, fragment):
         assert code == 2, err
         assert err.count("\n") == 1 and "Traceback" not in err, err
         assert fragment in err, err
-        assert err.startswith(f"slingstab: error: {path.name}"), err
+        # file:line errors name the file; file-level ones (size, encoding) the path as given
+        assert err.startswith((f"slingstab: error: {path.name}", f"slingstab: error: {path}")), err
     assert not out.exists()
 
 

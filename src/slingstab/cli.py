@@ -107,13 +107,25 @@ FIGURE_FORMATS = ("png", "svg", "pdf")
 # new shared option is one entry there (and its use in ``resolve_point``).
 # --------------------------------------------------------------------------
 Q = "QUANTITY"
-MassRatioOpt = Annotated[Optional[float], typer.Option("--mass-ratio", metavar="NUMBER",
+
+
+def _number(text: str) -> float:
+    """A number option: as ``float()``, but without ``1_0`` or non-ASCII digits (as sweep and configs)."""
+    try:
+        if isinstance(text, str) and ("_" in text or not text.isascii()):
+            raise ValueError
+        return float(text)
+    except ValueError:
+        raise typer.BadParameter(f"{text!r} is not a valid float (digits 0-9, e.g. 0.5 or 1e-3).") from None
+
+
+MassRatioOpt = Annotated[Optional[float], typer.Option("--mass-ratio", metavar="NUMBER", parser=_number,
                                                        help="m̂ = m/M, load over helicopter mass.")]
-LengthOpt = Annotated[Optional[float], typer.Option("--length", metavar="NUMBER",
+LengthOpt = Annotated[Optional[float], typer.Option("--length", metavar="NUMBER", parser=_number,
                                                     help="ℓ̂ = ℓ g / v², dimensionless tether length.")]
-DragWeightOpt = Annotated[Optional[float], typer.Option("--drag-weight", metavar="NUMBER",
+DragWeightOpt = Annotated[Optional[float], typer.Option("--drag-weight", metavar="NUMBER", parser=_number,
                                                         help="D/W = tan θe of the load.")]
-BallisticOpt = Annotated[Optional[float], typer.Option("--ballistic-ratio", "-b", metavar="NUMBER",
+BallisticOpt = Annotated[Optional[float], typer.Option("--ballistic-ratio", "-b", metavar="NUMBER", parser=_number,
                                                        help="b = (K_H/M)/(K_L/m); 1 if not given.")]
 HeliMassOpt = Annotated[Optional[str], typer.Option("--helicopter-mass", metavar=Q, help="M, e.g. 620slug.")]
 LoadMassOpt = Annotated[Optional[str], typer.Option("--load-mass", metavar=Q, help="m, e.g. 46.6slug.")]
@@ -215,6 +227,16 @@ def _formats(text):
     return fmts
 
 
+def _positive(text, kind, field) -> float:
+    """A dimensional option in SI, refused unless > 0, naming the option and the value as typed."""
+    from . import units
+
+    value = units.parse(text, kind, field)
+    if not value > 0:
+        raise InputError(f"{field} must be > 0 (got {text!r})")
+    return value
+
+
 def resolve_point(
     *, mass_ratio=None, length=None, drag_weight=None, ballistic_ratio=None, helicopter_mass=None,
     load_mass=None, speed=None, tether=None, load_drag_area=None, helicopter_drag_area=None,
@@ -237,9 +259,9 @@ def resolve_point(
 
         kw = {}
         if tether is not None:
-            kw["tether_length"] = units.parse(tether, "length", "--tether")
+            kw["tether_length"] = _positive(tether, "length", "--tether")
         if helicopter_drag_area is not None:
-            kw["helicopter_drag_area"] = units.parse(helicopter_drag_area, "area", "--helicopter-drag-area")
+            kw["helicopter_drag_area"] = _positive(helicopter_drag_area, "area", "--helicopter-drag-area")
         if ch54:
             if any(x is not None for x in (helicopter_mass, load_mass, speed, load_drag_area, air_density)):
                 raise InputError("--ch54 fixes masses, speed and load drag; only --tether, "
@@ -253,13 +275,13 @@ def resolve_point(
             if missing:
                 raise InputError(f"dimensional inputs need {', '.join(missing)}")
             if load_drag_area is not None:
-                kw["load_drag_area"] = units.parse(load_drag_area, "area", "--load-drag-area")
+                kw["load_drag_area"] = _positive(load_drag_area, "area", "--load-drag-area")
             if air_density is not None:
-                kw["air_density"] = units.parse(air_density, "density", "--air-density")
+                kw["air_density"] = _positive(air_density, "density", "--air-density")
             veh = vehicle.Vehicle(
-                helicopter_mass=units.parse(helicopter_mass, "mass", "--helicopter-mass"),
-                load_mass=units.parse(load_mass, "mass", "--load-mass"),
-                speed=units.parse(speed, "speed", "--speed"),
+                helicopter_mass=_positive(helicopter_mass, "mass", "--helicopter-mass"),
+                load_mass=_positive(load_mass, "mass", "--load-mass"),
+                speed=_positive(speed, "speed", "--speed"),
                 drag_weight=math.nan if drag_weight is None else drag_weight,
                 **kw,
             )
@@ -536,6 +558,8 @@ def chart(
     fmts = _formats(formats)
     conf, raw = _load_config(config)  # validates every chart before anything is computed or written
     outputs.ensure_directory(out_dir)
+    pipeline.check_sizes(conf)  # every chart's size and every target before the status line and any file
+    pipeline.check_targets(pipeline.with_formats(conf, fmts), out_dir, (config,))
     sizes = [pipeline.grid_size(c) for c in conf.charts]
     _status(quiet, f"{config}: {len(conf.charts)} chart(s) into {out_dir}/")
     with _progress_bar(sum(sizes)) as update:
@@ -586,8 +610,12 @@ def sweep(
         values = _config_grid(config, chart_name, growth)
     else:
         values = _sweep_axes(flags, growth)
-    if output != "-" and (output.endswith(("/", os.sep)) or os.path.isdir(output)):
-        raise InputError(f"--output {output!r} is a directory; give a CSV file name")
+    if output != "-" and os.path.isdir(output):  # checked before the work, as the rename would fail
+        from .errors import OutputError
+
+        raise OutputError(output, IsADirectoryError(21, "Is a directory"))
+    if output != "-" and output.endswith(("/", os.sep)):
+        raise InputError(f"--output {output!r} ends in '/', a directory path; give a CSV file name")
     total = math.prod(len(v) for v in values)
     fields = ("growth_rate",) if growth else ()
     ran = sw.engine_for(engine.value, total, fields)

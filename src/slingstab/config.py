@@ -772,23 +772,24 @@ def load(path) -> tuple[Config, Any]:
     raw : LineDict
         The parsed YAML (for the per-chart config copies).
     """
+    given = str(path) or "''"  # file-level errors name the path as the user typed it
     path = Path(path)
     try:
         with open(path, "rb") as fh:  # a FIFO or /dev/zero works too: never more than the limit is read
             size = os.fstat(fh.fileno()).st_size
             if stat.S_ISREG(os.fstat(fh.fileno()).st_mode) and size > MAX_CONFIG_BYTES:
-                raise InputError(f"{path.name}: {size / 2**20:.1f} MiB is too large for a config "
+                raise InputError(f"{given}: {size / 2**20:.1f} MiB is too large for a config "
                                  f"(at most {MAX_CONFIG_BYTES >> 20} MiB)")
             data = fh.read(MAX_CONFIG_BYTES + 1)
         if len(data) > MAX_CONFIG_BYTES:
-            raise InputError(f"{path.name}: more than {MAX_CONFIG_BYTES >> 20} MiB, too large for a config")
+            raise InputError(f"{given}: more than {MAX_CONFIG_BYTES >> 20} MiB, too large for a config")
         text = data.decode("utf-8")
     except FileNotFoundError:
         raise InputError(f"config file not found: {str(path)!r}") from None
     except UnicodeDecodeError as exc:
-        raise InputError(f"{path.name}: cannot read config: not UTF-8 text (byte {exc.start})") from None
+        raise InputError(f"{given}: cannot read config: not UTF-8 text (byte {exc.start})") from None
     except OSError as exc:
-        raise InputError(f"{path.name}: cannot read config: {exc.strerror or exc}") from None
+        raise InputError(f"{given}: cannot read config: {exc.strerror or exc}") from None
     raw = parse_yaml(text, path.name)
     return validate(raw, path.name), raw
 

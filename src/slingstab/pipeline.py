@@ -175,13 +175,33 @@ def chart_files(config: cfg.Config, out_dir) -> list[list[Path]]:
             for c in config.charts]
 
 
+def with_formats(config: cfg.Config, formats=None) -> cfg.Config:
+    """``config`` with the command line's ``--format`` overriding every chart's own."""
+    if not formats:
+        return config
+    return config.model_copy(update={"charts": [c.model_copy(update={"formats": list(formats)})
+                                                for c in config.charts]})
+
+
 def check_targets(config: cfg.Config, out_dir, protected=()) -> None:
-    """Refuse a run that would write over one of the ``protected`` files (the input config)."""
+    """Refuse a run that would write over one of the ``protected`` files (the input config).
+
+    Every target is checked before the first chart is written: a directory in the
+    way or a device/FIFO that cannot be opened for writing is an
+    :class:`~slingstab.errors.OutputError` naming it, with nothing written.
+    """
     import os
+
+    from .errors import OutputError
 
     keep = [Path(p) for p in protected]
     for files in chart_files(config, out_dir):
         for f in files:
+            real = Path(os.path.realpath(f))
+            if real.is_dir():
+                raise OutputError(f, IsADirectoryError(21, "Is a directory"))
+            if outputs.is_special(real) and not os.access(real, os.W_OK):  # written in place, not renamed
+                raise OutputError(f, PermissionError(13, "Permission denied"))
             for p in keep:
                 same = os.path.realpath(f) == os.path.realpath(p)
                 if not same and f.exists() and p.exists():
@@ -216,9 +236,7 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
         one per core up to the number of charts).  The workers only compute
         and render into memory; every file is written here, in chart order.
     """
-    if formats:  # the command line's --format overrides every chart's own
-        config = config.model_copy(update={"charts": [c.model_copy(update={"formats": list(formats)})
-                                                      for c in config.charts]})
+    config = with_formats(config, formats)
     check_sizes(config)
     check_targets(config, out_dir, protected)
     out = outputs.ensure_directory(out_dir)

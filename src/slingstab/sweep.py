@@ -568,8 +568,12 @@ def parse_range_spec(text: str, name: str):
     if not (math.isfinite(start) and math.isfinite(stop)):
         raise ValueError(f"--{name}: {'start and stop' if num > 1 or spacing != 'value' else 'the value'} "
                          f"must be finite")
-    if not 1 <= num <= MAX_AXIS_POINTS:
-        raise ValueError(f"--{name}: num must be from 1 to {MAX_AXIS_POINTS:,} (got {num:,})")
+    if spacing != "value" and not 2 <= num <= MAX_AXIS_POINTS:  # as a config's range (a fixed value: one number)
+        raise ValueError(f"--{name}: num must be from 2 to {MAX_AXIS_POINTS:,} (got {num:,}); "
+                         f"for one value give just the number")
+    if spacing != "value" and start == stop:
+        raise ValueError(f"--{name}: start and stop must differ (got {parts[0]}:{parts[1]}); "
+                         f"for one value give just the number")
     if spacing == "log" and (start <= 0 or stop <= 0):
         raise ValueError(f"--{name}: log spacing needs start > 0 and stop > 0")
     return start, stop, num, spacing
