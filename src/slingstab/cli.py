@@ -557,9 +557,9 @@ def chart(
 
     fmts = _formats(formats)
     conf, raw = _load_config(config)  # validates every chart before anything is computed or written
+    pipeline.check_sizes(conf)  # every refusal before the first status line or directory
+    pipeline.check_targets(pipeline.with_formats(conf, fmts), out_dir, (config,))  # every target too
     outputs.ensure_directory(out_dir)
-    pipeline.check_sizes(conf)  # every chart's size and every target before the status line and any file
-    pipeline.check_targets(pipeline.with_formats(conf, fmts), out_dir, (config,))
     sizes = [pipeline.grid_size(c) for c in conf.charts]
     _status(quiet, f"{config}: {len(conf.charts)} chart(s) into {out_dir}/")
     with _progress_bar(sum(sizes)) as update:
