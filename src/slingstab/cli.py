@@ -535,6 +535,7 @@ def chart(
 
     fmts = _formats(formats)
     conf, raw = _load_config(config)  # validates every chart before anything is computed or written
+    pipeline.check_sizes(conf)  # every refusal before the first status line or directory
     outputs.ensure_directory(out_dir)
     sizes = [pipeline.grid_size(c) for c in conf.charts]
     _status(quiet, f"{config}: {len(conf.charts)} chart(s) into {out_dir}/")
