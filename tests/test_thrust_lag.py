@@ -225,7 +225,7 @@ def test_thrust_lag_config_charts(tmp_path, run_cli):
 
     from conftest import ROOT
 
-    code, _, err = run_cli("chart", ROOT / "configs" / "thrust-lag.yaml", "--out", tmp_path)
+    code, _, err = run_cli("chart", ROOT / "configs" / "thrust-lag.yaml", "--out-dir", tmp_path)
     assert code == 0, err
     for name in ("lag-plane-m05", "lag-plane-ch54", "fig2b-lag", "fig5b-lag"):
         assert (tmp_path / f"{name}.png").stat().st_size > 10_000
