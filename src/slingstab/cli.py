@@ -44,6 +44,34 @@ HeliArea = typer.Option(None, "--helicopter-drag-area", help="Helicopter drag ar
 Density = typer.Option(None, "--air-density", help="Air density, default sea-level ISA (1.225 kg/m^3).")
 Ch54 = typer.Option(False, "--ch54", help="The paper's CH-54 with an empty conex box at 100 kt.")
 Json = typer.Option(False, "--json", help="Print one JSON object instead of text.")
+ThrustLag = typer.Option(None, "--thrust-lag", help="τ̂ = τ g/v, lag of the thrust axes behind the flight path; "
+                         "0 = the paper (default), inf = thrust fixed in inertial axes; a time (2s) with "
+                         "dimensional inputs.")
+
+
+def thrust_lag_value(text, p, veh) -> float:
+    """``--thrust-lag`` as τ̂ [-]: a number (or inf), or with dimensional inputs a time with a unit."""
+    if text is None:
+        return 0.0
+    t = str(text).strip()
+    try:
+        value = float(t)
+    except ValueError:
+        value = None
+    if value is None or (veh is not None and math.isfinite(value) and value != 0):
+        if veh is None:
+            raise InputError(f"--thrust-lag: cannot read {t!r}; give a number >= 0 or inf "
+                             "(a time with a unit needs dimensional inputs)")
+        from . import units
+
+        try:
+            value = units.parse(t, "time", "--thrust-lag") / p.unit_time
+        except InputError:
+            raise InputError(f"--thrust-lag: give a time with a unit with dimensional inputs, e.g. 2s "
+                             f"(got {t!r}); or 0 or inf") from None
+    if math.isnan(value) or value < 0:
+        raise InputError(f"--thrust-lag must be >= 0 or inf (got {t})")
+    return value
 
 
 def _check(name, value, *, allow_zero=False):
@@ -162,13 +190,14 @@ def modes(
     helicopter_mass: Optional[str] = HeliMass, load_mass: Optional[str] = LoadMass, speed: Optional[str] = Speed,
     tether: Optional[str] = Tether, load_drag_area: Optional[str] = LoadArea,
     helicopter_drag_area: Optional[str] = HeliArea, air_density: Optional[str] = Density,
-    ch54: bool = Ch54, as_json: bool = Json,
+    ch54: bool = Ch54, as_json: bool = Json, thrust_lag: Optional[str] = ThrustLag,
 ):
     """Eigenvalues, damping, frequencies, mode shapes and verdicts at one point."""
-    p, veh = resolve_point(**{k: v for k, v in locals().items() if k != "as_json"})
+    p, veh = resolve_point(**{k: v for k, v in locals().items() if k not in ("as_json", "thrust_lag")})
+    tau = thrust_lag_value(thrust_lag, p, veh)
     from . import report, stability
 
-    lon, lat = stability.modes(*p.params)
+    lon, lat = stability.modes(*p.params, thrust_lag=tau)
     scale, unit = (p.unit_time, "s") if veh is not None else (1.0, "v/g")
     out = {
         "parameters": report.parameters_dict(p),
@@ -176,6 +205,8 @@ def modes(
         "longitudinal": report.modes_dict(lon, scale),
         "lateral": report.modes_dict(lat, scale),
     }
+    if tau != 0:
+        out["thrust_lag"] = tau if math.isfinite(tau) else "inf"
     combined = stability.combine(lon.verdict, lat.verdict)
     out["stable"] = bool(combined == stability.STABLE)
     out["instability"] = stability.instability_kinds(combined)
@@ -184,6 +215,9 @@ def modes(
         print(_json(out))
         return
     print(report.parameters_text(p))
+    if tau != 0:
+        print(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
+              + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
     if veh is not None:
         print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
     print()
@@ -201,14 +235,19 @@ def critical_length(
     ballistic_ratio: Optional[float] = Ballistic, helicopter_mass: Optional[str] = HeliMass,
     load_mass: Optional[str] = LoadMass, speed: Optional[str] = Speed, load_drag_area: Optional[str] = LoadArea,
     helicopter_drag_area: Optional[str] = HeliArea, air_density: Optional[str] = Density,
-    ch54: bool = Ch54, as_json: bool = Json,
+    ch54: bool = Ch54, as_json: bool = Json, thrust_lag: Optional[str] = ThrustLag,
+    length_limit: float = typer.Option(1e4, "--length-limit", help="With --thrust-lag: longest ℓ̂ searched."),
 ):
     """Longest tether for static stability, Eqs. (13), (17), (18) and the b ≠ 1 boundary."""
-    p, veh = resolve_point(**{k: v for k, v in locals().items() if k != "as_json"}, need_length=False)
+    p, veh = resolve_point(**{k: v for k, v in locals().items() if k not in ("as_json", "thrust_lag", "length_limit")},
+                           need_length=False)
     from . import analytic
 
     if p.drag_weight == 0:
         raise InputError("D/W = 0 (Case II) has no critical length: the pendulum is neutrally stable at any length")
+    tau = thrust_lag_value(thrust_lag, p, veh)
+    if thrust_lag is not None:
+        return _critical_length_lag(p, veh, tau, length_limit, as_json)
     lat = float(analytic.critical_length(p.mass_ratio, p.drag_weight))
     lon = float(analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio))
     out = {
@@ -274,6 +313,46 @@ def critical_length(
         print(f"high-speed asymptote (M+m)/K_L, Eq. (18): {out['asymptote_ft']:.5g} ft = {out['asymptote_m']:.5g} m")
     else:
         print(f"high-speed asymptote (M+m)/K_L, Eq. (18): ℓ̂ = {out['asymptote']:.4g} in units of v²/g at this speed")
+
+
+def _critical_length_lag(p, veh, tau, length_limit, as_json):
+    """``critical-length --thrust-lag``: stable intervals along ℓ̂ by root-finding (critical.py)."""
+    from . import critical
+
+    if not (math.isfinite(length_limit) and critical.LENGTH_MIN < length_limit <= 1e6):
+        raise InputError(f"--length-limit must be from {critical.LENGTH_MIN:g} to 1e6 (got {length_limit:g})")
+    res = critical.critical_lengths(p.mass_ratio, p.drag_weight, p.ballistic_ratio, tau, length_limit=length_limit)
+    unit = p.unit_length if veh is not None else None
+
+    def sub(s):
+        d = {"subsystem": s.subsystem, "critical_length": s.critical_length,
+             "stable_intervals": [list(iv) for iv in s.stable_intervals],
+             "losses": [{"length": ell, "kind": kind} for ell, kind in s.losses]}
+        if unit is not None:
+            d["critical_length_m"] = s.critical_length * unit
+        return d
+
+    out = {"mass_ratio": p.mass_ratio, "drag_weight": p.drag_weight, "ballistic_ratio": p.ballistic_ratio,
+           "thrust_lag": tau if math.isfinite(tau) else "inf", "length_limit": length_limit, "critical_length_governing": res.critical_length,
+           "governed_by": res.governing.subsystem, "subsystems": [sub(s) for s in res.subsystems]}
+    if as_json:
+        print(_json(out))
+        return
+    print(f"m̂ = {p.mass_ratio:.5g}   D/W = {p.drag_weight:.4g}   b = {p.ballistic_ratio:.4g}   thrust lag τ̂ = {tau:.4g}"
+          + (" (thrust fixed in inertial axes)" if math.isinf(tau) else ""))
+    for s in res.subsystems:
+        ell = s.critical_length
+        text = "stable up to the limit" if math.isinf(ell) else f"ℓ̂c = {ell:.6g}"
+        if unit is not None and math.isfinite(ell):
+            from .vehicle import FOOT
+
+            text += f" = {ell * unit / FOOT:.5g} ft = {ell * unit:.5g} m"
+        print(f"{s.subsystem}: {text}")
+        ivs = ", ".join(f"[{a:.4g}, {b:.4g}]" for a, b in s.stable_intervals) or "none"
+        print(f"  stable ℓ̂ intervals up to ℓ̂ = {length_limit:g}: {ivs}")
+        for ell_loss, kind in s.losses:
+            print(f"  stability lost at ℓ̂ = {ell_loss:.6g} ({kind})")
+    print(f"governing: {res.governing.subsystem}")
 
 
 # --------------------------------------------------------------------------
@@ -367,6 +446,24 @@ def _sweep_axes(flags, growth):
     return values
 
 
+def _lag_axis(text):
+    """``--thrust-lag`` of a sweep: a number, inf or start:stop:num[:log] → 1-D array of τ̂ ≥ 0."""
+    import numpy as np
+
+    from . import sweep as sw
+
+    t = str(text).strip()
+    if t.lower() in ("inf", "+inf", "infinity"):
+        return np.array([np.inf])
+    try:
+        values = np.atleast_1d(sw.parse_range(t, "thrust-lag"))
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    if np.any(values < 0):
+        raise InputError(f"--thrust-lag must be >= 0 (got {t})")
+    return values
+
+
 @app.command()
 def sweep(
     config: Optional[str] = typer.Argument(None, help="YAML config with one grid chart (or use the flags)."),
@@ -378,6 +475,8 @@ def sweep(
     out: str = typer.Option("sweep.csv", "--out", "-o", help="CSV file to write ('-' for stdout)."),
     growth: bool = typer.Option(False, "--growth-rate", help="Add a growth_rate column (eigenvalues; slower)."),
     engine: str = typer.Option("auto", "--engine", help="auto, compiled, hurwitz or eig (all give the same verdicts)."),
+    thrust_lag: Optional[str] = typer.Option(
+        None, "--thrust-lag", help=f"τ̂ = τ g/v: {RangeOpt}, or inf; adds a thrust_lag column. Default 0 (the paper)."),
 ):
     """Verdicts on a grid as CSV, without a figure."""
     import numpy as np
@@ -404,8 +503,14 @@ def sweep(
         fields = ("growth_rate",) if growth else ()
         sw.check_size(pipeline.grid_size(grids[0]), len(fields))  # counted before anything is allocated
         values = [pipeline.axis_values(getattr(grids[0].grid, p)) for p in cfg.PARAMETERS]
+        if grids[0].grid.thrust_lag is not None:
+            values.append(pipeline.axis_values(grids[0].grid.thrust_lag))
     else:
         values = _sweep_axes(flags, growth)
+    if thrust_lag is not None:
+        if config is not None:
+            raise InputError("give --thrust-lag in the config's grid (thrust_lag), not as a flag with a config")
+        values.append(_lag_axis(thrust_lag))
     if engine not in ("auto", "compiled", "hurwitz", "eig"):
         raise InputError(f"--engine must be auto, compiled, hurwitz or eig (got {engine!r})")
     total = math.prod(len(v) for v in values)
@@ -522,6 +627,9 @@ def simulate(
         print(_json(result))
         return
     print(report.parameters_text(p))
+    if tau != 0:
+        print(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
+              + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
     if veh is not None:
         print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
     print(f"perturbation: {', '.join(f'{k}={v:g}' for k, v in res.perturbation.items())}; "

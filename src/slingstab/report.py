@@ -6,7 +6,8 @@ import math
 
 from .stability import SubsystemModes, verdict_name
 
-STATE_LABELS = {"u": "u", "gamma": "γ", "q": "q", "delta": "δ", "phi": "φ", "r": "r", "epsilon": "ε"}
+STATE_LABELS = {"u": "u", "gamma": "γ", "q": "q", "delta": "δ", "phi": "φ", "r": "r", "epsilon": "ε",
+                "gamma_T": "γ_T", "psi_T": "ψ_T"}
 
 
 def _num(x):

@@ -503,25 +503,38 @@ def _subsystem_modes(A, B, v0, verdict, states, kind, rigid_name):
     return SubsystemModes(states=states, modes=modes, verdict=int(verdict), matrix=A)
 
 
-def modes(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+def modes(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0):
     """Modes of both subsystems at one parameter point (paper's time unit v/g).
+
+    With a thrust lag τ̂ > 0 the states gain the thrust axes γ_T and ψ_T
+    (``gamma_T``, ``psi_T``); at τ̂ = inf they are constants.
 
     Returns
     -------
     longitudinal, lateral : SubsystemModes
     """
     p = (float(mass_ratio), float(length), float(drag_weight), float(ballistic_ratio))
-    A = model.longitudinal_matrix(*p)
-    L = model.lateral_matrix(*p)
-    v_lon = model.longitudinal_rigid_mode(p[0], p[2], p[3])
-    v_lat = model.lateral_rigid_mode()
-    lon_v, lat_v = hurwitz_verdicts(*p)
+    tau = float(thrust_lag)
+    if tau == 0:
+        A = model.longitudinal_matrix(*p)
+        L = model.lateral_matrix(*p)
+        v_lon = model.longitudinal_rigid_mode(p[0], p[2], p[3])
+        v_lat = model.lateral_rigid_mode()
+        lon_v, lat_v = hurwitz_verdicts(*p)
+        lon_states, lat_states = ("u", "gamma", "q", "delta"), ("phi", "r", "epsilon")
+    else:
+        A = model.longitudinal_matrix_lag(*p, tau)
+        L = model.lateral_matrix_lag(*p, tau)
+        v_lon = model.longitudinal_rigid_mode_lag(p[0], p[2], p[3])
+        v_lat = model.lateral_rigid_mode_lag()
+        lon_v, lat_v = hurwitz_verdicts_lag(*p, tau)
+        lon_states, lat_states = ("u", "gamma", "q", "delta", "gamma_T"), ("phi", "r", "epsilon", "psi_T")
     lon = _subsystem_modes(
-        A, model.deflate(A, v_lon), v_lon, lon_v, ("u", "gamma", "q", "delta"), "longitudinal",
+        A, model.deflate(A, v_lon), v_lon, lon_v, lon_states, "longitudinal",
         "rigid speed/descent mode",
     )
     lat = _subsystem_modes(
-        L, model.deflate(L, v_lat), v_lat, lat_v, ("phi", "r", "epsilon"), "lateral",
+        L, model.deflate(L, v_lat), v_lat, lat_v, lat_states, "lateral",
         "heading (rigid rotation)",
     )
     return lon, lat

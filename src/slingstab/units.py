@@ -34,6 +34,7 @@ KINDS = {
     "area": ("[length] ** 2", "m**2"),
     "density": ("[mass] / [length] ** 3", "kg/m**3"),
     "acceleration": ("[length] / [time] ** 2", "m/s**2"),
+    "time": ("[time]", "s"),
 }
 #: Longest quantity text accepted.
 MAX_LENGTH = 100

@@ -1,0 +1,72 @@
+"""--thrust-lag on modes, critical-length and sweep, run as the installed console script."""
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from slingstab import analytic, stability
+
+SCRIPT = shutil.which("slingstab", path=str(Path(sys.executable).parent)) or shutil.which("slingstab")
+
+
+def run(*args):
+    return subprocess.run([SCRIPT, *map(str, args)], capture_output=True, text=True, timeout=120)
+
+
+def test_modes_thrust_lag_inf_is_stable_where_the_paper_diverges():
+    base = ["modes", "--mass-ratio", 0.5, "--length", 8, "--drag-weight", 1, "--json"]
+    paper = json.loads(run(*base).stdout)
+    assert paper["verdict"] == "static"  # ℓ̂ = 8 > ℓ̂c = 4.24 (Eq. 13)
+    r = run(*base, "--thrust-lag", "inf")
+    assert r.returncode == 0, r.stderr
+    lag = json.loads(r.stdout)
+    assert lag["verdict"] == "stable" and lag["thrust_lag"] == "inf"
+    assert lag["longitudinal"]["states"] == ["u", "gamma", "q", "delta", "gamma_T"]
+    assert lag["lateral"]["states"] == ["phi", "r", "epsilon", "psi_T"]
+    # --thrust-lag 0 is the paper exactly
+    assert json.loads(run(*base, "--thrust-lag", 0).stdout) == paper
+
+
+def test_modes_thrust_lag_with_units_converts_with_v_over_g():
+    # CH-54 at 100 kt: v/g = 5.245 s, so 2 s is τ̂ = 0.3813
+    r = run("modes", "--ch54", "--tether", "15000ft", "--thrust-lag", "2s", "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    assert out["thrust_lag"] == pytest.approx(2.0 / (100 * 0.514444 / 9.80665), rel=1e-4)
+    bad = run("modes", "--mass-ratio", 0.5, "--length", 8, "--drag-weight", 1, "--thrust-lag", "2s")
+    assert bad.returncode == 2 and bad.stderr.startswith("slingstab: error: --thrust-lag") and "Traceback" not in bad.stderr
+    neg = run("modes", "--mass-ratio", 0.5, "--length", 8, "--drag-weight", 1, "--thrust-lag", "-1")
+    assert neg.returncode == 2 and len(neg.stderr.strip().splitlines()) == 1
+
+
+def test_critical_length_thrust_lag_json():
+    r = run("critical-length", "--mass-ratio", 0.5, "--drag-weight", 1, "--thrust-lag", 1, "--json")
+    assert r.returncode == 0, r.stderr
+    out = json.loads(r.stdout)
+    ref = float(analytic.critical_length(0.5, 1.0) * analytic.static_length_factor(0.5, 1.0, 1.0, 1.0))
+    assert out["critical_length_governing"] == pytest.approx(ref, rel=1e-10)
+    assert [s["losses"][0]["kind"] for s in out["subsystems"]] == ["static", "static"]
+    r0 = json.loads(run("critical-length", "--mass-ratio", 0.5, "--drag-weight", 1, "--thrust-lag", 0, "--json").stdout)
+    assert r0["critical_length_governing"] == pytest.approx(float(analytic.critical_length(0.5, 1.0)), rel=1e-10)
+    inf = json.loads(run("critical-length", "--mass-ratio", 0.5, "--drag-weight", 1, "--thrust-lag", "inf", "--json").stdout)
+    assert inf["critical_length_governing"] is None  # inf: stable up to the limit (JSON has no infinity)
+    assert all(s["stable_intervals"] == [[1e-4, 1e4]] for s in inf["subsystems"])
+
+
+def test_sweep_thrust_lag_column(tmp_path):
+    out = tmp_path / "g.csv"
+    r = run("sweep", "--mass-ratio", 0.5, "--length", "1:10:4", "--drag-weight", 1, "--thrust-lag", "0:2:3", "--out", out)
+    assert r.returncode == 0, r.stderr
+    lines = out.read_text().splitlines()
+    assert lines[0] == "mass_ratio,length,drag_weight,ballistic_ratio,thrust_lag,longitudinal,lateral,combined"
+    rows = [ln.split(",") for ln in lines[1:]]
+    assert len(rows) == 12
+    for row in rows:
+        ell, tau = float(row[1]), float(row[4])
+        v = stability.verdicts(0.5, ell, 1.0, 1.0, thrust_lag=tau)[2]
+        assert row[7] == stability.verdict_name(v)
+    assert {r[7] for r in rows} == {"stable", "static"}
