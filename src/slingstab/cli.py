@@ -627,9 +627,6 @@ def simulate(
         print(_json(result))
         return
     print(report.parameters_text(p))
-    if tau != 0:
-        print(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
-              + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
     if veh is not None:
         print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
     print(f"perturbation: {', '.join(f'{k}={v:g}' for k, v in res.perturbation.items())}; "
