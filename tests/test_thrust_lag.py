@@ -227,7 +227,7 @@ def test_thrust_lag_config_charts(tmp_path, run_cli):
 
     code, _, err = run_cli("chart", ROOT / "configs" / "thrust-lag.yaml", "--out", tmp_path)
     assert code == 0, err
-    for name in ("lag-plane-m05", "lag-plane-ch54", "fig2b-lag", "fig5b-lag"):
+    for name in ("lag-plane-m05", "lag-plane-ch54", "fig2b-lag", "fig5b-lag", "critical-length-lag"):
         assert (tmp_path / f"{name}.png").stat().st_size > 10_000
     rows = list(csv.DictReader(open(tmp_path / "lag-plane-m05.csv")))
     assert "thrust_lag" in rows[0]
@@ -239,3 +239,12 @@ def test_thrust_lag_config_charts(tmp_path, run_cli):
         lc = float(analytic.critical_length(0.5, 1.0)) * float(analytic.static_length_factor(0.5, 1.0, 1.0, tau))
         if abs(ell / lc - 1) > 1e-6:
             assert (r["combined"] == "stable") == (ell < lc), r
+
+    # critical length vs τ̂: the brentq values follow the closed-form static law where stability is lost statically
+    rows = list(csv.DictReader(open(tmp_path / "critical-length-lag.csv")))
+    static = [r for r in rows if r["lost_by"] == "static"]
+    assert len(static) > 150 and any(r["lost_by"] == "dynamic" for r in rows)
+    for r in static:
+        m, tau = float(r["mass_ratio"]), float(r["thrust_lag"])
+        lc = float(analytic.critical_length(m, 1.0) * analytic.static_length_factor(m, 1.0, 1.0, tau))
+        assert float(r["critical_length"]) == pytest.approx(lc, rel=1e-8)

@@ -319,6 +319,50 @@ def critical_length_plot(curves: CriticalLengthCurves, subsystem: str = "combine
     return fig
 
 
+def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
+    """Governing ℓ̂c against the thrust lag τ̂ (log-log), one curve per m̂, with the static law dashed.
+
+    A point where stability is first lost dynamically is marked; the right
+    edge says what τ̂ → ∞ does (no critical length: thrust fixed in inertial axes).
+    """
+    from .analytic import critical_length, critical_length_longitudinal, static_length_factor
+
+    with style():
+        fig = Figure(figsize=(6.4, 4.8))
+        ax = fig.subplots()
+        colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
+        tau = curves.thrust_lag
+        for k, m in enumerate(curves.mass_ratio):
+            c = colors[k % len(colors)]
+            y = np.where(np.isfinite(curves.critical_length[k]), curves.critical_length[k], np.nan)
+            ax.plot(tau, y, color=c, lw=1.6, label=rf"$\hat{{m}}$ = {_fmt(m)}")
+            dyn = np.array([("dynamic" in str(x)) for x in curves.kind[k]])
+            if dyn.any():
+                ax.plot(tau[dyn], y[dyn], ls="none", marker="o", ms=3, color=c)
+            lc0 = min(float(critical_length(m, curves.drag_weight)),
+                      float(critical_length_longitudinal(m, curves.drag_weight, curves.ballistic_ratio)))
+            ax.plot(tau, lc0 * static_length_factor(m, curves.drag_weight, curves.ballistic_ratio, tau), color=c,
+                    lw=0.9, ls=(0, (4, 3)))
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlim(tau.min(), tau.max())
+        ax.set_xlabel(LABELS["thrust_lag"])
+        ax.set_ylabel(r"critical length $\hat{\ell}_c = \ell_c g/v^2$ (governing)")
+        ax.grid(True, which="both", lw=0.3, color="0.85")
+        ax.text(0.98, 0.04, r"$\hat{\tau} \to \infty$: no critical length" "\n(thrust fixed in inertial axes)",
+                transform=ax.transAxes, ha="right", va="bottom", fontsize="small")
+        ax.text(0.02, 0.96, "unstable above, stable below", transform=ax.transAxes, ha="left", va="top",
+                fontsize="small")
+        handles, _ = ax.get_legend_handles_labels()
+        handles += [Line2D([], [], color="0.3", lw=0.9, ls=(0, (4, 3)),
+                           label=r"static law $\hat{\ell}_c(0)(1+\hat{\tau}\tan\theta_e(b+\hat{m})/(1+\hat{m}))$"),
+                    Line2D([], [], color="0.3", ls="none", marker="o", ms=3, label="lost dynamically")]
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.0, 0.9), frameon=False, fontsize="small")
+        fig.suptitle(title or f"Critical length vs thrust lag, D/W = {_fmt(curves.drag_weight)}, "
+                              f"b = {_fmt(curves.ballistic_ratio)}")
+    return fig
+
+
 FT = 0.3048
 KT = 1852.0 / 3600.0
 

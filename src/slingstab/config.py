@@ -551,11 +551,36 @@ class CriticalLengthSpeedChart(ChartBase):
         return self
 
 
+class CriticalLengthLagChart(ChartBase):
+    """ℓ̂c against the thrust lag τ̂ (issue 12); one curve per m̂ (critical.py, root-finding)."""
+
+    kind: Literal["critical-length-lag"]
+    grid: Grid
+
+    @model_validator(mode="after")
+    def _axes(self):
+        g = self.grid
+        if not isinstance(g.thrust_lag, Range):
+            raise PydanticCustomError("located", "must be a range (start/stop/num) for a critical-length-lag chart",
+                                      {"loc": ("grid", "thrust_lag")})
+        if g.length is not None:
+            raise PydanticCustomError("located", "not used by a critical-length-lag chart (ℓ̂c is the result)",
+                                      {"loc": ("grid", "length")})
+        if g.mass_ratio is None or isinstance(g.mass_ratio, Range):
+            raise PydanticCustomError("located", "give a number or a list", {"loc": ("grid", "mass_ratio")})
+        for p in ("drag_weight", "ballistic_ratio"):
+            v = getattr(g, p)
+            if v is None or isinstance(v, (Range, list)) or (p == "drag_weight" and v == 0):
+                raise PydanticCustomError("located", "must be one number (> 0) here", {"loc": ("grid", p)})
+        return self
+
+
 Chart = Annotated[
-    Union[StabilityRegionChart, GrowthRateChart, CriticalLengthChart, CriticalLengthSpeedChart],
+    Union[StabilityRegionChart, GrowthRateChart, CriticalLengthChart, CriticalLengthSpeedChart,
+          CriticalLengthLagChart],
     Field(discriminator="kind"),
 ]
-KINDS = ("stability-region", "critical-length", "critical-length-speed", "growth-rate")
+KINDS = ("stability-region", "critical-length", "critical-length-speed", "growth-rate", "critical-length-lag")
 
 
 class Config(Strict):

@@ -176,3 +176,46 @@ def critical_lengths(mass_ratio, drag_weight, ballistic_ratio=1.0, thrust_lag=0.
     subs.sort(key=lambda s: s.critical_length)  # stable sort: longitudinal first on a tie (b = 1)
     return CriticalLengths(float(mass_ratio), float(drag_weight), float(ballistic_ratio), float(thrust_lag),
                            float(length_min), float(length_limit), subs)
+
+
+@dataclass
+class LagCurves:
+    """Governing critical length against τ̂, one curve per m̂ (chart data).
+
+    Attributes
+    ----------
+    thrust_lag : ndarray, shape (n,)
+    mass_ratio : ndarray, shape (k,)
+    drag_weight, ballistic_ratio, length_limit : float
+    critical_length : ndarray, shape (k, n)
+        Governing ℓ̂c (inf: stable up to ``length_limit``).
+    kind : ndarray of str, shape (k, n)
+        How stability is lost there ("static", "dynamic", ... or "" for none).
+    governed_by : ndarray of str, shape (k, n)
+    """
+
+    thrust_lag: np.ndarray
+    mass_ratio: np.ndarray
+    drag_weight: float
+    ballistic_ratio: float
+    length_limit: float
+    critical_length: np.ndarray
+    kind: np.ndarray
+    governed_by: np.ndarray
+
+
+def critical_length_vs_lag(mass_ratio, drag_weight, ballistic_ratio, thrust_lag, *,
+                           length_limit=1e6) -> LagCurves:
+    """:func:`critical_lengths` over τ̂ for each m̂ (the governing subsystem at each point)."""
+    ms = np.atleast_1d(np.asarray(mass_ratio, dtype=float))
+    taus = np.atleast_1d(np.asarray(thrust_lag, dtype=float))
+    crit = np.empty((ms.size, taus.size))
+    kind = np.empty(crit.shape, dtype=object)
+    gov = np.empty(crit.shape, dtype=object)
+    for i, m in enumerate(ms):
+        for j, tau in enumerate(taus):
+            r = critical_lengths(m, drag_weight, ballistic_ratio, tau, length_limit=length_limit)
+            crit[i, j] = r.critical_length
+            kind[i, j] = r.governing.losses[0][1] if r.governing.losses and r.critical_length > 0 else ""
+            gov[i, j] = r.governing.subsystem
+    return LagCurves(taus, ms, float(drag_weight), float(ballistic_ratio), float(length_limit), crit, kind, gov)

@@ -58,6 +58,12 @@ def compute(chart, progress=None):
                                             axis_values(g.ballistic_ratio))
     if isinstance(chart, cfg.CriticalLengthSpeedChart):
         return sweep.critical_length_vs_speed(chart.vehicle.build(), chart.speed.values())
+    if isinstance(chart, cfg.CriticalLengthLagChart):
+        from . import critical
+
+        g = chart.grid
+        return critical.critical_length_vs_lag(axis_values(g.mass_ratio), float(g.drag_weight),
+                                               float(g.ballistic_ratio), axis_values(g.thrust_lag))
     raise TypeError(type(chart))  # pragma: no cover
 
 
@@ -87,6 +93,8 @@ def figure(chart, data):
         return charts.growth_rate_plot(data, x, y, chart.subsystem, **kw)
     if isinstance(chart, cfg.CriticalLengthChart):
         return charts.critical_length_plot(data, chart.subsystem, title=chart.title)
+    if isinstance(chart, cfg.CriticalLengthLagChart):
+        return charts.critical_length_lag_plot(data, title=chart.title)
     label = "CH-54" if chart.vehicle.preset == "ch54" else "vehicle"
     return charts.critical_length_speed_plot(data, label=label, subsystem=chart.subsystem,
                                              overlay_analytic=chart.overlay_analytic, title=chart.title)
@@ -115,6 +123,17 @@ def csv_to(fh, chart, data) -> None:
             "ballistic_ratio": np.repeat(data.ballistic_ratio, n),
             "critical_length_lateral": data.lateral.ravel(),
             "critical_length_longitudinal": data.longitudinal.ravel(),
+        })
+    elif isinstance(chart, cfg.CriticalLengthLagChart):
+        k, n = data.critical_length.shape
+        sweep.write_rows_csv(fh, {
+            "thrust_lag": np.tile(data.thrust_lag, k),
+            "mass_ratio": np.repeat(data.mass_ratio, n),
+            "drag_weight": np.full(k * n, data.drag_weight),
+            "ballistic_ratio": np.full(k * n, data.ballistic_ratio),
+            "critical_length": data.critical_length.ravel(),
+            "governed_by": data.governed_by.ravel().astype(str),
+            "lost_by": np.array([x or "none" for x in data.kind.ravel()], dtype=object),
         })
     else:
         from .vehicle import FOOT, KNOT
