@@ -151,6 +151,7 @@ def main():
         assert all(np.array_equal(r, a) for r, a in zip(ref, (lon, lat, both)))
 
     # thrust lag τ̂ > 0 (issue 12): quartic/cubic tests, same grid; target within 3x of τ̂ = 0
+    t_np_paper = best_of(lambda: stability.verdicts(*mesh), rep)  # same entry point as the lag runs
     t_np_lag = best_of(lambda: stability.verdicts(*mesh, thrust_lag=1.0), rep)
     t_np_inf = best_of(lambda: stability.verdicts(*mesh, thrust_lag=np.inf), rep)
     if fast is not None:
@@ -174,8 +175,8 @@ def main():
         "fast_time_over_compiled_time": t_fast / t_c,
         "fast_ns_per_point": 1e9 * t_fast / n,
         "compiled_ns_per_point": 1e9 * t_c / n,
-        "lag_numpy_time_over_paper": t_np_lag / t_np,
-        "lag_inf_numpy_time_over_paper": t_np_inf / t_np,
+        "lag_numpy_time_over_paper": t_np_lag / t_np_paper,
+        "lag_inf_numpy_time_over_paper": t_np_inf / t_np_paper,
         "lag_fast_time_over_paper": t_fast_lag / t_fast,
         "lag_inf_fast_time_over_paper": t_fast_inf / t_fast,
         "sweep_4d_points": (30 if args.quick else 100) ** 4,
