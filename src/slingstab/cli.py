@@ -152,6 +152,42 @@ FormatOpt = Annotated[Optional[str], typer.Option(
 DpiOpt = Annotated[Optional[int], typer.Option("--dpi", min=1, max=2400, metavar="DPI",
                                                help="Raster resolution of PNG figures (default 200).")]
 
+ThrustLagOpt = Annotated[Optional[str], typer.Option(
+    "--thrust-lag", metavar="TAU",
+    help="τ̂ = τ g/v, lag of the thrust axes behind the flight path: 0 = the paper (default), inf = thrust fixed "
+         "in inertial axes; a time such as 2s with dimensional inputs.")]
+
+
+def thrust_lag_value(text, p, veh) -> float:
+    """``--thrust-lag`` as τ̂ [-]: a number or inf, or with dimensional inputs a time with a unit."""
+    if text is None:
+        return 0.0
+    t = str(text).strip()
+    if t.lower() in ("inf", "+inf"):
+        return math.inf
+    from . import sweep as sw
+    from . import units
+
+    try:
+        value = sw.parse_number(t)
+    except ValueError:
+        value = None
+    if value is not None:
+        if veh is not None and value != 0:
+            raise InputError(f"--thrust-lag: with dimensional inputs give a time with a unit, e.g. 2s (got {t!r})")
+    elif veh is None:
+        raise InputError(f"--thrust-lag: give a number >= 0 or inf (got {t!r}); a time with a unit needs "
+                         "dimensional inputs")
+    else:
+        value = units.parse(t, "time", "--thrust-lag") / p.unit_time
+    if not math.isfinite(value) or value < 0 or value > 1e6:
+        raise InputError(f"--thrust-lag must be from 0 to 1e6 [v/g], or inf (got {t})")
+    return value
+
+
+def _lag_json(tau):
+    return "inf" if math.isinf(tau) else tau
+
 
 def point_command(name=None, *, short_help):
     """Register ``fn(point, **other)`` as a command taking every option of :data:`POINT_OPTIONS`."""
@@ -308,6 +344,7 @@ def modes(
     point,
     matrices: Annotated[bool, typer.Option("--matrices", help="Add the longitudinal and lateral state matrices "
                                                               "(JSON and text).")] = False,
+    thrust_lag: ThrustLagOpt = None,
     as_json: JsonOpt = False,
     fail_if_unstable: FailOpt = False,
 ):
@@ -316,9 +353,10 @@ def modes(
     Give either the four nondimensional numbers or dimensional inputs with units (then times are in seconds).
     """
     p, veh = resolve_point(**point)
+    tau = thrust_lag_value(thrust_lag, p, veh)
     from . import report, schemas, stability
 
-    lon, lat = stability.modes(*p.params)
+    lon, lat = stability.modes(*p.params, thrust_lag=tau)
     scale, unit = _time_units(p, veh)
     combined = stability.combine(lon.verdict, lat.verdict)
     doc = schemas.ModesDocument(
@@ -326,6 +364,7 @@ def modes(
         time_unit=unit,
         v_over_g_s=p.unit_time if veh is not None else None,
         inputs=report.inputs_dict(veh, p),
+        thrust_lag=_lag_json(tau),
         longitudinal=report.modes_dict(lon, scale, matrix=matrices),
         lateral=report.modes_dict(lat, scale, matrix=matrices),
         stable=bool(combined == stability.STABLE),
@@ -336,6 +375,9 @@ def modes(
         print(doc.dump())
     else:
         _print_point_header(p, veh)
+        if tau != 0:
+            print(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
+                  + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
         for title, sub in (("Longitudinal", doc.longitudinal), ("Lateral", doc.lateral)):
             print()
             print(report.modes_table(title, sub.model_dump(), unit))
@@ -356,7 +398,9 @@ EQ_LON = "b ≠ 1 longitudinal static boundary (1+m̂)(b+m̂)/(m̂ sinθe tanθe
 
 
 @point_command("critical-length", short_help="Longest statically stable tether, Eqs. (13)-(18), any b.")
-def critical_length(point, as_json: JsonOpt = False, fail_if_unstable: Annotated[bool, typer.Option(
+def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annotated[float, typer.Option(
+        "--length-limit", metavar="NUMBER", help="With --thrust-lag: the longest ℓ̂ searched (default 1e4).")] = 1e4,
+        as_json: JsonOpt = False, fail_if_unstable: Annotated[bool, typer.Option(
         "--fail-if-unstable", help="With --tether or --length: exit with code 1 when that tether is unstable "
                                    "(static or dynamic verdict at that length).")] = False):
     """Longest tether for static stability: the shorter (governing) of the lateral boundary, Eqs. (13), (17),
@@ -372,22 +416,28 @@ def critical_length(point, as_json: JsonOpt = False, fail_if_unstable: Annotated
     has_length = not math.isnan(p.length)
     if fail_if_unstable and not has_length:
         raise InputError("--fail-if-unstable needs a tether length (--tether or --length) to judge")
-    lat = float(analytic.critical_length(p.mass_ratio, p.drag_weight))
-    lon = float(analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio))
-    governing = "longitudinal" if lon < lat * (1 - 1e-12) else "lateral"  # b = 1: equal; lateral is Eq. (13)
+    tau = thrust_lag_value(thrust_lag, p, veh)
     unit = p.unit_length if veh is not None else None
     from .vehicle import FOOT
 
-    def branch(value, equation):
+    def branch(value, equation, **lag):
+        dimensional = unit is not None and math.isfinite(value)
         return schemas.CriticalLengthBranch(
             critical_length=value, equation=equation,
-            critical_length_ft=None if unit is None else value * unit / FOOT,
-            critical_length_m=None if unit is None else value * unit)
+            critical_length_ft=value * unit / FOOT if dimensional else None,
+            critical_length_m=value * unit if dimensional else None, **lag)
 
-    branches = {"lateral": branch(lat, EQ_LATERAL),
-                "longitudinal": branch(lon, EQ_LON_B1 if p.ballistic_ratio == 1 else EQ_LON)}
+    if tau == 0:  # the paper's thrust law: closed forms
+        lat = float(analytic.critical_length(p.mass_ratio, p.drag_weight))
+        lon = float(analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio))
+        governing = "longitudinal" if lon < lat * (1 - 1e-12) else "lateral"  # b = 1: equal; lateral is Eq. (13)
+        branches = {"lateral": branch(lat, EQ_LATERAL),
+                    "longitudinal": branch(lon, EQ_LON_B1 if p.ballistic_ratio == 1 else EQ_LON)}
+        asymptote = (1 + p.mass_ratio) / (p.mass_ratio * p.drag_weight)
+    else:
+        governing, branches = _lag_branches(p, tau, length_limit, branch)
+        asymptote = None
     gov = branches[governing]
-    asymptote = (1 + p.mass_ratio) / (p.mass_ratio * p.drag_weight)
     ballistic_given = point["ballistic_ratio"] is not None
     if ballistic_given:
         b_source = "given"
@@ -397,22 +447,24 @@ def critical_length(point, as_json: JsonOpt = False, fail_if_unstable: Annotated
         b_source = "assumed b = 1"
     verdict = None
     if has_length:
-        lo_v, la_v, both = stability.verdicts(*p.params)
+        lo_v, la_v, both = stability.verdicts(*p.params, thrust_lag=tau)
         verdict = int(both)
     doc = schemas.CriticalLengthDocument(
         mass_ratio=p.mass_ratio, drag_weight=p.drag_weight,
         theta_e_deg=math.degrees(math.atan(p.drag_weight)), ballistic_ratio=p.ballistic_ratio,
         critical_length=gov.critical_length, critical_length_ft=gov.critical_length_ft,
         critical_length_m=gov.critical_length_m, governing=governing,
+        thrust_lag=_lag_json(tau), length_limit=None if tau == 0 else length_limit,
         longitudinal=branches["longitudinal"], lateral=branches["lateral"],
         asymptote=asymptote,
-        asymptote_ft=None if unit is None else asymptote * unit / FOOT,
-        asymptote_m=None if unit is None else asymptote * unit,
+        asymptote_ft=None if unit is None or asymptote is None else asymptote * unit / FOOT,
+        asymptote_m=None if unit is None or asymptote is None else asymptote * unit,
         drag_weight_source=None if veh is None else ("quoted" if not math.isnan(veh.drag_weight) else "drag area"),
         ballistic_ratio_source=b_source,
         inputs=report.inputs_dict(veh, p),
         length=p.length if has_length else None,
-        within_critical_length=bool(p.length < gov.critical_length) if has_length else None,
+        within_critical_length=bool(p.length < (gov.critical_length if gov.critical_length is not None
+                                                else length_limit)) if has_length else None,
         stable=None if verdict is None else bool(verdict == stability.STABLE),
         instability=None if verdict is None else stability.instability_kinds(verdict),
         verdict=None if verdict is None else stability.verdict_name(verdict),
@@ -423,6 +475,22 @@ def critical_length(point, as_json: JsonOpt = False, fail_if_unstable: Annotated
         _critical_length_text(doc, p, veh, ballistic_given)
     if fail_if_unstable and doc.instability:
         raise typer.Exit(EXIT_UNSTABLE)
+
+
+def _lag_branches(p, tau, length_limit, branch):
+    """Critical lengths with a thrust lag (no closed form): root-finding along ℓ̂ (:mod:`slingstab.critical`)."""
+    from . import critical
+
+    if not (math.isfinite(length_limit) and critical.LENGTH_MIN < length_limit <= 1e6):
+        raise InputError(f"--length-limit must be from {critical.LENGTH_MIN:g} to 1e6 (got {length_limit:g})")
+    res = critical.critical_lengths(p.mass_ratio, p.drag_weight, p.ballistic_ratio, tau, length_limit=length_limit)
+    equation = (f"Hurwitz conditions of the thrust-lag polynomials solved along ℓ̂ (brentq), "
+                f"ℓ̂ from {res.length_min:g} to {length_limit:g}")
+    branches = {s.subsystem: branch(s.critical_length, equation,
+                                    stable_intervals=[list(iv) for iv in s.stable_intervals],
+                                    losses=[{"length": ell, "kind": kind} for ell, kind in s.losses])
+                for s in res.subsystems}
+    return res.governing.subsystem, branches
 
 
 def _critical_length_text(doc, p, veh, ballistic_given):
@@ -444,18 +512,32 @@ def _critical_length_text(doc, p, veh, ballistic_given):
               f"unit length v²/g = {p.unit_length / FOOT:.5g} ft")
 
     def line(label, br):
+        if br.critical_length is None:
+            return f"{label}: stable for every ℓ̂ up to the limit {doc.length_limit:g}"
         text = f"ℓ̂c = {br.critical_length:.4g}"
         if br.critical_length_ft is not None:
             text += f" = {br.critical_length_ft:.5g} ft = {br.critical_length_m:.5g} m"
         return f"{label}: {text}"
 
+    lag = doc.thrust_lag != 0
+    if lag:
+        tau = math.inf if doc.thrust_lag == "inf" else doc.thrust_lag
+        print(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
+              + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
     other = "lateral" if doc.governing == "longitudinal" else "longitudinal"
-    tags = {"lateral": "lateral, Eqs. (13)/(17)",
-            "longitudinal": "longitudinal" + (", Eq. (13)" if p.ballistic_ratio == 1 else ", b ≠ 1")}
-    both = " (b = 1: both subsystems)" if p.ballistic_ratio == 1 else ""
+    tags = {"lateral": "lateral" + ("" if lag else ", Eqs. (13)/(17)"),
+            "longitudinal": "longitudinal" + ("" if lag else (", Eq. (13)" if p.ballistic_ratio == 1 else ", b ≠ 1"))}
+    both = " (b = 1: both subsystems)" if p.ballistic_ratio == 1 and not lag else ""
     print(line(f"CRITICAL LENGTH (governing: {tags[doc.governing]}){both}", getattr(doc, doc.governing)))
     print(line(f"  other boundary ({tags[other]})", getattr(doc, other)))
-    if doc.asymptote_ft is not None:
+    if lag:
+        for name in (doc.governing, other):
+            br = getattr(doc, name)
+            ivs = ", ".join(f"[{a:.4g}, {b:.4g}]" for a, b in br.stable_intervals) or "none"
+            print(f"  {name}: stable ℓ̂ intervals up to {doc.length_limit:g}: {ivs}")
+            for loss in br.losses:
+                print(f"  {name}: stability lost at ℓ̂ = {loss.length:.6g} ({loss.kind})")
+    elif doc.asymptote_ft is not None:
         print(f"high-speed asymptote (M+m)/K_L, Eq. (18): {doc.asymptote_ft:.5g} ft = {doc.asymptote_m:.5g} m")
     else:
         print(f"high-speed asymptote (M+m)/K_L, Eq. (18): ℓ̂ = {doc.asymptote:.4g} in units of v²/g at this speed")
@@ -569,6 +651,9 @@ def sweep(
     growth: Annotated[bool, typer.Option("--growth-rate", help="Add a growth_rate column (eigenvalues; slower).")] = False,
     engine: Annotated[Engine, typer.Option("--engine", help="auto: compiled (numba) for large grids when installed, "
                                                             "else hurwitz; all give the same verdicts.")] = Engine.auto,
+    thrust_lag: Annotated[Optional[str], typer.Option(
+        "--thrust-lag", metavar=RANGE, help=f"τ̂ = τ g/v: {RangeHelp}, or inf; adds a thrust_lag column. "
+                                            "Default 0 (the paper).")] = None,
     quiet: QuietOpt = False,
 ):
     """Verdicts on a grid as CSV, one row per point, without a figure.
@@ -586,6 +671,13 @@ def sweep(
         values = _config_grid(config, chart_name, growth)
     else:
         values = _sweep_axes(flags, growth)
+    if thrust_lag is not None:
+        if config is not None:
+            raise InputError("give the thrust lag in the config's grid (thrust_lag), not as a flag with a config")
+        values.append(_lag_axis(thrust_lag))
+        from . import sweep as sw_
+
+        sw_.check_size(math.prod(len(v) for v in values), 1 if growth else 0)
     total = math.prod(len(v) for v in values)
     fields = ("growth_rate",) if growth else ()
     ran = sw.engine_for(engine.value, total, fields)
@@ -631,7 +723,28 @@ def _config_grid(config, chart_name, growth):
     elif len(grids) != 1:
         raise InputError(f"{config}: has {len(grids)} grid charts; choose one with --chart NAME")
     sw.check_size(pipeline.grid_size(grids[0]), 1 if growth else 0)  # counted before anything is allocated
-    return [pipeline.axis_values(getattr(grids[0].grid, p)) for p in cfg.PARAMETERS]
+    values = [pipeline.axis_values(getattr(grids[0].grid, p)) for p in cfg.PARAMETERS]
+    if getattr(grids[0].grid, "thrust_lag", None) is not None:
+        values.append(pipeline.axis_values(grids[0].grid.thrust_lag))
+    return values
+
+
+def _lag_axis(text):
+    """``sweep --thrust-lag``: a number, inf or start:stop:num[:log] → 1-D array of τ̂ ≥ 0."""
+    import numpy as np
+
+    from . import sweep as sw
+
+    t = str(text).strip()
+    if t.lower() in ("inf", "+inf"):
+        return np.array([np.inf])
+    try:
+        values = np.atleast_1d(sw.range_values(sw.parse_range_spec(t, "thrust-lag")))
+    except ValueError as exc:
+        raise InputError(str(exc)) from None
+    if np.any(values < 0) or np.any(values > 1e6):
+        raise InputError(f"--thrust-lag must be from 0 to 1e6, or inf (got {t})")
+    return values
 
 
 def _sweep_axes(flags, growth):

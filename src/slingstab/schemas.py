@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Literal, Optional
+from typing import Union, Literal, Optional
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -60,6 +60,10 @@ def _finite(x):
     if isinstance(x, list):
         return [_finite(v) for v in x]
     return x
+
+
+ThrustLag = Union[float, Literal["inf"]]
+THRUST_LAG_HELP = "τ̂ = τ g/v, lag of the thrust axes behind the flight path [-]: 0 = the paper, \"inf\" = inertial axes"
 
 
 class Complex(Model):
@@ -133,6 +137,7 @@ class ModesDocument(Document):
     time_unit: TimeUnit = Field(description="unit of time of every eigenvalue, frequency and period")
     v_over_g_s: Optional[float] = Field(description="v/g [s] with dimensional inputs")
     inputs: Optional[Inputs] = Field(description="dimensional inputs when given")
+    thrust_lag: ThrustLag = Field(0.0, description=THRUST_LAG_HELP)
     longitudinal: SubsystemModes
     lateral: SubsystemModes
     stable: bool
@@ -141,13 +146,25 @@ class ModesDocument(Document):
 
 
 # -- critical-length --------------------------------------------------------
+class LengthLoss(Model):
+    """Where stability is lost along ℓ̂ (thrust lag)."""
+
+    length: float = Field(description="ℓ̂ [v²/g]")
+    kind: Literal["static", "dynamic", "static+dynamic"]
+
+
 class CriticalLengthBranch(Model):
     """The static-stability boundary of one subsystem."""
 
-    critical_length: float = Field(description="ℓ̂c [v²/g]")
+    critical_length: Optional[float] = Field(
+        description="ℓ̂c [v²/g]; null with a thrust lag when stable up to length_limit")
     critical_length_ft: Optional[float] = None
     critical_length_m: Optional[float] = None
     equation: str = Field(description="where the value comes from")
+    stable_intervals: Optional[list[list[Optional[float]]]] = Field(
+        None, description="with a thrust lag: every stable ℓ̂ interval up to length_limit")
+    losses: Optional[list[LengthLoss]] = Field(
+        None, description="with a thrust lag: each ℓ̂ where stability is lost and the kind beyond it")
 
 
 class CriticalLengthDocument(Document):
@@ -162,13 +179,17 @@ class CriticalLengthDocument(Document):
     drag_weight: float
     theta_e_deg: float
     ballistic_ratio: float
-    critical_length: float = Field(description="governing (shortest) ℓ̂c [v²/g]")
+    critical_length: Optional[float] = Field(
+        description="governing (shortest) ℓ̂c [v²/g]; null with a thrust lag when stable up to length_limit")
     critical_length_ft: Optional[float] = Field(description="governing ℓc [ft] (dimensional inputs)")
     critical_length_m: Optional[float] = Field(description="governing ℓc [m] (dimensional inputs)")
     governing: SubsystemName = Field(description="the subsystem whose boundary is the shortest")
+    thrust_lag: ThrustLag = Field(0.0, description=THRUST_LAG_HELP)
+    length_limit: Optional[float] = Field(None, description="with a thrust lag: longest ℓ̂ searched [v²/g]")
     longitudinal: CriticalLengthBranch
     lateral: CriticalLengthBranch
-    asymptote: float = Field(description="(1+m̂)/(m̂ D/W): ℓ̂ of the high-speed asymptote (M+m)/K_L")
+    asymptote: Optional[float] = Field(
+        description="(1+m̂)/(m̂ D/W): ℓ̂ of the high-speed asymptote (M+m)/K_L (paper's thrust law; null with a lag)")
     asymptote_ft: Optional[float]
     asymptote_m: Optional[float]
     drag_weight_source: Optional[Literal["quoted", "drag area"]]
