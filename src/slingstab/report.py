@@ -9,7 +9,8 @@ import math
 from . import schemas
 from .stability import SubsystemModes, verdict_name
 
-STATE_LABELS = {"u": "u", "gamma": "γ", "q": "q", "delta": "δ", "phi": "φ", "r": "r", "epsilon": "ε"}
+STATE_LABELS = {"u": "u", "gamma": "γ", "q": "q", "delta": "δ", "phi": "φ", "r": "r", "epsilon": "ε",
+                "gamma_T": "γ_T", "psi_T": "ψ_T"}
 
 
 _num = schemas.num  # JSON has no inf or NaN
