@@ -113,7 +113,7 @@ def test_head_reading_one_byte(tmp_path):
 def test_full_stdout_is_one_line():
     with open("/dev/full", "w") as full:  # opening /dev/full for writing is harmless
         r = subprocess.run(argv("modes", *POINT), stdout=full, stderr=subprocess.PIPE, text=True, timeout=60)
-    assert_refused(r, "cannot write to stdout: No space left on device", code=1)
+    assert_refused(r, "cannot write to stdout: No space left on device", code=74)
 
 
 def test_internal_error_is_one_line_and_debug_gives_the_traceback():
@@ -148,7 +148,7 @@ def test_unwritable_target_names_the_path(tmp_path):
     target = blocked / "g.csv"
     target.mkdir()  # a directory where the CSV should go: no rename can replace it
     r = run("sweep", *sweep_args(out=target))
-    assert_refused(r, f"cannot write {str(target)!r}", code=1)
+    assert_refused(r, f"cannot write {str(target)!r}", code=74)
     assert target.is_dir() and not any(target.iterdir())
     no_temporaries(blocked)
 
@@ -184,7 +184,7 @@ def test_fifo_whose_reader_leaves_is_one_line_and_stays_a_fifo(tmp_path):
     reader.start()
     r = run("sweep", *sweep_args("0.1:2:1000", "1:5:300", out=fifo))
     reader.join(30)
-    assert_refused(r, f"cannot write {str(fifo)!r}: Broken pipe", code=1)
+    assert_refused(r, f"cannot write {str(fifo)!r}: Broken pipe", code=74)
     assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe.csv"]
 

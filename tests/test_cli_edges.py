@@ -246,7 +246,7 @@ def test_chart_checks_every_target_before_the_first(tmp_path):
     out = tmp_path / "o"
     (out / "fig5b.png").mkdir(parents=True)  # the fifth chart's figure: a directory in the way
     r = run("chart", CONFIGS / "paper.yaml", "--out-dir", out)
-    refused(r, f"cannot write {str(out / 'fig5b.png')!r}: Is a directory", code=1)
+    refused(r, f"cannot write {str(out / 'fig5b.png')!r}: Is a directory", code=74)
     assert sorted(p.name for p in out.iterdir()) == ["fig5b.png"]  # not one of the earlier charts' files
 
 

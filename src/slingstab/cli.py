@@ -36,7 +36,7 @@ from . import __version__  # noqa: E402
 EXIT_UNSTABLE = 1
 COMPLETE_VAR = "_SLINGSTAB_COMPLETE"
 EPILOG = ("Exit codes: 0 done; 1 unstable (only with --fail-if-unstable); 2 refused input; "
-          "130 interrupted (128 + signal). Run 'slingstab COMMAND -h' for a command's options.")
+          "74 an output could not be written; 130 interrupted (128 + signal). Run 'slingstab COMMAND -h' for a command's options.")
 
 app = typer.Typer(
     name="slingstab",
@@ -1049,7 +1049,7 @@ def _exit_code(exc: BaseException) -> int:
         return 2
     if isinstance(exc, OutputError):
         _say(f"error: {exc}")
-        return 1
+        return errors.EXIT_OUTPUT
     if isinstance(exc, BrokenPipeError):  # stdout's reader went away (| head): quiet, as SIGPIPE would be
         _silence_stdout()
         return 141
@@ -1067,10 +1067,10 @@ def _exit_code(exc: BaseException) -> int:
     if isinstance(exc, OSError) and exc.filename is None and exc.errno is not None:
         _silence_stdout()  # only stdout is written without a path: files go through outputs.OutputError
         _say(f"error: cannot write to stdout: {exc.strerror}")
-        return 1
+        return errors.EXIT_OUTPUT
     if isinstance(exc, OSError):
         _say(f"error: {exc.strerror or exc}: {exc.filename}")
-        return 1
+        return errors.EXIT_OUTPUT
     if isinstance(exc, MemoryError):
         _say("error: out of memory")
         return 1

@@ -3,8 +3,9 @@
 Exit codes (see README, "What slingstab refuses, and why"):
 
 * 2 -- :class:`InputError`: bad input, refused before anything is written;
-* 1 -- :class:`OutputError`: an output could not be written (disk full,
-  permission denied, a FIFO whose reader went away); the message names the path;
+* 74 -- :class:`OutputError` (sysexits' EX_IOERR): an output could not be written (disk full,
+  permission denied, a FIFO whose reader went away); the message names the path.  Not 1, which
+  ``--fail-if-unstable`` reserves for "unstable", so that a pipeline cannot mistake one for the other;
 * 128 + n -- :class:`Interrupted` by signal n (130 for Ctrl-C, 143 SIGTERM, 129 SIGHUP);
 * 141 -- stdout was a pipe that closed (``slingstab … | head``): quiet, like a
   tool killed by SIGPIPE;
@@ -25,8 +26,11 @@ class InputError(ValueError):
     """Bad user input; the message is shown as is, without a traceback (exit 2)."""
 
 
+EXIT_OUTPUT = 74  # sysexits.h EX_IOERR
+
+
 class OutputError(Exception):
-    """An output file could not be written; the message names the path (exit 1)."""
+    """An output file could not be written; the message names the path (exit 74, EX_IOERR)."""
 
     def __init__(self, path, exc: OSError):
         reason = getattr(exc, "strerror", None) or str(exc) or type(exc).__name__
