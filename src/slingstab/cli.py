@@ -801,6 +801,7 @@ def simulate(
     fail_if_unstable: Annotated[bool, typer.Option(
         "--fail-if-unstable", help="Exit with code 1 when the simulated motion grows.")] = False,
     quiet: QuietOpt = False,
+    thrust_lag: ThrustLagOpt = None,
 ):
     """Nonlinear time response from trim plus a perturbation; measured vs predicted dominant eigenvalue.
 
@@ -808,6 +809,7 @@ def simulate(
     the comparison goes to stderr (or, with --json, into the JSON document on stdout).
     """
     p, veh = resolve_point(**point)
+    tau = thrust_lag_value(thrust_lag, p, veh)
     from . import charts, outputs, simulation, timeplot
 
     pert = simulation.parse_perturbations(perturb)
@@ -817,7 +819,7 @@ def simulate(
                              time_scale=p.unit_time if veh is not None else 1.0)
     directory = outputs.ensure_directory(out_dir)  # only once every input is known to be good
     res = simulation.simulate_response(p, pert, duration=duration, method=method.value, rtol=rtol, atol=atol,
-                                       dimensional=veh is not None)
+                                       dimensional=veh is not None, thrust_lag=tau)
     fig = timeplot.response_figure(res)
     paths = [directory / f"{name}.{fmt}" for fmt in fmts] + [directory / f"{name}.csv"]
     with charts.closing(fig), outputs.FileSet() as fileset:  # figures and CSV are one set: all new or all old
@@ -863,7 +865,7 @@ def _simulate_document(p, veh, res, files):
     return schemas.SimulateDocument(
         parameters=report.parameters_dict(p), time_unit=res.time_unit,
         v_over_g_s=p.unit_time if veh is not None else None, inputs=report.inputs_dict(veh, p),
-        subsystem=res.dominant, measured=head.measured, predicted=head.predicted,
+        thrust_lag=_lag_json(res.thrust_lag), subsystem=res.dominant, measured=head.measured, predicted=head.predicted,
         predicted_mode=head.predicted_mode, relative_error=head.relative_error,
         stable_in_simulation=simverdict.stable_in_simulation(res),
         verdict=res.verdict.as_dict(),
@@ -885,6 +887,10 @@ def _simulate_text(doc, p, veh, res):
     lines = [report.parameters_text(p)]
     if veh is not None:
         lines.append(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
+    if res.thrust_lag != 0:
+        tau = res.thrust_lag
+        lines.append(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
+                     + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
     lines.append(f"perturbation: {', '.join(f'{k}={v:g}' for k, v in doc.perturbation.items())}; "
                  f"{doc.method}, rtol={doc.rtol:g}, atol={doc.atol:g}; ran {doc.duration:.4g} {unit}")
     for sub, f in doc.subsystems.items():

@@ -43,6 +43,9 @@ from . import nonlinear
 # states whose derivatives carry the non-structural modes of each subsystem
 _SIGNALS = {"longitudinal": (0, 1, 3, 5), "lateral": (2, 4, 6)}
 _ORDER = {"longitudinal": 3, "lateral": 2}  # non-structural modes per subsystem
+# With a thrust lag the thrust axes γ_T (row 7), ψ_T (row 8) are states of the
+# linear subsystems too, and each subsystem gains one non-structural mode.
+_LAG_SIGNAL = {"longitudinal": 7, "lateral": 8}
 # Extra exponents allowed in the fit for nonlinear content (harmonics and
 # the slow drift along the longitudinal family of rigid motions, which is an
 # equilibrium only to first order).
@@ -198,7 +201,7 @@ def measurement_window(limit, perturbation_size):
 
 
 def state_derivatives(states, sys):
-    """ẏ = :func:`slingstab.nonlinear.rhs` at every sample of ``states`` (7, N) → (7, N)."""
+    """ẏ = :func:`slingstab.nonlinear.rhs` at every sample of ``states`` (7 or 9, N) → (7 or 9, N)."""
     return np.array([nonlinear.rhs(0.0, states[:, i], sys) for i in range(states.shape[1])]).T
 
 
@@ -214,6 +217,14 @@ def measure(time, states, sys, subsystem, mirror=None, linear_limit=None, deriva
     :func:`state_derivatives`), shared between the subsystems.
     """
     rows = list(_SIGNALS[subsystem])
+    order = _ORDER[subsystem]
+    if states.shape[0] > 7:
+        # the lag state's derivative (γ − γ_T)/τ is a linear combination of the
+        # subsystem's modes like any other: one more signal, one more mode
+        # (at τ̂ = inf it is identically 0 and is dropped below with the
+        # signals that carry nothing)
+        rows.append(_LAG_SIGNAL[subsystem])
+        order += 1
     # measure only while the response is small: stop where any angle or the
     # fractional speed of the (odd part of the) response exceeds _LINEAR_LIMIT
     trim = states[:, 0] if mirror is None else 0.5 * (states[:, 0] + mirror[:, 0])
@@ -242,7 +253,7 @@ def measure(time, states, sys, subsystem, mirror=None, linear_limit=None, deriva
     sig = sig[keep] / rms[keep, None]
     dt = time[1] - time[0]
     t = time - time[0]
-    eigs = matrix_pencil(sig, dt, _ORDER[subsystem] + _EXTRA_ORDER)
+    eigs = matrix_pencil(sig, dt, order + _EXTRA_ORDER)
     # An exponent that changes its term by less than e^0.5 over the whole
     # window cannot be told from the drift: it is not a mode.
     eigs = eigs[np.abs(eigs) * t[-1] >= 0.5]

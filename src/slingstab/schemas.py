@@ -243,6 +243,7 @@ class SimulateDocument(Document):
     time_unit: TimeUnit
     v_over_g_s: Optional[float]
     inputs: Optional[Inputs]
+    thrust_lag: ThrustLag = Field(0.0, description=THRUST_LAG_HELP)
     subsystem: SubsystemName = Field(description="the subsystem whose fit is repeated at the top level")
     measured: Optional[Complex]
     predicted: Complex

@@ -97,8 +97,9 @@ class SimulationResult:
     ----------
     time : ndarray (N,)
         t in units of v/g.
-    states : ndarray (7, N)
-        ``[v, γ, φ, θ, λ, θ̇, λ̇]`` (v in units of the trim speed).
+    states : ndarray (7, N) or (9, N)
+        ``[v, γ, φ, θ, λ, θ̇, λ̇]`` (v in units of the trim speed), then
+        the thrust axes ``[γ_T, ψ_T]`` with a thrust lag.
     helicopter_position : ndarray (3, N)
         Helicopter position (x forward, y right, z down) in units of v²/g.
     load_position : ndarray (3, N)
@@ -142,6 +143,7 @@ class SimulationResult:
     nfev: int = 0
     warnings: list = field(default_factory=list)
     verdict: object = None  # simverdict.Verdict: what the run showed
+    thrust_lag: float = 0.0  # τ̂ [-]; > 0: states has the rows [γ_T, ψ_T] too
 
     # headline numbers, in the user's units ------------------------------
     @property
@@ -179,8 +181,8 @@ class SimulationResult:
         return float(self.tension.max() / self.load_weight)
 
 
-def _predicted(params, subsystem):
-    lon, lat = stability.modes(*params)
+def _predicted(params, subsystem, thrust_lag=0.0):
+    lon, lat = stability.modes(*params, thrust_lag=thrust_lag)
     sub = lon if subsystem == "longitudinal" else lat
     modes = [m for m in sub.modes if not m.structural]
     return sub, modes
@@ -273,19 +275,20 @@ def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, 
     from scipy.integrate import solve_ivp
 
     calls = [0]
+    n = y0.size  # 7 minimal coordinates, + [γ_T, ψ_T] with a thrust lag
 
     def f(t, y):
         calls[0] += 1
         if calls[0] > MAX_EVALUATIONS:
             raise InputError(f"the integration needed more than {MAX_EVALUATIONS:,} steps; shorten --duration "
                              f"or loosen --rtol/--atol")
-        dy = nonlinear.rhs(t, y[:7], sys)
+        dy = nonlinear.rhs(t, y[:n], sys)
         v, gamma, phi = y[0], y[1], y[2]
         pos = v * np.array([math.cos(gamma) * math.cos(phi), math.cos(gamma) * math.sin(phi), -math.sin(gamma)])
         return np.concatenate([dy, pos])
 
     def slack(t, y):
-        return float(nonlinear.forces(sys, y[:7])[2])
+        return float(nonlinear.forces(sys, y[:n])[2])
 
     def pole(t, y):  # the tether angles' chart is singular with the load straight below/above
         return min(y[3] - _THETA_MARGIN, math.pi - _THETA_MARGIN - y[3])
@@ -334,6 +337,7 @@ def simulate_response(
     samples: int | None = None,
     max_step: float | None = None,
     measure_odd: bool = True,
+    thrust_lag: float = 0.0,
 ) -> SimulationResult:
     """Integrate the nonlinear model from trim plus ``perturbation``.
 
@@ -357,6 +361,10 @@ def simulate_response(
         Also integrate from trim minus the perturbation and measure from
         half the difference of the two runs (cancels even-order nonlinear
         terms; the time histories returned are those of the + run).
+    thrust_lag : float
+        τ̂ = τ g / v [-] (paper's time unit v/g): the thrust axes lag the
+        flight path, adding the states [γ_T, ψ_T] (issue 12; 0 = the
+        paper, inf = thrust fixed in inertial axes).  They start aligned.
     samples : int, optional
         Number of uniform output samples (default: |λ| dt ≈ 0.2 for the
         fastest linear mode, 400 to 4000).
@@ -377,7 +385,10 @@ def simulate_response(
         if not math.isfinite(float(x)):
             raise InputError(f"perturbation {name} must be finite (got {x})")
 
-    sys = nonlinear.SlungLoad.from_parameters(m, ell, dw, b)
+    tau = float(thrust_lag)
+    if math.isnan(tau) or tau < 0:
+        raise InputError(f"thrust lag must be >= 0 or inf (got {tau:g})")
+    sys = nonlinear.SlungLoad.from_parameters(m, ell, dw, b, tau)
     trim = sys.trim_state()
     y0 = trim.copy()
     for name, x in perturbation.items():
@@ -394,7 +405,7 @@ def simulate_response(
     excited = sorted({PERTURBATIONS[n][1] for n, x in perturbation.items() if x != 0.0}) or ["longitudinal"]
     predicted = {}
     for sub_name in excited:
-        sub, modes = _predicted((m, ell, dw, b), sub_name)
+        sub, modes = _predicted((m, ell, dw, b), sub_name, tau)
         lin = np.array([perturbation.get(s, 0.0) * (time_scale if s in ("q", "r") else 1.0) for s in sub.states])
         k, share, amp = _dominant_excitation(sub, lin)
         predicted[sub_name] = ([md.eigenvalue for md in modes], modes[k], share, amp)
@@ -429,6 +440,7 @@ def simulate_response(
     kw = dict(method=method, rtol=rtol, atol=atol, max_step=max_step, time_unit=time_scale,
               unit_name="s" if dimensional else "v/g")
     t_eval, Y, nfev, stop, slack_time = _integrate(sys, y0, T, samples, **kw)
+    nstate = y0.size
     is_slack = slack_time is not None
     if is_slack:
         warnings.append(f"tension reached zero ({stop}): the rigid-link model is not valid beyond this point; "
@@ -442,12 +454,12 @@ def simulate_response(
         nfev += nfev_m
         n = min(t_m.size, t_eval.size)
         if n >= 20:
-            mirror = Y_m[:7, :n]
+            mirror = Y_m[:nstate, :n]
         else:
             warnings.append("the mirrored run stopped early; the measurement includes even-order nonlinear terms")
 
-    states = Y[:7]
-    heli = Y[7:]
+    states = Y[:nstate]
+    heli = Y[nstate:]
     # load relative to the helicopter: ℓ e_r
     th, la = states[3], states[4]
     rel = ell * np.array([np.sin(th) * np.cos(la), np.sin(th) * np.sin(la), np.cos(th)])
@@ -487,7 +499,7 @@ def simulate_response(
     dominant = max(fits, key=lambda k: fits[k].predicted.real)
 
     res = SimulationResult(
-        params=(m, ell, dw, b), perturbation=perturbation, time=t_eval, states=states,
+        params=(m, ell, dw, b), perturbation=perturbation, thrust_lag=tau, time=t_eval, states=states,
         helicopter_position=heli, load_position=rel, tension=tension, trim=trim,
         trim_tension=float(nonlinear.forces(sys, trim)[2]), load_weight=m * sys.gravity,
         fits=fits, dominant=dominant, duration=T, method=method, rtol=rtol, atol=atol,
@@ -525,6 +537,9 @@ def history_table(res: SimulationResult) -> tuple[list[str], np.ndarray]:
     rate_unit = "deg_s" if res.dimensional else "deg_per_unit"
     cols[f"theta_dot_{rate_unit}"] = deg(s[5]) / ts
     cols[f"lambda_dot_{rate_unit}"] = deg(s[6]) / ts
+    if s.shape[0] > 7:  # thrust lag: the thrust axes' pitch and heading
+        cols["thrust_gamma_T_deg"] = deg(s[7])
+        cols["thrust_psi_T_deg"] = deg(s[8])
     for axis, row in zip("xyz", res.load_position):
         if res.dimensional:
             cols[f"load_{axis}_rel_m"] = row * ls

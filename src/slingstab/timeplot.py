@@ -48,6 +48,11 @@ def response_figure(res, title=None):
     ax[1].set_ylabel("flight-path angle γ [deg]")
     ax[2].plot(t, col["heading_phi_deg"], color="C2")
     ax[2].set_ylabel("heading φ [deg]")
+    if "thrust_gamma_T_deg" in col:  # thrust lag: the thrust axes beside the flight path's
+        ax[1].plot(t, col["thrust_gamma_T_deg"], color="C1", ls="--", lw=0.9, label="thrust axes γ_T")
+        ax[2].plot(t, col["thrust_psi_T_deg"], color="C2", ls="--", lw=0.9, label="thrust axes ψ_T")
+        for a in ax[1:3]:
+            a.legend(loc="best", fontsize=8)
     theta_e = math.degrees(res.trim[3])
     ax[3].plot(t, col["theta_deg"], color="C3")
     ax[3].axhline(theta_e, color="0.6", lw=0.8, ls="--", label=f"trim θe = {theta_e:.2f}°")
