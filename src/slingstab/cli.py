@@ -107,13 +107,25 @@ FIGURE_FORMATS = ("png", "svg", "pdf")
 # new shared option is one entry there (and its use in ``resolve_point``).
 # --------------------------------------------------------------------------
 Q = "QUANTITY"
-MassRatioOpt = Annotated[Optional[float], typer.Option("--mass-ratio", metavar="NUMBER",
+
+
+def _number(text: str) -> float:
+    """A number option: as ``float()``, but without ``1_0`` or non-ASCII digits (as sweep and configs)."""
+    try:
+        if isinstance(text, str) and ("_" in text or not text.isascii()):
+            raise ValueError
+        return float(text)
+    except ValueError:
+        raise typer.BadParameter(f"{text!r} is not a valid float (digits 0-9, e.g. 0.5 or 1e-3).") from None
+
+
+MassRatioOpt = Annotated[Optional[float], typer.Option("--mass-ratio", metavar="NUMBER", parser=_number,
                                                        help="m̂ = m/M, load over helicopter mass.")]
-LengthOpt = Annotated[Optional[float], typer.Option("--length", metavar="NUMBER",
+LengthOpt = Annotated[Optional[float], typer.Option("--length", metavar="NUMBER", parser=_number,
                                                     help="ℓ̂ = ℓ g / v², dimensionless tether length.")]
-DragWeightOpt = Annotated[Optional[float], typer.Option("--drag-weight", metavar="NUMBER",
+DragWeightOpt = Annotated[Optional[float], typer.Option("--drag-weight", metavar="NUMBER", parser=_number,
                                                         help="D/W = tan θe of the load.")]
-BallisticOpt = Annotated[Optional[float], typer.Option("--ballistic-ratio", "-b", metavar="NUMBER",
+BallisticOpt = Annotated[Optional[float], typer.Option("--ballistic-ratio", "-b", metavar="NUMBER", parser=_number,
                                                        help="b = (K_H/M)/(K_L/m); 1 if not given.")]
 HeliMassOpt = Annotated[Optional[str], typer.Option("--helicopter-mass", metavar=Q, help="M, e.g. 620slug.")]
 LoadMassOpt = Annotated[Optional[str], typer.Option("--load-mass", metavar=Q, help="m, e.g. 46.6slug.")]
@@ -251,6 +263,16 @@ def _formats(text):
     return fmts
 
 
+def _positive(text, kind, field) -> float:
+    """A dimensional option in SI, refused unless > 0, naming the option and the value as typed."""
+    from . import units
+
+    value = units.parse(text, kind, field)
+    if not value > 0:
+        raise InputError(f"{field} must be > 0 (got {text!r})")
+    return value
+
+
 def resolve_point(
     *, mass_ratio=None, length=None, drag_weight=None, ballistic_ratio=None, helicopter_mass=None,
     load_mass=None, speed=None, tether=None, load_drag_area=None, helicopter_drag_area=None,
@@ -273,9 +295,9 @@ def resolve_point(
 
         kw = {}
         if tether is not None:
-            kw["tether_length"] = units.parse(tether, "length", "--tether")
+            kw["tether_length"] = _positive(tether, "length", "--tether")
         if helicopter_drag_area is not None:
-            kw["helicopter_drag_area"] = units.parse(helicopter_drag_area, "area", "--helicopter-drag-area")
+            kw["helicopter_drag_area"] = _positive(helicopter_drag_area, "area", "--helicopter-drag-area")
         if ch54:
             if any(x is not None for x in (helicopter_mass, load_mass, speed, load_drag_area, air_density)):
                 raise InputError("--ch54 fixes masses, speed and load drag; only --tether, "
@@ -289,13 +311,13 @@ def resolve_point(
             if missing:
                 raise InputError(f"dimensional inputs need {', '.join(missing)}")
             if load_drag_area is not None:
-                kw["load_drag_area"] = units.parse(load_drag_area, "area", "--load-drag-area")
+                kw["load_drag_area"] = _positive(load_drag_area, "area", "--load-drag-area")
             if air_density is not None:
-                kw["air_density"] = units.parse(air_density, "density", "--air-density")
+                kw["air_density"] = _positive(air_density, "density", "--air-density")
             veh = vehicle.Vehicle(
-                helicopter_mass=units.parse(helicopter_mass, "mass", "--helicopter-mass"),
-                load_mass=units.parse(load_mass, "mass", "--load-mass"),
-                speed=units.parse(speed, "speed", "--speed"),
+                helicopter_mass=_positive(helicopter_mass, "mass", "--helicopter-mass"),
+                load_mass=_positive(load_mass, "mass", "--load-mass"),
+                speed=_positive(speed, "speed", "--speed"),
                 drag_weight=math.nan if drag_weight is None else drag_weight,
                 **kw,
             )
@@ -618,6 +640,7 @@ def chart(
     fmts = _formats(formats)
     conf, raw = _load_config(config)  # validates every chart before anything is computed or written
     pipeline.check_sizes(conf)  # every refusal before the first status line or directory
+    pipeline.check_targets(pipeline.with_formats(conf, fmts), out_dir, (config,))  # every target too
     outputs.ensure_directory(out_dir)
     sizes = [pipeline.grid_size(c) for c in conf.charts]
     _status(quiet, f"{config}: {len(conf.charts)} chart(s) into {out_dir}/")
@@ -668,6 +691,7 @@ def sweep(
     if config is not None:
         if any(v is not None for v in flags.values()):
             raise InputError("give a config or the parameter flags, not both")
+        _refuse_overwriting_input(output, config)
         values = _config_grid(config, chart_name, growth)
     else:
         values = _sweep_axes(flags, growth)
@@ -678,6 +702,12 @@ def sweep(
         from . import sweep as sw_
 
         sw_.check_size(math.prod(len(v) for v in values), 1 if growth else 0)
+    if output != "-" and os.path.isdir(output):  # checked before the work, as the rename would fail
+        from .errors import OutputError
+
+        raise OutputError(output, IsADirectoryError(21, "Is a directory"))
+    if output != "-" and output.endswith(("/", os.sep)):
+        raise InputError(f"--output {output!r} ends in '/', a directory path; give a CSV file name")
     total = math.prod(len(v) for v in values)
     fields = ("growth_rate",) if growth else ()
     ran = sw.engine_for(engine.value, total, fields)
@@ -703,6 +733,25 @@ def sweep(
     _status(quiet, f"{output}: {rows} rows, {why}")
 
 
+def _refuse_overwriting_input(output: str, config: str) -> None:
+    """``sweep CONFIG --output CONFIG`` would replace the config by its CSV: refuse, as chart does."""
+    if output == "-":
+        return
+    same = os.path.realpath(output) == os.path.realpath(config)
+    if not same and os.path.exists(output):
+        try:
+            same = os.path.samefile(output, config)
+        except OSError:
+            pass
+    if same:
+        raise InputError(f"--output {output!r} would overwrite the input config {config!r}; choose another --output")
+
+
+def _chart_kinds(conf) -> str:
+    kinds = sorted({getattr(c, "kind", "other") for c in conf.charts})
+    return ", ".join(f"{k} charts" for k in kinds) or "no charts"
+
+
 def _have_numba():
     from . import kernels
 
@@ -720,6 +769,9 @@ def _config_grid(config, chart_name, growth):
         grids = [c for c in grids if c.name == chart_name]
         if not grids:
             raise InputError(f"{config}: no grid chart named {chart_name!r}")
+    elif not grids:
+        raise InputError(f"{config}: has no grid chart (only {_chart_kinds(conf)}); sweep needs "
+                         f"a chart with a grid of m̂, ℓ̂, D/W, b")
     elif len(grids) != 1:
         raise InputError(f"{config}: has {len(grids)} grid charts; choose one with --chart NAME")
     sw.check_size(pipeline.grid_size(grids[0]), 1 if growth else 0)  # counted before anything is allocated
@@ -817,9 +869,10 @@ def simulate(
     check_stem(name, "--name")
     simulation.check_options(duration=duration, method=method.value, rtol=rtol, atol=atol,
                              time_scale=p.unit_time if veh is not None else 1.0)
-    directory = outputs.ensure_directory(out_dir)  # only once every input is known to be good
+    outputs.check_directory(out_dir)  # refused before the run, but created only after it succeeded
     res = simulation.simulate_response(p, pert, duration=duration, method=method.value, rtol=rtol, atol=atol,
                                        dimensional=veh is not None, thrust_lag=tau)
+    directory = outputs.ensure_directory(out_dir)
     fig = timeplot.response_figure(res)
     paths = [directory / f"{name}.{fmt}" for fmt in fmts] + [directory / f"{name}.csv"]
     with charts.closing(fig), outputs.FileSet() as fileset:  # figures and CSV are one set: all new or all old
@@ -1043,6 +1096,41 @@ def _say_raw(text: str) -> None:
         pass
 
 
+class _ClosedStdout:
+    """Stands in for a closed stdout (``>&-``): writing to it is a closed pipe (quiet, exit 141)."""
+
+    def write(self, text):
+        import errno
+
+        raise BrokenPipeError(errno.EPIPE, "stdout is closed")
+
+    def flush(self):
+        pass
+
+    def fileno(self):
+        raise OSError("stdout is closed")
+
+
+def _guard_closed_streams() -> None:
+    """Fill closed fds 0-2 with /dev/null (so no output file gets fd 1 or 2) and stand-in streams.
+
+    A closed stdout behaves as a closed pipe; a closed stderr swallows the messages: nothing meant
+    for stderr may reach stdout (``print(file=None)`` would write there).
+    """
+    for fd in (0, 1, 2):
+        try:
+            os.fstat(fd)
+        except OSError:
+            try:
+                os.open(os.devnull, os.O_RDWR)  # the lowest free fd: this one, as lower ones are open
+            except OSError:
+                pass
+    if sys.stdout is None:
+        sys.stdout = _ClosedStdout()
+    if sys.stderr is None:
+        sys.stderr = open(os.devnull, "w")
+
+
 def main(argv=None):
     """Entry point: runs the app; every failure is one line and an exit code (see :mod:`slingstab.errors`)."""
     from . import errors
@@ -1052,9 +1140,11 @@ def main(argv=None):
     # slingstab's dense linear algebra is on small matrices, where a multi-threaded OpenBLAS only
     # contends for the cores (20x slower on a loaded 2-core machine); set before numpy loads.
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    _guard_closed_streams()
     previous = install_signal_handlers()  # a no-op when the module's top already did it
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # numerics are checked by domain, not warnings
     warnings.filterwarnings("ignore", category=UserWarning)  # library chatter is not the user's business
+    errors._caught = None
     errors.running = True  # from here a signal unwinds (temporary files are removed on the way)
     try:
         command = typer.main.get_command(app)
@@ -1064,8 +1154,11 @@ def main(argv=None):
         with command.make_context("slingstab", args) as ctx:  # public click API, no standalone handling
             code = command.invoke(ctx)
         sys.stdout.flush()  # a closed or full stdout fails here, inside the handler
+        errors.raise_if_interrupted()  # a signal whose exception something swallowed is not lost
         code = code if isinstance(code, int) else 0
     except BaseException as exc:  # noqa: B036 -- everything becomes one line and a code
+        if errors._caught is not None and not isinstance(exc, errors.Interrupted):
+            exc = errors.Interrupted(errors._caught)  # whatever followed a swallowed signal is its echo
         code = _exit_code(exc)
     finally:
         errors.running = False

@@ -21,6 +21,7 @@ import stat
 import tempfile
 from pathlib import Path
 
+from . import errors
 from .errors import InputError, OutputError, blocked_signals
 
 #: Longest file name on the usual file systems (ext4, xfs, btrfs, tmpfs, APFS).
@@ -40,6 +41,27 @@ def ensure_directory(directory) -> Path:
         raise InputError(f"cannot create output directory {str(d)!r}: {exc.strerror}") from None
     if not os.access(d, os.W_OK | os.X_OK):
         raise InputError(f"output directory {str(d)!r} is not writable")
+    return d
+
+
+def check_directory(directory) -> Path:
+    """Refuse ``directory`` as :func:`ensure_directory` would, without creating anything.
+
+    The nearest existing ancestor must be a writable directory; used before a run's
+    work, so that a refused run leaves no new directory behind.
+    """
+    d = Path(directory)
+    if d.exists() and not d.is_dir():
+        raise InputError(f"output path {str(d)!r} is not a directory")
+    probe = d
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    probe = probe if str(probe) else Path(".")
+    if not probe.is_dir():
+        raise InputError(f"cannot create output directory {str(d)!r}: {str(probe)!r} is not a directory")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        what = "output directory" if probe == d else f"directory {str(probe)!r} (for {str(d)!r})"
+        raise InputError(f"{what} is not writable")
     return d
 
 
@@ -95,6 +117,7 @@ class FileSet:
                 raise OutputError(target, exc) from None
             tmp = Path(tmp)
             self._pending.append((tmp, real, target))
+            errors.register_temporary(tmp)
         try:
             mode = stat.S_IMODE(os.stat(real).st_mode) if real.exists() else 0o666 & ~_umask()
             os.fchmod(fd, mode)  # mkstemp's 0600 is for secrets, not figures
@@ -132,6 +155,7 @@ class FileSet:
 
     def commit(self) -> None:
         """Rename every temporary over its target, with the interrupting signals deferred."""
+        errors.raise_if_interrupted()  # a signal whose exception was swallowed must not end in a commit
         with blocked_signals():
             while self._pending:
                 tmp, real, target = self._pending[0]
@@ -139,7 +163,7 @@ class FileSet:
                     os.replace(tmp, real)
                 except OSError as exc:
                     raise OutputError(target, exc) from None
-                self._pending.pop(0)
+                errors.forget_temporary(self._pending.pop(0)[0])
 
     def discard(self) -> None:
         """Remove every temporary not yet renamed."""
@@ -147,6 +171,7 @@ class FileSet:
             for tmp, _, _ in self._pending:
                 with contextlib.suppress(OSError):
                     os.unlink(tmp)
+                errors.forget_temporary(tmp)
             self._pending.clear()
 
     def __enter__(self):
