@@ -699,9 +699,7 @@ def sweep(
         if config is not None:
             raise InputError("give the thrust lag in the config's grid (thrust_lag), not as a flag with a config")
         values.append(_lag_axis(thrust_lag))
-        from . import sweep as sw_
-
-        sw_.check_size(math.prod(len(v) for v in values), 1 if growth else 0)
+        sw.check_size(math.prod(len(v) for v in values), 1 if growth else 0)  # five axes, not the four checked
     if output != "-" and os.path.isdir(output):  # checked before the work, as the rename would fail
         from .errors import OutputError
 

@@ -429,7 +429,7 @@ def longitudinal_matrix_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0
     A = longitudinal_matrix(mass_ratio, length, drag_weight, ballistic_ratio)
     B = thrust_rotation_response(mass_ratio, length, drag_weight, ballistic_ratio)[0]
     kappa = lag_rate(thrust_lag)
-    A, B, kappa = np.broadcast_to(A, np.broadcast_shapes(A.shape, kappa.shape + (1, 1))), B, kappa
+    A = np.broadcast_to(A, np.broadcast_shapes(A.shape, kappa.shape + (1, 1)))
     return _with_lag(A, np.broadcast_to(B, A.shape[:-1]), 1, np.broadcast_to(kappa, A.shape[:-2]))
 
 
