@@ -8,7 +8,9 @@ Every entry is the best of N wall-clock times of a fresh subprocess (the
 installed ``slingstab`` console script, outputs into a temporary directory).
 Two references are measured in the same run: bare ``python -c pass`` and the
 *floor*, the import of what a plotting command cannot avoid
-(numpy, scipy.linalg, scipy.integrate, matplotlib with Agg and pyplot).
+(numpy, scipy.linalg, scipy.integrate, matplotlib with Agg and pyplot).  A
+third, ``typer_app_seconds``, is a typer app with one float option: the command
+line framework's own cost, which every slingstab command pays (no target).
 Ratios measured in one run are the claim; absolute times move with the
 machine and its load.  CPU seconds (the process and its children) are
 reported beside the wall-clock times: on a busy machine they are the steadier
@@ -33,6 +35,10 @@ FLOOR = ("import numpy, scipy.linalg, scipy.integrate, matplotlib; matplotlib.us
          "import matplotlib.pyplot")
 MODES_DIMENSIONAL = ["modes", "--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--speed", "100kt",
                      "--tether", "200ft", "--load-drag-area", "64ft^2", "--json"]
+# the smallest typer command with an option, as typer >= 0.29 coerces options through pydantic
+TYPER_APP = ("import typer\n"
+             "def main(x: float = typer.Option(0.0)):\n    pass\n"
+             "typer.run(main)\n")
 SIMULATE = ["simulate", "--ch54", "--tether", "200ft", "--perturb", "delta=0.01,epsilon=0.01"]
 # (key, target description, target as (reference key, factor, offset [s]))
 TARGETS = {
@@ -73,6 +79,7 @@ def commands(exe, tmp):
     return {
         "bare_seconds": [py, "-c", "pass"],
         "floor_seconds": [py, "-c", FLOOR],
+        "typer_app_seconds": [py, "-c", TYPER_APP, "--x", "1"],
         "help_seconds": [exe, "--help"],
         "ch54_seconds": [exe, "critical-length", "--ch54"],
         "modes_dimensional_seconds": [exe, *MODES_DIMENSIONAL],
@@ -91,7 +98,7 @@ def measure(n: int, only=None) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         argvs = commands(slingstab_exe(), tmp)
         if only:
-            argvs = {k: v for k, v in argvs.items() if k in ("bare_seconds", "floor_seconds") or
+            argvs = {k: v for k, v in argvs.items() if k in ("bare_seconds", "floor_seconds", "typer_app_seconds") or
                      k.replace("_seconds", "") in only}
         res = {k: float("inf") for k in argvs}
         cpu = dict(res)
@@ -147,6 +154,7 @@ def main(argv=None):
         goal = f"<= {factor:g} x floor" if ref == "floor" else f"<= bare + {offset:.2f} s"
         print(f"{key:28s} {res[key]:7.3f} s  = {rel:18s} target {goal:18s} {'ok' if t['met'] else 'MISSED':6s}"
               f"  cpu {res['cpu_seconds'][key]:.3f} s")
+    print(f"typer app with one option: bare + {res['typer_app_seconds'] - res['bare_seconds']:.3f} s")
     print(f"cpu: bare {res['cpu_seconds']['bare_seconds']:.3f} s, floor {res['cpu_seconds']['floor_seconds']:.3f} s")
 
 

@@ -46,3 +46,35 @@ def test_critical_length_speed():
     veh = vehicle.ch54(helicopter_drag_area=50 * vehicle.FOOT**2)
     s = sweep.critical_length_vs_speed(veh, np.linspace(20, 200, 60) * vehicle.KNOT)
     return charts.critical_length_speed_plot(s, label="CH-54")
+
+
+def _pixels(png: bytes):
+    import io
+
+    from PIL import Image
+
+    with Image.open(io.BytesIO(png)) as im:
+        return np.asarray(im.convert("RGBA")), im.info
+
+
+@pytest.mark.parametrize("make", [
+    lambda: charts.critical_length_plot(sweep.critical_length_curves(np.geomspace(0.01, 10, 40), 0.5, [1.0, 0.25])),
+    lambda: charts.stability_region_plot(
+        sweep.sweep_response(np.linspace(0.05, 3, 21), np.linspace(0.2, 20, 21), 1.0, [0.25, 1.0],
+                             fields=REGION_FIELDS["longitudinal"]), "length", "mass_ratio", "longitudinal"),
+], ids=["log-axes", "constrained-panels"])
+def test_single_draw_png_is_savefig_pixel_for_pixel(make):
+    """charts.render draws once where savefig draws twice: the pixels must be the same."""
+    import io
+
+    fig = make()
+    ours, info = _pixels(charts.render(fig, "png", dpi=150))
+    buf = io.BytesIO()
+    with charts.style():
+        make().savefig(buf, format="png", dpi=150)
+    theirs, _ = _pixels(buf.getvalue())
+    assert ours.shape == theirs.shape == (round(fig.get_figheight() * 150), round(fig.get_figwidth() * 150), 4)
+    assert np.array_equal(ours, theirs)
+    assert info["Software"].startswith("slingstab ")
+    assert round(info["dpi"][0]) == 150
+    assert fig.dpi == 100  # the figure is left as it was

@@ -139,6 +139,11 @@ class FileSet:
             fh.write(text)
         return Path(target)
 
+    def write_bytes(self, target, content: bytes) -> Path:
+        with self.writing(target) as tmp, open(tmp, "wb") as fh:
+            fh.write(content)
+        return Path(target)
+
     def save_figure(self, fig, target, **kwargs) -> Path:
         """``fig.savefig`` (format from the suffix); special targets get the finished bytes."""
         target = Path(target)
@@ -203,6 +208,13 @@ def write_text(path, text: str) -> Path:
     """Write ``text`` to ``path`` atomically."""
     with FileSet() as files:
         files.write_text(path, text)
+    return Path(path)
+
+
+def write_bytes(path, content: bytes) -> Path:
+    """Write ``content`` to ``path`` atomically."""
+    with FileSet() as files:
+        files.write_bytes(path, content)
     return Path(path)
 
 

@@ -304,10 +304,10 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
 
     More than one only where it pays and is safe: several charts, all of them
     small grids (large ones use every core in the compiled kernel already),
-    more than one idle core (by default: cores minus the 1-minute load
-    average, at least one), and the ``fork`` start method (the workers inherit
-    the imported libraries instead of importing them again).  ``jobs`` or
-    ``SLINGSTAB_JOBS`` set the number regardless of the load.
+    more than one idle core (by default: the cores not busy with other work
+    now, see :func:`busy_cores`), and the ``fork`` start method (the workers
+    inherit the imported libraries instead of importing them again).  ``jobs``
+    or ``SLINGSTAB_JOBS`` set the number regardless of the load.
     """
     import multiprocessing
     import os
@@ -320,18 +320,36 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
             jobs = len(os.sched_getaffinity(0))
         except (AttributeError, OSError):  # pragma: no cover - not Linux
             jobs = os.cpu_count() or 1
-        # only idle cores help (like make -l): on a busy machine a second process just costs the
-        # duplicated start-up of matplotlib's fonts and parsers
-        try:
-            jobs = min(jobs, 1 + int(max(0.0, jobs - os.getloadavg()[0])))
-        except (AttributeError, OSError):  # pragma: no cover - no load average
-            pass
+        # only idle cores help: on a busy machine a second process just costs the duplicated
+        # start-up of matplotlib's fonts and parsers
+        jobs = max(1, int(jobs - busy_cores()))
     jobs = min(int(jobs), len(config.charts))
     if jobs <= 1 or "fork" not in multiprocessing.get_all_start_methods():
         return 1
     if any(grid_size(c) > PARALLEL_MAX_POINTS for c in config.charts):
         return 1
     return jobs
+
+
+def busy_cores(loadavg_file="/proc/loadavg") -> float:
+    """Cores busy with other work now [-].
+
+    Linux: the tasks runnable at this moment (the fourth field of
+    ``/proc/loadavg``) less this process.  The 1-minute load average (as
+    ``make -l`` uses it) lags: it still counts, for a minute, the previous
+    command of a script that runs one command after another, and so would keep
+    an idle machine's second core unused.  Elsewhere: that load average.
+    """
+    import os
+
+    try:
+        with open(loadavg_file, encoding="ascii") as fh:
+            return max(0, int(fh.read().split()[3].split("/")[0]) - 1)
+    except (OSError, ValueError, IndexError):
+        try:
+            return os.getloadavg()[0]
+        except (AttributeError, OSError):  # pragma: no cover - no load average
+            return 0.0
 
 
 def _worker(conn, config, raw, dpi=None):
