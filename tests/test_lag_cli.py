@@ -91,3 +91,25 @@ def test_sweep_thrust_lag_column(tmp_path):
         v = stability.verdicts(0.5, ell, 1.0, 1.0, thrust_lag=tau)[2]
         assert row[7] == stability.verdict_name(v)
     assert {r[7] for r in rows} == {"stable", "static"}
+
+
+@pytest.mark.parametrize("tau, ok", [("0", True), ("1e-6", True), ("1e6", True), ("inf", True),
+                                     ("1e-9", False), ("2e6", False), ("-1", False)])
+def test_thrust_lag_has_one_domain_for_flags_and_configs(tmp_path, tau, ok):
+    """--thrust-lag (modes, sweep) and a config's grid.thrust_lag accept and refuse the same τ̂."""
+    modes = run("modes", "--mass-ratio", 0.5, "--length", 2, "--drag-weight", 1, "--thrust-lag", tau)
+    sweep = run("sweep", "--mass-ratio", 0.5, "--length", 2, "--drag-weight", 1, "--thrust-lag", tau,
+                "--output", tmp_path / "s.csv")
+    cfg = tmp_path / "c.yaml"
+    yaml_tau = {"inf": ".inf"}.get(tau, tau)
+    cfg.write_text("version: 1\ncharts:\n- name: c\n  kind: stability-region\n  x: length\n  y: mass_ratio\n  grid:\n"
+                   "    mass_ratio: {start: 0.1, stop: 2, num: 5}\n    length: {start: 0.5, stop: 20, num: 5}\n"
+                   f"    drag_weight: 1.0\n    thrust_lag: {yaml_tau}\n")
+    validate = run("validate", cfg)
+    for r in (modes, sweep, validate):
+        assert (r.returncode == 0) == ok, r.stderr
+    if not ok:
+        why = "must be >= 0" if tau.startswith("-") else "must be 0, from 1e-06 to 1e+06, or"
+        assert why in modes.stderr and why in sweep.stderr and why in validate.stderr
+        assert len(modes.stderr.splitlines()) == len(sweep.stderr.splitlines()) == 1
+        assert validate.stderr.startswith("slingstab: error: c.yaml:11: charts[0].grid.thrust_lag: ")

@@ -192,8 +192,9 @@ def thrust_lag_value(text, p, veh) -> float:
                          "dimensional inputs")
     else:
         value = units.parse(t, "time", "--thrust-lag") / p.unit_time
-    if not math.isfinite(value) or value < 0 or value > 1e6:
-        raise InputError(f"--thrust-lag must be from 0 to 1e6 [v/g], or inf (got {t})")
+    from . import domain
+
+    domain.check("thrust_lag", value, "--thrust-lag" if veh is None else f"--thrust-lag {t} (τ̂ = τ g/v)")
     return value
 
 
@@ -792,8 +793,9 @@ def _lag_axis(text):
         values = np.atleast_1d(sw.range_values(sw.parse_range_spec(t, "thrust-lag")))
     except ValueError as exc:
         raise InputError(str(exc)) from None
-    if np.any(values < 0) or np.any(values > 1e6):
-        raise InputError(f"--thrust-lag must be from 0 to 1e6, or inf (got {t})")
+    from . import domain
+
+    domain.check_values("thrust_lag", values, "--thrust-lag")
     return values
 
 

@@ -223,19 +223,11 @@ class Grid(Strict):
     #: τ̂ = τ g/v, the thrust lag (issue 12); absent = 0, the paper; ``.inf`` = thrust fixed in inertial axes
     thrust_lag: Optional[ParamSpec] = None
 
-    @field_validator("thrust_lag")
-    @classmethod
-    def _lag(cls, v):
-        for x in spec_values(v) if v is not None else ():
-            if math.isnan(x) or x < 0 or (x != 0 and not math.isinf(x) and not 1e-6 <= x <= 1e6):
-                raise ValueError(f"must be 0, from 1e-06 to 1e+06, or .inf (got {x:g})")
-        return v
-
     def parameters(self) -> list[str]:
         """The grid's parameters: the four, and ``thrust_lag`` when given."""
         return list(PARAMETERS) + (["thrust_lag"] if self.thrust_lag is not None else [])
 
-    @field_validator("mass_ratio", "length", "drag_weight", "ballistic_ratio")
+    @field_validator("mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag")
     @classmethod
     def _in_domain(cls, v, info):
         """Every number inside the parameter's domain (:mod:`slingstab.domain`); a range's ends suffice."""
@@ -244,7 +236,7 @@ class Grid(Strict):
         for x in spec_values(v) if v is not None else ():
             why = domain.problem(info.field_name, x)
             if why is not None:
-                raise ValueError(why)
+                raise ValueError(why.replace(", or inf", ", or .inf"))  # YAML spells infinity .inf
         return v
 
     def ranges(self) -> list[str]:

@@ -16,6 +16,8 @@ m̂ (mass ratio)     1e-6 … 1e6                         masses are positive
 ℓ̂ (length)         1e-6 … 1e6                         lengths are positive
 D/W (drag/weight)  0 or 1e-6 … 1e6                    0 is Case II (exact)
 b (ballistic)      1e-6 … 1e6                         drags are positive
+τ̂ (thrust lag)     0, 1e-6 … 1e6 or ∞                 0 is the paper's thrust law, ∞ thrust
+                                                      fixed in inertial axes (both exact)
 =================  =================================  =====================
 """
 from __future__ import annotations
@@ -25,26 +27,29 @@ import math
 from .errors import InputError
 
 LOW, HIGH = 1e-6, 1e6
-#: parameter -> (lowest, highest, zero allowed)
+#: parameter -> (lowest, highest, zero allowed, +infinity allowed); the four of the paper first
 DOMAINS = {
-    "mass_ratio": (LOW, HIGH, False),
-    "length": (LOW, HIGH, False),
-    "drag_weight": (LOW, HIGH, True),
-    "ballistic_ratio": (LOW, HIGH, False),
+    "mass_ratio": (LOW, HIGH, False, False),
+    "length": (LOW, HIGH, False, False),
+    "drag_weight": (LOW, HIGH, True, False),
+    "ballistic_ratio": (LOW, HIGH, False, False),
+    "thrust_lag": (LOW, HIGH, True, True),
 }
-SYMBOLS = {"mass_ratio": "m̂", "length": "ℓ̂", "drag_weight": "D/W", "ballistic_ratio": "b"}
+SYMBOLS = {"mass_ratio": "m̂", "length": "ℓ̂", "drag_weight": "D/W", "ballistic_ratio": "b", "thrust_lag": "τ̂"}
 
 
 def describe(name: str) -> str:
-    lo, hi, zero = DOMAINS[name]
+    lo, hi, zero, inf = DOMAINS[name]
+    if inf:
+        return f"0, from {lo:g} to {hi:g}, or inf" if zero else f"from {lo:g} to {hi:g}, or inf"
     return f"{'0 or ' if zero else ''}from {lo:g} to {hi:g}"
 
 
 def problem(name: str, value) -> str | None:
     """Why ``value`` is outside the domain of ``name`` (None when inside)."""
-    lo, hi, zero = DOMAINS[name]
+    lo, hi, zero, inf = DOMAINS[name]
     x = float(value)
-    if (zero and x == 0.0) or (math.isfinite(x) and lo <= x <= hi):
+    if (zero and x == 0.0) or (inf and x == math.inf) or (math.isfinite(x) and lo <= x <= hi):
         return None
     if math.isnan(x) or x < 0 or (x == 0 and not zero):
         return f"must be {'>= 0' if zero else '> 0'} (got {x:g})"
