@@ -160,7 +160,8 @@ FailOpt = Annotated[bool, typer.Option("--fail-if-unstable", help="Exit with cod
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No status on stderr (errors and warnings remain).")]
 OutDirOpt = Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="Directory for the files written.")]
 FormatOpt = Annotated[Optional[str], typer.Option(
-    "--format", metavar="FMT[,FMT]", help="Figure formats, comma-separated: png, svg, pdf (overrides the config).")]
+    "--format", metavar="FMT[,FMT]",
+    help="Figure formats, comma-separated: png, svg, pdf (default: a chart config's formats, else png).")]
 DpiOpt = Annotated[Optional[int], typer.Option("--dpi", min=1, max=2400, metavar="DPI",
                                                help="Raster resolution of PNG figures (default 200).")]
 
@@ -846,8 +847,7 @@ def simulate(
                     ] = 1e-12,
     out_dir: OutDirOpt = "outputs",
     name: Annotated[str, typer.Option("--name", metavar="STEM", help="File stem of the outputs.")] = "simulate",
-    formats: Annotated[Optional[str], typer.Option(
-        "--format", metavar="FMT[,FMT]", help="Figure formats, comma-separated: png, svg, pdf (default png).")] = None,
+    formats: FormatOpt = None,
     dpi: DpiOpt = None,
     as_json: JsonOpt = False,
     fail_if_unstable: Annotated[bool, typer.Option(
