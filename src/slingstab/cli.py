@@ -7,7 +7,7 @@ Conventions (README "Command line"): commands that write files take
 ``--out-dir/-o DIR`` (several files) or ``--output FILE`` (one file, ``-`` for
 stdout), print the paths they wrote on stdout, one per line, and their status
 on stderr (silenced by ``-q``).  ``--json`` documents are built from the
-pydantic models of :mod:`slingstab.schemas`.  Exit codes: 0 done, 1 unstable
+dataclasses of :mod:`slingstab.schemas`.  Exit codes: 0 done, 1 unstable
 (only with ``--fail-if-unstable``), 2 refused input, 130 interrupted (128 +
 the signal number for other signals).
 """
@@ -376,6 +376,8 @@ def modes(
     """
     p, veh = resolve_point(**point)
     tau = thrust_lag_value(thrust_lag, p, veh)
+    import dataclasses
+
     from . import report, schemas, stability
 
     lon, lat = stability.modes(*p.params, thrust_lag=tau)
@@ -402,7 +404,7 @@ def modes(
                   + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
         for title, sub in (("Longitudinal", doc.longitudinal), ("Lateral", doc.lateral)):
             print()
-            print(report.modes_table(title, sub.model_dump(), unit))
+            print(report.modes_table(title, dataclasses.asdict(sub), unit))
             if matrices:
                 print(f"state matrix A [1/{unit}], x' = A x, x = [{', '.join(sub.states)}]:")
                 for row in sub.matrix:
@@ -501,7 +503,7 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
 
 def _lag_branches(p, tau, length_limit, branch):
     """Critical lengths with a thrust lag (no closed form): root-finding along ℓ̂ (:mod:`slingstab.critical`)."""
-    from . import critical
+    from . import critical, schemas
 
     if not (math.isfinite(length_limit) and critical.LENGTH_MIN < length_limit <= 1e6):
         raise InputError(f"--length-limit must be from {critical.LENGTH_MIN:g} to 1e6 (got {length_limit:g})")
@@ -510,7 +512,7 @@ def _lag_branches(p, tau, length_limit, branch):
                 f"ℓ̂ from {res.length_min:g} to {length_limit:g}")
     branches = {s.subsystem: branch(s.critical_length, equation,
                                     stable_intervals=[list(iv) for iv in s.stable_intervals],
-                                    losses=[{"length": ell, "kind": kind} for ell, kind in s.losses])
+                                    losses=[schemas.LengthLoss(length=ell, kind=kind) for ell, kind in s.losses])
                 for s in res.subsystems}
     return res.governing.subsystem, branches
 
@@ -919,7 +921,7 @@ def _simulate_document(p, veh, res, files):
         thrust_lag=_lag_json(res.thrust_lag), subsystem=res.dominant, measured=head.measured, predicted=head.predicted,
         predicted_mode=head.predicted_mode, relative_error=head.relative_error,
         stable_in_simulation=simverdict.stable_in_simulation(res),
-        verdict=res.verdict.as_dict(),
+        verdict=_simulation_verdict(res.verdict.as_dict()),
         subsystems=fits, perturbation=res.perturbation,
         duration=res.time[-1] * ts, duration_requested=res.duration * ts,
         method=res.method, rtol=res.rtol, atol=res.atol,
@@ -928,6 +930,14 @@ def _simulate_document(p, veh, res, files):
         slack=res.slack, slack_time=None if res.slack_time is None else res.slack_time * ts,
         stop_reason=res.stop_reason, warnings=res.warnings, files=files,
     )
+
+
+def _simulation_verdict(d: dict):
+    """:meth:`slingstab.simverdict.Verdict.as_dict` as :class:`slingstab.schemas.SimulationVerdict`."""
+    from . import schemas
+
+    departure = None if d["departure"] is None else schemas.Departure(**d["departure"])
+    return schemas.SimulationVerdict(**{**d, "departure": departure})
 
 
 def _simulate_text(doc, p, veh, res):

@@ -1,6 +1,6 @@
 """Text and JSON renderings of modes and critical lengths (no numerics here).
 
-The JSON side builds the pydantic models of :mod:`slingstab.schemas`.
+The JSON side builds the dataclasses of :mod:`slingstab.schemas`.
 """
 from __future__ import annotations
 

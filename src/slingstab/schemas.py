@@ -1,10 +1,16 @@
-"""The ``--json`` documents as pydantic models.
+"""The ``--json`` documents as plain dataclasses, and their JSON Schemas.
 
-Every ``--json`` output is built as one of these models and serialized by it,
-and ``slingstab schema NAME`` prints the JSON Schema generated from the same
-model, so the schema and the output cannot drift apart.  Every document
-carries ``schema_version`` (bumped on any incompatible change) and the
-``slingstab_version`` that wrote it.
+Every ``--json`` output is built as one of these dataclasses and serialized by
+:func:`dump`, and ``slingstab schema NAME`` prints the JSON Schema that
+pydantic generates from the same dataclasses (:func:`json_schema`), so the
+schema and the output cannot drift apart.  pydantic is imported only there:
+building and printing a document needs nothing beyond the standard library.
+Every document carries ``schema_version`` (bumped on any incompatible change)
+and the ``slingstab_version`` that wrote it.
+
+A field's description is ``dataclasses.field(metadata={"description": ...})``
+(see :func:`described`), which pydantic reads as ``Field(description=...)``;
+:data:`CONFIG` is given to pydantic as each class's ``__pydantic_config__``.
 
 Units: nondimensional quantities use the paper's units (time v/g, length
 v²/g); dimensional ones carry the unit in their name (``_ft``, ``_m``,
@@ -12,11 +18,10 @@ v²/g); dimensional ones carry the unit in their name (``_ft``, ``_m``,
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from typing import Union, Literal, Optional
-
-from pydantic import BaseModel, ConfigDict, Field
 
 from . import __version__
 
@@ -27,6 +32,9 @@ Kind = Literal["static", "dynamic"]
 SubsystemName = Literal["longitudinal", "lateral"]
 TimeUnit = Literal["s", "v/g"]
 
+#: pydantic configuration of every document class (no extra keys; in serialization mode every key is required).
+CONFIG = {"extra": "forbid", "json_schema_serialization_defaults_required": True}
+
 
 def num(x) -> Optional[float]:
     """A finite float or None (JSON has no inf or NaN)."""
@@ -36,37 +44,63 @@ def num(x) -> Optional[float]:
     return x if math.isfinite(x) else None
 
 
-class Model(BaseModel):
-    model_config = ConfigDict(extra="forbid", json_schema_serialization_defaults_required=True)
+def described(text: str, default=dataclasses.MISSING):
+    """A dataclass field with a description for the schema (pydantic reads ``metadata`` as Field kwargs)."""
+    return dataclasses.field(default=default, metadata={"description": text})
 
 
-class Document(Model):
+def record(cls):
+    """Make ``cls`` a keyword-only dataclass with the documents' pydantic configuration.
+
+    The class's own docstring (None if it has none) is kept as ``_schema_description`` for the schema:
+    :mod:`dataclasses` puts a generated signature into an empty ``__doc__``.
+    """
+    cls.__pydantic_config__ = CONFIG
+    cls._schema_description = cls.__doc__
+    return dataclasses.dataclass(kw_only=True)(cls)
+
+
+@record
+class Document:
     """Fields every ``--json`` document starts with."""
 
-    schema_version: Literal[1] = Field(SCHEMA_VERSION, description="Version of this document's layout.")
-    slingstab_version: str = Field(__version__, description="The slingstab that wrote it.")
+    schema_version: Literal[1] = described("Version of this document's layout.", default=SCHEMA_VERSION)
+    slingstab_version: str = described("The slingstab that wrote it.", default=__version__)
 
     def dump(self) -> str:
         """The document as indented JSON text (never NaN or Infinity: they are not JSON)."""
-        return json.dumps(_finite(self.model_dump(mode="json")), indent=2, ensure_ascii=False, allow_nan=False)
+        return dump(self)
 
 
-def _finite(x):
-    """Undefined numbers (NaN, ±inf) become null, at any depth."""
-    if isinstance(x, float) and not math.isfinite(x):
-        return None
+def dump(doc) -> str:
+    """``doc`` (a document dataclass) as indented JSON text, keys in field order.
+
+    Undefined numbers (NaN, ±inf) become null; numpy scalars become the Python numbers they hold.
+    """
+    return json.dumps(_plain(dataclasses.asdict(doc)), indent=2, ensure_ascii=False, allow_nan=False)
+
+
+def _plain(x):
+    """JSON-ready values at any depth: NaN and ±inf become None, numpy scalars Python ones."""
+    if isinstance(x, float):
+        return float(x) if math.isfinite(x) else None
     if isinstance(x, dict):
-        return {k: _finite(v) for k, v in x.items()}
-    if isinstance(x, list):
-        return [_finite(v) for v in x]
-    return x
+        return {k: _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    if isinstance(x, (str, bool, int)) or x is None:
+        return x
+    if hasattr(x, "item"):  # a numpy scalar (np.bool_, np.int64, ...), without importing numpy
+        return _plain(x.item())
+    raise TypeError(f"{type(x).__name__} is not JSON-serializable")
 
 
 ThrustLag = Union[float, Literal["inf"]]
 THRUST_LAG_HELP = "τ̂ = τ g/v, lag of the thrust axes behind the flight path [-]: 0 = the paper, \"inf\" = inertial axes"
 
 
-class Complex(Model):
+@record
+class Complex:
     """A complex number; eigenvalues are always given this way."""
 
     real: float
@@ -77,17 +111,19 @@ class Complex(Model):
         return cls(real=float(z.real) / scale, imag=float(z.imag) / scale)
 
 
-class Parameters(Model):
+@record
+class Parameters:
     """The four nondimensional numbers of the point."""
 
-    mass_ratio: float = Field(description="m̂ = m/M")
-    length: Optional[float] = Field(description="ℓ̂ = ℓ g/v² (null when not given)")
-    drag_weight: float = Field(description="load D/W = tan θe")
-    ballistic_ratio: float = Field(description="b = (K_H/M)/(K_L/m)")
-    theta_e_deg: float = Field(description="trail angle θe [deg]")
+    mass_ratio: float = described("m̂ = m/M")
+    length: Optional[float] = described("ℓ̂ = ℓ g/v² (null when not given)")
+    drag_weight: float = described("load D/W = tan θe")
+    ballistic_ratio: float = described("b = (K_H/M)/(K_L/m)")
+    theta_e_deg: float = described("trail angle θe [deg]")
 
 
-class Inputs(Model):
+@record
+class Inputs:
     """The dimensional inputs, echoed in SI units (null when not given)."""
 
     helicopter_mass_kg: float
@@ -98,46 +134,48 @@ class Inputs(Model):
     tether_length_ft: Optional[float]
     load_drag_area_m2: Optional[float]
     helicopter_drag_area_m2: Optional[float]
-    drag_weight_quoted: Optional[float] = Field(description="D/W as quoted (e.g. the paper's 1.54 for the CH-54)")
-    drag_weight_from_area: Optional[float] = Field(description="D/W from the load drag area at this density")
+    drag_weight_quoted: Optional[float] = described("D/W as quoted (e.g. the paper's 1.54 for the CH-54)")
+    drag_weight_from_area: Optional[float] = described("D/W from the load drag area at this density")
     air_density_kg_m3: float
     gravity_m_s2: float
-    v_over_g_s: float = Field(description="the paper's unit of time v/g [s]")
-    v2_over_g_m: float = Field(description="the paper's unit of length v²/g [m]")
+    v_over_g_s: float = described("the paper's unit of time v/g [s]")
+    v2_over_g_m: float = described("the paper's unit of length v²/g [m]")
 
 
 # -- modes ------------------------------------------------------------------
+@record
 class Eigenvalue(Complex):
     """One eigenvalue [1/time_unit] with its damp()-style data and mode shape."""
 
     mode: str
-    structural: bool = Field(description="the exact zero of a rigid mode, never an instability")
+    structural: bool = described("the exact zero of a rigid mode, never an instability")
     damping_ratio: Optional[float]
-    natural_frequency: float = Field(description="|λ| [rad/time_unit]")
-    period: Optional[float] = Field(description="2π/|Im λ| [time_unit]")
+    natural_frequency: float = described("|λ| [rad/time_unit]")
+    period: Optional[float] = described("2π/|Im λ| [time_unit]")
     time_to_double: Optional[float]
     time_to_half: Optional[float]
-    shape: dict[str, Complex] = Field(description="eigenvector, largest component 1; q, r per time_unit")
+    shape: dict[str, Complex] = described("eigenvector, largest component 1; q, r per time_unit")
 
 
-class SubsystemModes(Model):
+@record
+class SubsystemModes:
     states: list[str]
     eigenvalues: list[Eigenvalue]
     stable: bool
     instability: list[Kind]
     verdict: Verdict
-    matrix: Optional[list[list[float]]] = Field(
-        None, description="the state matrix A (x' = A x, rates and time in time_unit); with --matrices only")
+    matrix: Optional[list[list[float]]] = described("the state matrix A (x' = A x, rates and time in time_unit); with --matrices only", default=None)
 
 
+@record
 class ModesDocument(Document):
     """``slingstab modes --json``."""
 
     parameters: Parameters
-    time_unit: TimeUnit = Field(description="unit of time of every eigenvalue, frequency and period")
-    v_over_g_s: Optional[float] = Field(description="v/g [s] with dimensional inputs")
-    inputs: Optional[Inputs] = Field(description="dimensional inputs when given")
-    thrust_lag: ThrustLag = Field(0.0, description=THRUST_LAG_HELP)
+    time_unit: TimeUnit = described("unit of time of every eigenvalue, frequency and period")
+    v_over_g_s: Optional[float] = described("v/g [s] with dimensional inputs")
+    inputs: Optional[Inputs] = described("dimensional inputs when given")
+    thrust_lag: ThrustLag = described(THRUST_LAG_HELP, default=0.0)
     longitudinal: SubsystemModes
     lateral: SubsystemModes
     stable: bool
@@ -146,27 +184,27 @@ class ModesDocument(Document):
 
 
 # -- critical-length --------------------------------------------------------
-class LengthLoss(Model):
+@record
+class LengthLoss:
     """Where stability is lost along ℓ̂ (thrust lag)."""
 
-    length: float = Field(description="ℓ̂ [v²/g]")
+    length: float = described("ℓ̂ [v²/g]")
     kind: Literal["static", "dynamic", "static+dynamic"]
 
 
-class CriticalLengthBranch(Model):
+@record
+class CriticalLengthBranch:
     """The static-stability boundary of one subsystem."""
 
-    critical_length: Optional[float] = Field(
-        description="ℓ̂c [v²/g]; null with a thrust lag when stable up to length_limit")
+    critical_length: Optional[float] = described("ℓ̂c [v²/g]; null with a thrust lag when stable up to length_limit")
     critical_length_ft: Optional[float] = None
     critical_length_m: Optional[float] = None
-    equation: str = Field(description="where the value comes from")
-    stable_intervals: Optional[list[list[Optional[float]]]] = Field(
-        None, description="with a thrust lag: every stable ℓ̂ interval up to length_limit")
-    losses: Optional[list[LengthLoss]] = Field(
-        None, description="with a thrust lag: each ℓ̂ where stability is lost and the kind beyond it")
+    equation: str = described("where the value comes from")
+    stable_intervals: Optional[list[list[Optional[float]]]] = described("with a thrust lag: every stable ℓ̂ interval up to length_limit", default=None)
+    losses: Optional[list[LengthLoss]] = described("with a thrust lag: each ℓ̂ where stability is lost and the kind beyond it", default=None)
 
 
+@record
 class CriticalLengthDocument(Document):
     """``slingstab critical-length --json``.
 
@@ -179,35 +217,34 @@ class CriticalLengthDocument(Document):
     drag_weight: float
     theta_e_deg: float
     ballistic_ratio: float
-    critical_length: Optional[float] = Field(
-        description="governing (shortest) ℓ̂c [v²/g]; null with a thrust lag when stable up to length_limit")
-    critical_length_ft: Optional[float] = Field(description="governing ℓc [ft] (dimensional inputs)")
-    critical_length_m: Optional[float] = Field(description="governing ℓc [m] (dimensional inputs)")
-    governing: SubsystemName = Field(description="the subsystem whose boundary is the shortest")
-    thrust_lag: ThrustLag = Field(0.0, description=THRUST_LAG_HELP)
-    length_limit: Optional[float] = Field(None, description="with a thrust lag: longest ℓ̂ searched [v²/g]")
+    critical_length: Optional[float] = described("governing (shortest) ℓ̂c [v²/g]; null with a thrust lag when stable up to length_limit")
+    critical_length_ft: Optional[float] = described("governing ℓc [ft] (dimensional inputs)")
+    critical_length_m: Optional[float] = described("governing ℓc [m] (dimensional inputs)")
+    governing: SubsystemName = described("the subsystem whose boundary is the shortest")
+    thrust_lag: ThrustLag = described(THRUST_LAG_HELP, default=0.0)
+    length_limit: Optional[float] = described("with a thrust lag: longest ℓ̂ searched [v²/g]", default=None)
     longitudinal: CriticalLengthBranch
     lateral: CriticalLengthBranch
-    asymptote: Optional[float] = Field(
-        description="(1+m̂)/(m̂ D/W): ℓ̂ of the high-speed asymptote (M+m)/K_L (paper's thrust law; null with a lag)")
+    asymptote: Optional[float] = described("(1+m̂)/(m̂ D/W): ℓ̂ of the high-speed asymptote (M+m)/K_L (paper's thrust law; null with a lag)")
     asymptote_ft: Optional[float]
     asymptote_m: Optional[float]
     drag_weight_source: Optional[Literal["quoted", "drag area"]]
     ballistic_ratio_source: Literal["given", "helicopter drag area", "assumed b = 1"]
     inputs: Optional[Inputs]
-    length: Optional[float] = Field(description="ℓ̂ of a tether given with --tether/--length")
-    within_critical_length: Optional[bool] = Field(description="that tether is shorter than the governing ℓc")
-    stable: Optional[bool] = Field(description="full verdict at that tether length (static and dynamic)")
+    length: Optional[float] = described("ℓ̂ of a tether given with --tether/--length")
+    within_critical_length: Optional[bool] = described("that tether is shorter than the governing ℓc")
+    stable: Optional[bool] = described("full verdict at that tether length (static and dynamic)")
     instability: Optional[list[Kind]]
     verdict: Optional[Verdict]
 
 
 # -- simulate ---------------------------------------------------------------
-class SubsystemFit(Model):
+@record
+class SubsystemFit:
     """Measured (nonlinear simulation) against predicted (linear) eigenvalues of one subsystem."""
 
-    measured: Optional[Complex] = Field(description="dominant eigenvalue identified from the time history")
-    predicted: Complex = Field(description="dominant eigenvalue of the linear subsystem")
+    measured: Optional[Complex] = described("dominant eigenvalue identified from the time history")
+    predicted: Complex = described("dominant eigenvalue of the linear subsystem")
     predicted_mode: str
     relative_error: Optional[float]
     rate_error: Optional[float]
@@ -216,18 +253,20 @@ class SubsystemFit(Model):
     predicted_all: list[Complex]
     fit_residual: Optional[float]
     excitation_share: Optional[float]
-    fit_discarded: Optional[str] = Field(description="why a fit was withdrawn (it measured no eigenvalue)")
+    fit_discarded: Optional[str] = described("why a fit was withdrawn (it measured no eigenvalue)")
 
 
-class Departure(Model):
+@record
+class Departure:
     """The deviation from trim that left the linear range furthest."""
 
     state: Literal["gamma", "u", "delta", "swing"]
-    value: float = Field(description="largest deviation [rad, or fraction of speed for u]")
-    time: float = Field(description="when it was reached [time_unit]")
+    value: float = described("largest deviation [rad, or fraction of speed for u]")
+    time: float = described("when it was reached [time_unit]")
 
 
-class SimulationVerdict(Model):
+@record
+class SimulationVerdict:
     """What the run showed (see slingstab.simverdict)."""
 
     kind: Literal["decays", "grows", "nonlinear", "no-motion"]
@@ -236,6 +275,7 @@ class SimulationVerdict(Model):
     linear_model_stable: bool
 
 
+@record
 class SimulateDocument(Document):
     """``slingstab simulate --json`` (eigenvalues in 1/time_unit)."""
 
@@ -243,13 +283,13 @@ class SimulateDocument(Document):
     time_unit: TimeUnit
     v_over_g_s: Optional[float]
     inputs: Optional[Inputs]
-    thrust_lag: ThrustLag = Field(0.0, description=THRUST_LAG_HELP)
-    subsystem: SubsystemName = Field(description="the subsystem whose fit is repeated at the top level")
+    thrust_lag: ThrustLag = described(THRUST_LAG_HELP, default=0.0)
+    subsystem: SubsystemName = described("the subsystem whose fit is repeated at the top level")
     measured: Optional[Complex]
     predicted: Complex
     predicted_mode: str
     relative_error: Optional[float]
-    stable_in_simulation: Optional[bool] = Field(description="null when no motion could be measured")
+    stable_in_simulation: Optional[bool] = described("null when no motion could be measured")
     verdict: SimulationVerdict
     subsystems: dict[str, SubsystemFit]
     perturbation: dict[str, float]
@@ -277,14 +317,38 @@ DOCUMENTS = {
 
 
 def json_schema(name: str) -> dict:
-    """The JSON Schema of ``config`` (input) or of a ``--json`` document (output)."""
+    """The JSON Schema of ``config`` (input) or of a ``--json`` document (output).
+
+    The documents' schemas are pydantic's serialization-mode schemas of the dataclasses
+    (``pydantic.TypeAdapter``); the class docstrings become the objects' descriptions.
+    """
     if name == "config":
         from .config import Config
 
         schema = Config.model_json_schema(mode="validation")
         schema["title"] = "slingstab chart config"
     else:
-        schema = DOCUMENTS[name].model_json_schema(mode="serialization")
+        import pydantic
+
+        schema = pydantic.TypeAdapter(DOCUMENTS[name]).json_schema(mode="serialization",
+                                                                    schema_generator=_generator())
         schema["title"] = f"slingstab {name} --json"
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     return schema
+
+
+def _generator():
+    """pydantic's schema generator, describing each dataclass by its docstring as it does a model."""
+    import inspect
+
+    from pydantic.json_schema import GenerateJsonSchema
+
+    class Generator(GenerateJsonSchema):
+        def dataclass_schema(self, schema):
+            out = super().dataclass_schema(schema)
+            doc = schema["cls"]._schema_description
+            if doc:  # pydantic < 2.7 does not describe stdlib dataclasses; later ones do, the same way
+                out.setdefault("description", inspect.cleandoc(doc))
+            return out
+
+    return Generator

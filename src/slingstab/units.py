@@ -13,10 +13,13 @@ characters.  pint only looks up and converts the unit names; arithmetic such as
 ``10**10**10 kt`` is refused by the grammar, not evaluated.  Digits of other
 scripts (``٣``) are refused: a number is what the user sees as one everywhere.
 
-pint is imported on first use only, and its registry is loaded from pint's
-on-disk cache when the cache can be used (a read-only or missing cache falls
-back to building the registry), so the nondimensional paths and ``--ch54``
-start fast and the dimensional ones do not parse pint's definitions each run.
+The units people type here (``slug``, ``kt``, ``ft``, ``ft^2``, ``m/s``, …)
+are looked up in :data:`TABLE` without pint; any other unit expression, and
+every refusal (unknown unit, wrong kind of quantity), goes through pint, so the
+table changes only how fast an answer comes, never the answer.  pint is
+imported on first use only, and its registry is loaded from pint's on-disk
+cache when the cache can be used (a read-only or missing cache falls back to
+building the registry).
 """
 from __future__ import annotations
 
@@ -41,6 +44,40 @@ MAX_LENGTH = 100
 #: Largest |exponent| of a unit factor, and deepest nesting of parentheses.
 MAX_EXPONENT = 4
 MAX_DEPTH = 2
+
+#: Unit expression (as :func:`_key` normalizes it) -> (factor to the SI unit of its kind, kind).
+#: The factors are pint's own ``Quantity(1.0, unit).to(SI unit)``, to the last bit, so that a value
+#: converted here is the same float as converted by pint (tests/test_units.py holds every entry to pint).
+TABLE = {
+    "slug": (14.59390293720637, "mass"),
+    "kg": (1.0, "mass"),
+    "g": (0.001, "mass"),
+    "lb": (0.4535923700000001, "mass"),
+    "ft": (0.30479999999999996, "length"),
+    "m": (1.0, "length"),
+    "km": (1000.0, "length"),
+    "in": (0.0254, "length"),
+    "mi": (1609.344, "length"),
+    "nmi": (1852.0, "length"),
+    "kt": (0.5144444444444445, "speed"),
+    "knot": (0.5144444444444445, "speed"),
+    "mph": (0.44704, "speed"),
+    "m/s": (1.0, "speed"),
+    "ft/s": (0.30479999999999996, "speed"),
+    "km/h": (0.2777777777777778, "speed"),
+    "ft^2": (0.09290303999999999, "area"),
+    "sq_ft": (0.09290303999999999, "area"),
+    "m^2": (1.0, "area"),
+    "in^2": (0.00064516, "area"),
+    "kg/m^3": (1.0, "density"),
+    "slug/ft^3": (515.3788183931964, "density"),
+    "lb/ft^3": (16.01846337396015, "density"),
+    "m/s^2": (1.0, "acceleration"),
+    "ft/s^2": (0.30479999999999996, "acceleration"),
+    "s": (1.0, "time"),
+    "min": (60.0, "time"),
+    "h": (3600.0, "time"),
+}
 
 _NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
 _TOKEN = re.compile(r"\s*(?:(?P<name>[A-Za-z][A-Za-z_]*)|(?P<pow>\*\*|\^)|(?P<op>[*/])|(?P<open>\()|(?P<close>\))"
@@ -70,6 +107,20 @@ def _tokens(text):
         out.append((kind, m.group(kind)))
         pos = m.end()
     return out
+
+
+def _key(tokens) -> str:
+    """The unit tokens as one :data:`TABLE` key: ``**`` written ``^``, a product by spaces written ``*``.
+
+    ``"ft**2"``, ``"ft²"`` and ``"ft ^ 2"`` are all ``"ft^2"``; ``"m in"`` is ``"m*in"`` (not ``"min"``).
+    """
+    out, previous = [], None
+    for kind, value in tokens:
+        if kind in ("name", "open") and previous in ("name", "close", "int"):
+            out.append("*")
+        out.append("^" if kind == "pow" else value)
+        previous = kind
+    return "".join(out)
 
 
 class _Parser:
@@ -160,39 +211,76 @@ def parse(text: str, kind: str, field: str) -> float:
     InputError
         Unparsable text, a missing unit, or a unit of the wrong kind.
     """
-    dim, si = KINDS[kind]
     text = str(text)
     shown = text if len(text) <= 40 else text[:37] + "..."
     try:
         value, unit_text = split(text)
         if not unit_text:
             raise InputError(f"{field}: {shown!r} needs a unit of {kind}, e.g. {_example(kind)}")
+        tokens = _tokens(unit_text)
+    except ValueError as exc:
+        if isinstance(exc, InputError):
+            raise
+        raise _unreadable(field, shown, kind, exc) from None
+    factor, unit_kind = TABLE.get(_key(tokens), (None, None))
+    if unit_kind == kind:
+        si_value = value * factor  # as pint computes it: the magnitude times the conversion factor
+    else:  # another unit, or a refusal: pint decides, and words it
+        si_value = _pint_value(value, tokens, kind, field, shown)
+    if not math.isfinite(si_value):
+        raise InputError(f"{field}: {shown!r} is not a finite {kind}")
+    return si_value
+
+
+def _unreadable(field, shown, kind, exc) -> InputError:
+    return InputError(f"{field}: cannot read {shown!r} as a {kind}: {exc} "
+                      f"(give a number and a unit, e.g. {_example(kind)})")
+
+
+def _pint_value(value: float, tokens, kind: str, field: str, shown: str) -> float:
+    """``value`` in the unit of ``tokens`` converted by pint to the SI unit of ``kind``.
+
+    Parameters
+    ----------
+    value : float
+        The number as typed [the unit of ``tokens``].
+    tokens : list
+        The unit expression, from :func:`_tokens`.
+    kind, field, shown : str
+        One of :data:`KINDS`, the option name and the text as typed, for the messages.
+
+    Returns
+    -------
+    float
+        The quantity [SI unit of ``kind``], possibly not finite.
+
+    Raises
+    ------
+    InputError
+        An unknown unit, a grammar error, or a unit of the wrong kind.
+    """
+    dim, si = KINDS[kind]
+    try:
         ureg = registry()
-        parser = _Parser(_tokens(unit_text), ureg)
+        parser = _Parser(tokens, ureg)
         unit = parser.unit()
         if parser.i != len(parser.t):
             raise ValueError(f"unexpected {parser.peek()[1]!r}")
     except ValueError as exc:
-        if isinstance(exc, InputError):
-            raise
-        raise InputError(f"{field}: cannot read {shown!r} as a {kind}: {exc} "
-                         f"(give a number and a unit, e.g. {_example(kind)})") from None
+        raise _unreadable(field, shown, kind, exc) from None
     try:
         q = ureg.Quantity(value, unit)
         if q.dimensionless:
             raise InputError(f"{field}: {shown!r} needs a unit of {kind}, e.g. {_example(kind)}")
         if q.dimensionality != ureg.get_dimensionality(dim):
             raise InputError(f"{field}: {shown!r} is not a {kind} (it has dimension {q.dimensionality})")
-        si_value = float(q.to(si).magnitude)
+        return float(q.to(si).magnitude)
     except InputError:
         raise
     except (ArithmeticError, ValueError, TypeError, KeyError, AttributeError) as exc:  # pint's errors among them
         why = ("an offset unit (degC, degF) cannot be multiplied or divided; use K"
                if "offset" in str(exc).lower() else f"{type(exc).__name__}")
         raise InputError(f"{field}: cannot use {shown!r} as a {kind}: {why}") from None
-    if not math.isfinite(si_value):
-        raise InputError(f"{field}: {shown!r} is not a finite {kind}")
-    return si_value
 
 
 def _example(kind):
