@@ -3,12 +3,66 @@
 All functions are nondimensional (paper's units: M, v_e, g) except
 :func:`critical_length_dimensional` (Eq. 18).  θe enters through
 D/W = tan θe everywhere.
+
+The closed forms are written once, in arithmetic that works for plain numbers
+and for arrays alike: given only plain numbers they return floats and need no
+numpy (``critical-length`` starts without it); given any array they broadcast
+as numpy does.  Division by zero gives ±inf (as numpy with ``divide="ignore"``)
+either way.
 """
 from __future__ import annotations
 
-import numpy as np
+import math
 
-from .model import _trig
+
+def _value(x):
+    """``x`` as a float if it is a plain number (numpy scalars included), else as a float ndarray."""
+    if isinstance(x, (int, float)):
+        return float(x)
+    import numpy as np
+
+    return np.asarray(x, dtype=float)
+
+
+def _sqrt(x):
+    """√x of a float (math) or of an array (numpy); both are IEEE square roots, correctly rounded."""
+    if isinstance(x, float):
+        return math.sqrt(x)
+    import numpy as np
+
+    return np.sqrt(x)
+
+
+def _divide(num, den):
+    """num / den, with ±inf where den = 0 (nan for 0/0), for floats as for arrays."""
+    if isinstance(num, float) and isinstance(den, float):
+        if den != 0:
+            return num / den
+        if num == 0 or math.isnan(num):
+            return math.nan
+        return math.copysign(math.inf, num) * math.copysign(1.0, den)
+    import numpy as np
+
+    with np.errstate(divide="ignore"):
+        return num / den
+
+
+def trig(drag_weight):
+    """sin θe, cos θe, tan θe from D/W = tan θe, without arctan round trips.
+
+    Parameters
+    ----------
+    drag_weight : float or array_like
+        D/W [-].
+
+    Returns
+    -------
+    sin, cos, tan : float or ndarray
+        [-]; floats for a plain number.
+    """
+    t = _value(drag_weight)
+    c = 1.0 / _sqrt(1.0 + t * t)
+    return t * c, c, t
 
 
 def case1_quadratic(mass_ratio, length, drag_weight):
@@ -22,14 +76,15 @@ def case1_quadratic(mass_ratio, length, drag_weight):
     -------
     p, q : ndarray
     """
-    s, c, t = _trig(drag_weight)
-    m = np.asarray(mass_ratio, dtype=float)
-    l = np.asarray(length, dtype=float)
-    return t * (1.0 + c * c - m), (1.0 + m) / (l * c) - m * t * t
+    s, c, t = trig(drag_weight)
+    m, l = _value(mass_ratio), _value(length)
+    return t * (1.0 + c * c - m), _divide(1.0 + m, l * c) - m * t * t
 
 
 def case1_characteristic(mass_ratio, length, drag_weight):
     """Coefficients (highest first) of the quartic of Eq. (11), b = 1."""
+    import numpy as np
+
     p, q = case1_quadratic(mass_ratio, length, drag_weight)
     t = np.asarray(drag_weight, dtype=float)
     # s (s + 2t)(s² + p s + q)
@@ -38,12 +93,12 @@ def case1_characteristic(mass_ratio, length, drag_weight):
 
 def speed_mode_eigenvalue(drag_weight):
     """Real speed-mode root s = -2 tan θe of Eq. (11), b = 1 [g/v]."""
-    return -2.0 * np.asarray(drag_weight, dtype=float)
+    return -2.0 * _value(drag_weight)
 
 
 def critical_mass_ratio_longitudinal(drag_weight):
     """Condition (12): for b = 1 the pendulum is damped only if m̂ < 1 + cos² θe."""
-    s, c, t = _trig(drag_weight)
+    s, c, t = trig(drag_weight)
     return 1.0 + c * c
 
 
@@ -62,10 +117,9 @@ def critical_length(mass_ratio, drag_weight):
     length : ndarray
         ℓ̂c = ℓc g / v² [-].
     """
-    s, c, t = _trig(drag_weight)
-    m = np.asarray(mass_ratio, dtype=float)
-    with np.errstate(divide="ignore"):
-        return (1.0 + m) / (m * s * t)
+    s, c, t = trig(drag_weight)
+    m = _value(mass_ratio)
+    return _divide(1.0 + m, m * s * t)
 
 
 def critical_length_longitudinal(mass_ratio, drag_weight, ballistic_ratio=1.0):
@@ -80,11 +134,9 @@ def critical_length_longitudinal(mass_ratio, drag_weight, ballistic_ratio=1.0):
     which reduces to Eq. (13) for b = 1.  For b < 1 it is shorter than the
     lateral ℓ̂c, so the longitudinal divergence comes first.
     """
-    s, c, t = _trig(drag_weight)
-    m = np.asarray(mass_ratio, dtype=float)
-    b = np.asarray(ballistic_ratio, dtype=float)
-    with np.errstate(divide="ignore"):
-        return (1.0 + m) * (b + m) / (m * s * t * (m + c * c + b * s * s))
+    s, c, t = trig(drag_weight)
+    m, b = _value(mass_ratio), _value(ballistic_ratio)
+    return _divide((1.0 + m) * (b + m), m * s * t * (m + c * c + b * s * s))
 
 
 def case2_frequency(mass_ratio, length):
@@ -92,12 +144,14 @@ def case2_frequency(mass_ratio, length):
 
     Dimensionally √((M+m) g / (M ℓ)).
     """
-    return np.sqrt((1.0 + np.asarray(mass_ratio, dtype=float)) / np.asarray(length, dtype=float))
+    return _sqrt(_divide(1.0 + _value(mass_ratio), _value(length)))
 
 
 def lateral_characteristic(mass_ratio, length, drag_weight):
     """Coefficients (highest first) of Eq. (15): s [s² + tanθe(1-m̂) s + (1+m̂)/(ℓ̂ cosθe) - m̂ tan²θe]."""
-    s, c, t = _trig(drag_weight)
+    import numpy as np
+
+    s, c, t = trig(drag_weight)
     m = np.asarray(mass_ratio, dtype=float)
     l = np.asarray(length, dtype=float)
     return np.array([1.0 + 0 * t, t * (1.0 - m), (1.0 + m) / (l * c) - m * t * t, 0.0 * t])
@@ -124,6 +178,8 @@ def critical_length_dimensional(helicopter_mass, load_mass, load_drag_constant, 
     length : ndarray
         ℓc [m].
     """
+    import numpy as np
+
     kappa = load_drag_constant * np.asarray(speed, dtype=float) ** 2 / (load_mass * gravity)
     with np.errstate(divide="ignore"):
         return (helicopter_mass + load_mass) / load_drag_constant * np.sqrt(kappa**2 + 1.0) / kappa
@@ -146,7 +202,5 @@ def static_length_factor(mass_ratio, drag_weight, ballistic_ratio=1.0, thrust_la
     τ̂ = inf moves them to infinity: with thrust fixed in inertial axes there
     is no divergence at any length.
     """
-    m = np.asarray(mass_ratio, dtype=float)
-    t = np.asarray(drag_weight, dtype=float)
-    b = np.asarray(ballistic_ratio, dtype=float)
-    return 1.0 + np.asarray(thrust_lag, dtype=float) * t * (b + m) / (1.0 + m)
+    m, t, b = _value(mass_ratio), _value(drag_weight), _value(ballistic_ratio)
+    return 1.0 + _value(thrust_lag) * t * (b + m) / (1.0 + m)

@@ -279,7 +279,7 @@ def resolve_point(
     air_density=None, ch54=False, need_length=True,
 ):
     """Turn the command-line options into (Nondimensional, Vehicle or None)."""
-    from . import model, vehicle
+    from . import scaling, vehicle
 
     _check("mass-ratio", mass_ratio)
     _check("length", length)
@@ -323,7 +323,7 @@ def resolve_point(
             )
         p = veh.nondimensional()
         if ballistic_ratio is not None:
-            p = model.Nondimensional(p.mass_ratio, p.length, p.drag_weight, ballistic_ratio,
+            p = scaling.Nondimensional(p.mass_ratio, p.length, p.drag_weight, ballistic_ratio,
                                      p.unit_length, p.unit_time)
         if need_length and math.isnan(p.length):
             raise InputError("--tether is needed (the tether length)")
@@ -333,7 +333,7 @@ def resolve_point(
                if v is None and (n != "--length" or need_length)]
     if missing:
         raise InputError(f"missing {', '.join(missing)} (or give dimensional inputs, see --help)")
-    p = model.Nondimensional(mass_ratio, math.nan if length is None else length, drag_weight,
+    p = scaling.Nondimensional(mass_ratio, math.nan if length is None else length, drag_weight,
                              1.0 if ballistic_ratio is None else ballistic_ratio)
     return p, None
 
@@ -433,7 +433,7 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
     With --tether or --length, also the verdict at that length.
     """
     p, veh = resolve_point(**point, need_length=False)
-    from . import analytic, report, schemas, stability
+    from . import analytic, report, schemas  # the closed forms need no numpy: stability only for a verdict
 
     if p.drag_weight == 0:
         raise InputError("D/W = 0 (Case II) has no critical length: the pendulum is neutrally stable at any length")
@@ -469,10 +469,15 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
         b_source = "helicopter drag area"
     else:
         b_source = "assumed b = 1"
-    verdict = None
+    verdict = stable = instability = verdict_name = None
     if has_length:
+        from . import stability
+
         lo_v, la_v, both = stability.verdicts(*p.params, thrust_lag=tau)
         verdict = int(both)
+        stable = bool(verdict == stability.STABLE)
+        instability = stability.instability_kinds(verdict)
+        verdict_name = stability.verdict_name(verdict)
     doc = schemas.CriticalLengthDocument(
         mass_ratio=p.mass_ratio, drag_weight=p.drag_weight,
         theta_e_deg=math.degrees(math.atan(p.drag_weight)), ballistic_ratio=p.ballistic_ratio,
@@ -489,9 +494,7 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
         length=p.length if has_length else None,
         within_critical_length=bool(p.length < (gov.critical_length if gov.critical_length is not None
                                                 else length_limit)) if has_length else None,
-        stable=None if verdict is None else bool(verdict == stability.STABLE),
-        instability=None if verdict is None else stability.instability_kinds(verdict),
-        verdict=None if verdict is None else stability.verdict_name(verdict),
+        stable=stable, instability=instability, verdict=verdict_name,
     )
     if as_json:
         print(doc.dump())

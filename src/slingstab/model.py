@@ -12,7 +12,8 @@ depends on four numbers only:
 
 Every function here broadcasts over arrays of any shape, and nothing here
 knows about units: dimensional inputs are turned into these four numbers by
-:func:`nondimensionalize` (plain SI floats) or :mod:`slingstab.units` (pint).
+:func:`nondimensionalize` (plain SI floats, from :mod:`slingstab.scaling`,
+which needs no numpy) after :mod:`slingstab.units` has parsed them.
 """
 from __future__ import annotations
 
@@ -20,8 +21,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-STANDARD_GRAVITY = 9.80665  # [m/s^2]
-SEA_LEVEL_DENSITY = 1.225  # [kg/m^3], ISA
+from .analytic import trig
+
+# The scaling (SI floats -> the four numbers) needs no numpy and lives in slingstab.scaling; it is part of
+# this module's API as before.
+from .scaling import (  # noqa: F401
+    SEA_LEVEL_DENSITY,
+    STANDARD_GRAVITY,
+    Nondimensional,
+    drag_constant,
+    nondimensionalize,
+)
 
 
 def _broadcast(mass_ratio, length, drag_weight, ballistic_ratio):
@@ -50,10 +60,8 @@ def trail_angle(drag_weight):
 
 
 def _trig(drag_weight):
-    """sin θe, cos θe, tan θe computed from D/W without arctan round trips."""
-    t = np.asarray(drag_weight, dtype=float)
-    c = 1.0 / np.sqrt(1.0 + t * t)
-    return t * c, c, t
+    """sin θe, cos θe, tan θe computed from D/W without arctan round trips (always arrays)."""
+    return trig(np.asarray(drag_weight, dtype=float))
 
 
 @dataclass(frozen=True)
@@ -106,99 +114,6 @@ def equilibrium(mass_ratio, drag_weight, ballistic_ratio=1.0) -> Equilibrium:
         tension=float(mass_ratio / cos),
         load_drag=float(kl),
         helicopter_drag=float(kh),
-    )
-
-
-@dataclass(frozen=True)
-class Nondimensional:
-    """The four parameters of the linear problem plus the scales to undo them.
-
-    Attributes
-    ----------
-    mass_ratio, length, drag_weight, ballistic_ratio : float
-        m̂, ℓ̂, D/W, b [-].
-    unit_length : float
-        v²/g [m].
-    unit_time : float
-        v/g [s].
-    """
-
-    mass_ratio: float
-    length: float
-    drag_weight: float
-    ballistic_ratio: float
-    unit_length: float = 1.0
-    unit_time: float = 1.0
-
-    @property
-    def params(self) -> tuple[float, float, float, float]:
-        return (self.mass_ratio, self.length, self.drag_weight, self.ballistic_ratio)
-
-
-def drag_constant(drag_area, air_density=SEA_LEVEL_DENSITY):
-    """Square-law drag constant K = ½ ρ (C_D S) so that drag = K v².
-
-    Parameters
-    ----------
-    drag_area : float
-        Drag area C_D S [m^2].
-    air_density : float
-        ρ [kg/m^3].
-
-    Returns
-    -------
-    K : float
-        [kg/m].
-    """
-    return 0.5 * air_density * drag_area
-
-
-def nondimensionalize(
-    helicopter_mass,
-    load_mass,
-    speed,
-    tether_length=np.nan,
-    load_drag_constant=None,
-    helicopter_drag_constant=None,
-    drag_weight=None,
-    gravity=STANDARD_GRAVITY,
-) -> Nondimensional:
-    """Turn a dimensional configuration into (m̂, ℓ̂, D/W, b), paper's scaling.
-
-    Parameters
-    ----------
-    helicopter_mass, load_mass : float
-        M, m [kg].
-    speed : float
-        Equilibrium airspeed v [m/s].
-    tether_length : float, optional
-        ℓ [m]; NaN when only critical lengths are wanted.
-    load_drag_constant : float, optional
-        K_L [kg/m]; derived from ``drag_weight`` when not given.
-    helicopter_drag_constant : float, optional
-        K_H [kg/m]; when not given b = 1 (the paper's Case I).
-    drag_weight : float, optional
-        D/W of the load [-]; overrides the value implied by K_L.
-    gravity : float
-        g [m/s^2].
-    """
-    if drag_weight is None:
-        if load_drag_constant is None:
-            raise ValueError("give the load drag (drag area) or its drag-to-weight ratio")
-        drag_weight = load_drag_constant * speed**2 / (load_mass * gravity)
-    k_load = drag_weight * load_mass * gravity / speed**2  # consistent with the D/W used
-    if helicopter_drag_constant is None:
-        b = 1.0
-    else:
-        b = (helicopter_drag_constant / helicopter_mass) / (k_load / load_mass)
-    unit_length = speed**2 / gravity
-    return Nondimensional(
-        mass_ratio=load_mass / helicopter_mass,
-        length=tether_length / unit_length,
-        drag_weight=float(drag_weight),
-        ballistic_ratio=float(b),
-        unit_length=unit_length,
-        unit_time=speed / gravity,
     )
 
 

@@ -5,9 +5,12 @@ The JSON side builds the dataclasses of :mod:`slingstab.schemas`.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 from . import schemas
-from .stability import SubsystemModes, verdict_name
+
+if TYPE_CHECKING:  # stability (numpy) is imported by modes_dict only: critical-length renders without it
+    from .stability import SubsystemModes
 
 STATE_LABELS = {"u": "u", "gamma": "γ", "q": "q", "delta": "δ", "phi": "φ", "r": "r", "epsilon": "ε",
                 "gamma_T": "γ_T", "psi_T": "ψ_T"}
@@ -53,6 +56,8 @@ def modes_dict(sub: SubsystemModes, time_scale: float = 1.0, matrix: bool = Fals
     1/``time_scale``: per v/g with the default 1, per second with ``time_scale = v/g``.
     With ``matrix`` the state matrix in the same units is included.
     """
+    from .stability import verdict_name
+
     out = []
     for mode in sub.modes:
         shape = _shape_in_units(sub.states, mode.shape, time_scale)

@@ -328,13 +328,21 @@ def json_schema(name: str) -> dict:
         schema = Config.model_json_schema(mode="validation")
         schema["title"] = "slingstab chart config"
     else:
-        import pydantic
-
-        schema = pydantic.TypeAdapter(DOCUMENTS[name]).json_schema(mode="serialization",
-                                                                    schema_generator=_generator())
+        schema = adapter(name).json_schema(mode="serialization", schema_generator=_generator())
         schema["title"] = f"slingstab {name} --json"
     schema["$schema"] = "https://json-schema.org/draft/2020-12/schema"
     return schema
+
+
+def adapter(name: str):
+    """pydantic's ``TypeAdapter`` of the document of command ``name`` (its schema, validation, serialization).
+
+    Made here, not by the caller: older pydantic (2.5) resolves a dataclass's postponed annotations
+    (``Literal``, ``Verdict``, ...) in the namespace of the module that makes the adapter.
+    """
+    import pydantic
+
+    return pydantic.TypeAdapter(DOCUMENTS[name])
 
 
 def _generator():

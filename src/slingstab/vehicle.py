@@ -2,14 +2,14 @@
 
 Units enter only at the edges: :mod:`slingstab.units` parses what people type
 into SI floats, this module turns SI floats into the four nondimensional
-parameters of :mod:`slingstab.model`.
+parameters (:mod:`slingstab.scaling`; no numpy on this path).
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
 
-from . import model
+from . import scaling
 from .errors import InputError
 
 # exact definitions, so that the CH-54 preset needs no unit library
@@ -50,8 +50,8 @@ class Vehicle:
     load_drag_area: float = math.nan
     helicopter_drag_area: float = math.nan
     drag_weight: float = math.nan
-    air_density: float = model.SEA_LEVEL_DENSITY
-    gravity: float = model.STANDARD_GRAVITY
+    air_density: float = scaling.SEA_LEVEL_DENSITY
+    gravity: float = scaling.STANDARD_GRAVITY
 
     def __post_init__(self):
         if not (math.isfinite(self.speed) and self.speed > 0):
@@ -78,7 +78,7 @@ class Vehicle:
     @property
     def drag_weight_from_area(self) -> float:
         """D/W = ½ ρ v² C_D S / (m g) from the load's drag area [-]."""
-        return model.drag_constant(self.load_drag_area, self.air_density) * self.speed**2 / self.load_weight
+        return scaling.drag_constant(self.load_drag_area, self.air_density) * self.speed**2 / self.load_weight
 
     @property
     def drag_weight_used(self) -> float:
@@ -95,9 +95,9 @@ class Vehicle:
         """K_H = ½ ρ f [kg/m], or None when no helicopter drag area was given."""
         if math.isnan(self.helicopter_drag_area):
             return None
-        return model.drag_constant(self.helicopter_drag_area, self.air_density)
+        return scaling.drag_constant(self.helicopter_drag_area, self.air_density)
 
-    def nondimensional(self) -> model.Nondimensional:
+    def nondimensional(self) -> scaling.Nondimensional:
         """(m̂, ℓ̂, D/W, b) with the paper's scaling; b = 1 without a helicopter drag area.
 
         Raises
@@ -110,7 +110,7 @@ class Vehicle:
             dw = self.drag_weight_used
             if dw == 0 and self.load_drag_area > 0:  # ½ρv²C_DS underflowed: not Case II
                 raise ZeroDivisionError
-            return model.nondimensionalize(
+            return scaling.nondimensionalize(
                 self.helicopter_mass,
                 self.load_mass,
                 self.speed,

@@ -1,0 +1,60 @@
+"""The one-line point commands start without the heavy libraries they do not need (issue 11).
+
+Each command runs in a fresh interpreter (``python -c``), through :func:`slingstab.cli.main`, and the
+modules it imported are read from ``sys.modules`` afterwards.  No timings: only what is imported.
+"""
+import json
+import subprocess
+import sys
+
+import pytest
+
+RUN = """
+import json, sys
+from slingstab import cli
+try:
+    cli.main(sys.argv[1:])
+except SystemExit as exc:
+    code = exc.code
+heavy = sorted({name.split('.')[0] for name in sys.modules} & {'numpy', 'pydantic', 'pint', 'scipy', 'matplotlib'})
+print(json.dumps({'code': code, 'heavy': heavy}), file=sys.stderr)
+"""
+
+DIMENSIONAL = ["--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--speed", "100kt", "--tether", "200ft",
+               "--load-drag-area", "64ft^2"]
+
+
+def imported(*args):
+    r = subprocess.run([sys.executable, "-c", RUN, *args], capture_output=True, text=True)
+    report = json.loads(r.stderr.strip().splitlines()[-1])
+    assert report["code"] == 0, r.stderr
+    return set(report["heavy"])
+
+
+@pytest.mark.parametrize("extra", [[], ["--json"], ["-b", "0.5"], ["--helicopter-drag-area", "50ft^2", "--json"]])
+def test_critical_length_ch54_imports_neither_numpy_nor_pydantic_nor_pint(extra):
+    assert imported("critical-length", "--ch54", *extra) == set()
+
+
+def test_dimensional_critical_length_needs_no_numpy():
+    no_tether = [a for a in DIMENSIONAL if a not in ("--tether", "200ft")]
+    assert imported("critical-length", *no_tether, "--json") == set()
+
+
+def test_a_verdict_at_a_tether_length_brings_numpy_only():
+    assert imported("critical-length", "--ch54", "--tether", "200ft", "--json") == {"numpy"}
+
+
+@pytest.mark.parametrize("extra", [[], ["--json"], ["--matrices"]])
+def test_dimensional_modes_imports_neither_pydantic_nor_pint(extra):
+    assert imported("modes", *DIMENSIONAL, *extra) == {"numpy"}
+
+
+def test_schema_command_still_uses_pydantic():
+    assert "pydantic" in imported("schema", "modes")
+
+
+def test_an_unknown_unit_still_goes_to_pint():
+    r = subprocess.run([sys.executable, "-c", RUN, "modes", *DIMENSIONAL[:-1], "64sq_yd"], capture_output=True,
+                       text=True)
+    assert "pint" in json.loads(r.stderr.strip().splitlines()[-1])["heavy"]
