@@ -78,3 +78,12 @@ def test_subsystem_modes_has_no_description_but_its_fields_do():
     assert "description" not in defs["SubsystemModes"]
     assert defs["Complex"]["description"] == "A complex number; eigenvalues are always given this way."
     assert defs["SubsystemModes"]["properties"]["matrix"]["description"].startswith("the state matrix A")
+
+
+def test_documents_compare_and_print_as_dataclasses_do():
+    a, b = schemas.Complex(real=1.0, imag=2.0), schemas.Complex(real=1.0, imag=2.0)
+    assert a == b and a != schemas.Complex(real=1.0, imag=-2.0) and a != (1.0, 2.0)
+    assert repr(a) == "Complex(real=1.0, imag=2.0)"
+    assert schemas.Complex.__hash__ is None  # mutable and compared by value: unhashable
+    with pytest.raises(TypeError):
+        schemas.Complex(real=1.0)  # every field without a default is required, by keyword
