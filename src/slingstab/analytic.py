@@ -74,7 +74,8 @@ def case1_quadratic(mass_ratio, length, drag_weight):
 
     Returns
     -------
-    p, q : ndarray
+    p, q : float or ndarray
+        [g/v], [(g/v)²]; floats for plain numbers.
     """
     s, c, t = trig(drag_weight)
     m, l = _value(mass_ratio), _value(length)
@@ -114,8 +115,8 @@ def critical_length(mass_ratio, drag_weight):
 
     Returns
     -------
-    length : ndarray
-        ℓ̂c = ℓc g / v² [-].
+    length : float or ndarray
+        ℓ̂c = ℓc g / v² [-]; a float for plain numbers.
     """
     s, c, t = trig(drag_weight)
     m = _value(mass_ratio)

@@ -324,7 +324,7 @@ def resolve_point(
         p = veh.nondimensional()
         if ballistic_ratio is not None:
             p = scaling.Nondimensional(p.mass_ratio, p.length, p.drag_weight, ballistic_ratio,
-                                     p.unit_length, p.unit_time)
+                                       p.unit_length, p.unit_time)
         if need_length and math.isnan(p.length):
             raise InputError("--tether is needed (the tether length)")
         _check_point(p, dimensional=True)
@@ -334,7 +334,7 @@ def resolve_point(
     if missing:
         raise InputError(f"missing {', '.join(missing)} (or give dimensional inputs, see --help)")
     p = scaling.Nondimensional(mass_ratio, math.nan if length is None else length, drag_weight,
-                             1.0 if ballistic_ratio is None else ballistic_ratio)
+                               1.0 if ballistic_ratio is None else ballistic_ratio)
     return p, None
 
 
