@@ -7,7 +7,7 @@ Conventions (README "Command line"): commands that write files take
 ``--out-dir/-o DIR`` (several files) or ``--output FILE`` (one file, ``-`` for
 stdout), print the paths they wrote on stdout, one per line, and their status
 on stderr (silenced by ``-q``).  ``--json`` documents are built from the
-pydantic models of :mod:`slingstab.schemas`.  Exit codes: 0 done, 1 unstable
+dataclasses of :mod:`slingstab.schemas`.  Exit codes: 0 done, 1 unstable
 (only with ``--fail-if-unstable``), 2 refused input, 130 interrupted (128 +
 the signal number for other signals).
 """
@@ -281,7 +281,7 @@ def resolve_point(
     air_density=None, ch54=False, need_length=True,
 ):
     """Turn the command-line options into (Nondimensional, Vehicle or None)."""
-    from . import model, vehicle
+    from . import scaling, vehicle
 
     _check("mass-ratio", mass_ratio)
     _check("length", length)
@@ -325,8 +325,8 @@ def resolve_point(
             )
         p = veh.nondimensional()
         if ballistic_ratio is not None:
-            p = model.Nondimensional(p.mass_ratio, p.length, p.drag_weight, ballistic_ratio,
-                                     p.unit_length, p.unit_time)
+            p = scaling.Nondimensional(p.mass_ratio, p.length, p.drag_weight, ballistic_ratio,
+                                       p.unit_length, p.unit_time)
         if need_length and math.isnan(p.length):
             raise InputError("--tether is needed (the tether length)")
         _check_point(p, dimensional=True)
@@ -335,8 +335,8 @@ def resolve_point(
                if v is None and (n != "--length" or need_length)]
     if missing:
         raise InputError(f"missing {', '.join(missing)} (or give dimensional inputs, see --help)")
-    p = model.Nondimensional(mass_ratio, math.nan if length is None else length, drag_weight,
-                             1.0 if ballistic_ratio is None else ballistic_ratio)
+    p = scaling.Nondimensional(mass_ratio, math.nan if length is None else length, drag_weight,
+                               1.0 if ballistic_ratio is None else ballistic_ratio)
     return p, None
 
 
@@ -378,6 +378,8 @@ def modes(
     """
     p, veh = resolve_point(**point)
     tau = thrust_lag_value(thrust_lag, p, veh)
+    import dataclasses
+
     from . import report, schemas, stability
 
     lon, lat = stability.modes(*p.params, thrust_lag=tau)
@@ -404,7 +406,7 @@ def modes(
                   + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
         for title, sub in (("Longitudinal", doc.longitudinal), ("Lateral", doc.lateral)):
             print()
-            print(report.modes_table(title, sub.model_dump(), unit))
+            print(report.modes_table(title, dataclasses.asdict(sub), unit))
             if matrices:
                 print(f"state matrix A [1/{unit}], x' = A x, x = [{', '.join(sub.states)}]:")
                 for row in sub.matrix:
@@ -433,7 +435,7 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
     With --tether or --length, also the verdict at that length.
     """
     p, veh = resolve_point(**point, need_length=False)
-    from . import analytic, report, schemas, stability
+    from . import analytic, report, schemas  # the closed forms need no numpy: stability only for a verdict
 
     if p.drag_weight == 0:
         raise InputError("D/W = 0 (Case II) has no critical length: the pendulum is neutrally stable at any length")
@@ -469,10 +471,15 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
         b_source = "helicopter drag area"
     else:
         b_source = "assumed b = 1"
-    verdict = None
+    verdict = stable = instability = verdict_name = None
     if has_length:
+        from . import stability
+
         lo_v, la_v, both = stability.verdicts(*p.params, thrust_lag=tau)
         verdict = int(both)
+        stable = bool(verdict == stability.STABLE)
+        instability = stability.instability_kinds(verdict)
+        verdict_name = stability.verdict_name(verdict)
     doc = schemas.CriticalLengthDocument(
         mass_ratio=p.mass_ratio, drag_weight=p.drag_weight,
         theta_e_deg=math.degrees(math.atan(p.drag_weight)), ballistic_ratio=p.ballistic_ratio,
@@ -489,9 +496,7 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
         length=p.length if has_length else None,
         within_critical_length=bool(p.length < (gov.critical_length if gov.critical_length is not None
                                                 else length_limit)) if has_length else None,
-        stable=None if verdict is None else bool(verdict == stability.STABLE),
-        instability=None if verdict is None else stability.instability_kinds(verdict),
-        verdict=None if verdict is None else stability.verdict_name(verdict),
+        stable=stable, instability=instability, verdict=verdict_name,
     )
     if as_json:
         print(doc.dump())
@@ -503,7 +508,7 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
 
 def _lag_branches(p, tau, length_limit, branch):
     """Critical lengths with a thrust lag (no closed form): root-finding along ℓ̂ (:mod:`slingstab.critical`)."""
-    from . import critical
+    from . import critical, schemas
 
     if not (math.isfinite(length_limit) and critical.LENGTH_MIN < length_limit <= 1e6):
         raise InputError(f"--length-limit must be from {critical.LENGTH_MIN:g} to 1e6 (got {length_limit:g})")
@@ -512,7 +517,7 @@ def _lag_branches(p, tau, length_limit, branch):
                 f"ℓ̂ from {res.length_min:g} to {length_limit:g}")
     branches = {s.subsystem: branch(s.critical_length, equation,
                                     stable_intervals=[list(iv) for iv in s.stable_intervals],
-                                    losses=[{"length": ell, "kind": kind} for ell, kind in s.losses])
+                                    losses=[schemas.LengthLoss(length=ell, kind=kind) for ell, kind in s.losses])
                 for s in res.subsystems}
     return res.governing.subsystem, branches
 
@@ -921,7 +926,7 @@ def _simulate_document(p, veh, res, files):
         thrust_lag=_lag_json(res.thrust_lag), subsystem=res.dominant, measured=head.measured, predicted=head.predicted,
         predicted_mode=head.predicted_mode, relative_error=head.relative_error,
         stable_in_simulation=simverdict.stable_in_simulation(res),
-        verdict=res.verdict.as_dict(),
+        verdict=_simulation_verdict(res.verdict.as_dict()),
         subsystems=fits, perturbation=res.perturbation,
         duration=res.time[-1] * ts, duration_requested=res.duration * ts,
         method=res.method, rtol=res.rtol, atol=res.atol,
@@ -930,6 +935,14 @@ def _simulate_document(p, veh, res, files):
         slack=res.slack, slack_time=None if res.slack_time is None else res.slack_time * ts,
         stop_reason=res.stop_reason, warnings=res.warnings, files=files,
     )
+
+
+def _simulation_verdict(d: dict):
+    """:meth:`slingstab.simverdict.Verdict.as_dict` as :class:`slingstab.schemas.SimulationVerdict`."""
+    from . import schemas
+
+    departure = None if d["departure"] is None else schemas.Departure(**d["departure"])
+    return schemas.SimulationVerdict(**{**d, "departure": departure})
 
 
 def _simulate_text(doc, p, veh, res):
