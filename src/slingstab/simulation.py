@@ -2,7 +2,8 @@
 
 The first-principles model :func:`slingstab.nonlinear.rhs` (two point masses,
 rigid tether, square-law drag, no linearization) is integrated with
-:func:`scipy.integrate.solve_ivp` from the trim state plus a small
+:func:`slingstab.ode.solve_ivp` (DOP853; other methods by
+:func:`scipy.integrate.solve_ivp`) from the trim state plus a small
 perturbation.  The growth/decay rate and the frequency of the response are
 then *measured* from the time history and set beside the dominant
 eigenvalue of the linear subsystem the perturbation excites.
@@ -270,10 +271,16 @@ def _check_params(params):
 def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, unit_name):
     """solve_ivp of the extended state [minimal coordinates, helicopter position].
 
-    Stops at tether slack (tension = 0), at the poles of the tether angles
-    and at a near-zero speed.  Returns (t, Y, nfev, stop_reason, slack_time).
+    DOP853 (the default) is :func:`slingstab.ode.solve_ivp`, a port of SciPy's
+    that spares the import of :mod:`scipy.integrate`; the other methods are
+    :func:`scipy.integrate.solve_ivp`'s.  Stops at tether slack (tension = 0),
+    at the poles of the tether angles and at a near-zero speed.  Returns
+    (t, Y, nfev, stop_reason, slack_time).
     """
-    from scipy.integrate import solve_ivp
+    if method == "DOP853":
+        from .ode import solve_ivp
+    else:
+        from scipy.integrate import solve_ivp
 
     calls = [0]
     n = y0.size  # 7 minimal coordinates, + [γ_T, ψ_T] with a thrust lag
@@ -305,8 +312,9 @@ def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, 
         return np.array([0.0]), Y0[:, None], 0, "tether slack at t = 0", 0.0
     t_eval = np.linspace(0.0, T, samples)
     kw = {"max_step": max_step} if max_step else {}
-    sol = solve_ivp(f, (0.0, T), Y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                    events=(slack, pole, stall), **kw)
+    if method != "DOP853":
+        kw["method"] = method
+    sol = solve_ivp(f, (0.0, T), Y0, t_eval=t_eval, rtol=rtol, atol=atol, events=(slack, pole, stall), **kw)
     stop, slack_time = None, None
     sol.t = np.asarray(sol.t, dtype=float)  # scipy returns a plain list when it fails before the first t_eval
     sol.y = np.asarray(sol.y, dtype=float).reshape(Y0.size, sol.t.size)
@@ -355,7 +363,9 @@ def simulate_response(
         Length of the run (time unit as above); default
         :func:`default_duration`.
     method, rtol, atol :
-        Passed to :func:`scipy.integrate.solve_ivp`.
+        Integration method and tolerances of ``solve_ivp``: DOP853 by
+        :func:`slingstab.ode.solve_ivp`, the others by
+        :func:`scipy.integrate.solve_ivp`.
     dimensional : bool
         Interpret ``duration``, q and r in seconds and report in SI.
     measure_odd : bool
