@@ -24,7 +24,10 @@ simulation integrates.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+from functools import cached_property
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -78,6 +81,19 @@ class SlungLoad:
         """True when the state carries the thrust axes [γ_T, ψ_T] (τ > 0)."""
         return self.thrust_lag > 0
 
+    @cached_property
+    def _coefficients(self) -> SimpleNamespace:
+        """Constants of :func:`_model`, computed once per system."""
+        M, m = self.helicopter_mass, self.load_mass
+        return SimpleNamespace(
+            helicopter_mass=M, load_mass=m, tether_length=self.tether_length,
+            helicopter_drag=self.helicopter_drag, load_drag=self.load_drag,
+            thrust_tangential=self.thrust_tangential, thrust_normal=self.thrust_normal,
+            weight=M * self.gravity, load_weight=m * self.gravity,
+            tension_factor=1.0 / (self.tether_length * (1.0 / m + 1.0 / M)),
+            lag_rate=1.0 / self.thrust_lag if self.lagged else 0.0,  # 0 for τ = inf: thrust fixed in inertial axes
+        )
+
     @classmethod
     def from_parameters(cls, mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0) -> SlungLoad:
         """The system in the paper's units (M = g = v_e = 1), trimmed by Eqs. (1)-(3).
@@ -109,17 +125,101 @@ class SlungLoad:
         return np.array(y + [0.0, 0.0] if self.lagged else y)
 
 
-def _frames(gamma, phi, theta, lam):
-    cg, sg, cp, sp = np.cos(gamma), np.sin(gamma), np.cos(phi), np.sin(phi)
-    ct, st, cl, sl = np.cos(theta), np.sin(theta), np.cos(lam), np.sin(lam)
-    zero = 0.0 * cg
-    e_t = np.array([cg * cp, cg * sp, -sg])
-    e_n = -np.array([sg * cp, sg * sp, cg])  # up, normal to the path in the vertical plane
-    e_o = np.array([-sp, cp, zero])
-    e_r = np.array([st * cl, st * sl, ct])  # helicopter -> load
-    e_th = np.array([ct * cl, ct * sl, -st])
-    e_la = np.array([-sl, cl, zero + 0.0 * sl])
-    return e_t, e_n, e_o, e_r, e_th, e_la
+def _frames(lib, gamma, phi, theta, lam):
+    """Unit vectors (e_t, e_n, e_o, e_r, e_θ, e_λ) as 3-tuples, and (cos γ, sin θ, cos θ)."""
+    cg, sg, cp, sp = lib.cos(gamma), lib.sin(gamma), lib.cos(phi), lib.sin(phi)
+    ct, st, cl, sl = lib.cos(theta), lib.sin(theta), lib.cos(lam), lib.sin(lam)
+    e_t = (cg * cp, cg * sp, -sg)
+    e_n = (-sg * cp, -sg * sp, -cg)  # up, normal to the path in the vertical plane
+    e_o = (-sp, cp, 0.0)
+    e_r = (st * cl, st * sl, ct)  # helicopter -> load
+    e_th = (ct * cl, ct * sl, -st)
+    e_la = (-sl, cl, 0.0)
+    return (e_t, e_n, e_o, e_r, e_th, e_la), (cg, st, ct)
+
+
+def _dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def _model(sys, y, lib):
+    """The model's equations on scalars: the one formula source of :func:`forces` and :func:`rhs`.
+
+    ``y`` is a sequence of floats (``lib`` = :mod:`math`, the fast path) or
+    of numpy scalars, possibly complex (``lib`` = numpy: complex step, and
+    inf/NaN instead of exceptions where the state leaves the model's range).
+    Vectors are 3-tuples in inertial axes (x forward, y right, z down).
+
+    Returns
+    -------
+    a_heli, a_load : tuple
+        Inertial accelerations [length/time²].
+    tension : scalar
+        [force].
+    frames : tuple
+        (e_t, e_n, e_o, e_r, e_θ, e_λ).
+    dy : list
+        d/dt of ``y`` (7 or 9 components).
+    v_heli : tuple
+        Helicopter velocity v e_t [length/time].
+    """
+    v, gamma, phi, theta, lam, theta_dot, lam_dot = y[:7]
+    frames, (cg, st, ct) = _frames(lib, gamma, phi, theta, lam)
+    e_t, e_n, e_o, e_r, e_th, e_la = frames
+    c = sys._coefficients
+    M, m, ell = c.helicopter_mass, c.load_mass, c.tether_length
+
+    # load velocity relative to the helicopter: d(ℓ e_r)/dt = ℓ (θ̇ e_θ + λ̇ sin θ e_λ)
+    w = lam_dot * st
+    rel_dot = (ell * (theta_dot * e_th[0] + w * e_la[0]), ell * (theta_dot * e_th[1] + w * e_la[1]),
+               ell * (theta_dot * e_th[2] + w * e_la[2]))
+    v_load = (v * e_t[0] + rel_dot[0], v * e_t[1] + rel_dot[1], v * e_t[2] + rel_dot[2])
+    # sqrt of the dot product, not abs(): keeps the function analytic for the complex step
+    drag_load = c.load_drag * lib.sqrt(_dot(v_load, v_load))
+
+    drag_heli = c.helicopter_drag * v * v
+    F_t, F_n = c.thrust_tangential, c.thrust_normal
+    if len(y) == 7:  # thrust in flight-path axes (the paper)
+        along = F_t - drag_heli
+        f_heli = (along * e_t[0] + F_n * e_n[0], along * e_t[1] + F_n * e_n[1],
+                  along * e_t[2] + F_n * e_n[2] + c.weight)
+    else:  # thrust in the lagging axes [γ_T, ψ_T]; the drag stays along the flight path
+        (f_t, f_n, *_), _ = _frames(lib, y[7], y[8], theta, lam)
+        f_heli = (F_t * f_t[0] + F_n * f_n[0] - drag_heli * e_t[0], F_t * f_t[1] + F_n * f_n[1] - drag_heli * e_t[1],
+                  F_t * f_t[2] + F_n * f_n[2] - drag_heli * e_t[2] + c.weight)
+    f_load = (-drag_load * v_load[0], -drag_load * v_load[1], -drag_load * v_load[2] + c.load_weight)
+    # d²/dt² |rel|²/2 = 0 fixes the tension (rel = ℓ e_r)
+    specific = (f_load[0] / m - f_heli[0] / M, f_load[1] / m - f_heli[1] / M, f_load[2] / m - f_heli[2] / M)
+    tension = (ell * _dot(e_r, specific) + _dot(rel_dot, rel_dot)) * c.tension_factor
+    a_heli = ((f_heli[0] + tension * e_r[0]) / M, (f_heli[1] + tension * e_r[1]) / M,
+              (f_heli[2] + tension * e_r[2]) / M)
+    a_load = ((f_load[0] - tension * e_r[0]) / m, (f_load[1] - tension * e_r[1]) / m,
+              (f_load[2] - tension * e_r[2]) / m)
+
+    rel_acc = (a_load[0] - a_heli[0], a_load[1] - a_heli[1], a_load[2] - a_heli[2])
+    dy = [
+        _dot(a_heli, e_t),
+        _dot(a_heli, e_n) / v,
+        _dot(a_heli, e_o) / (v * cg),
+        theta_dot,
+        lam_dot,
+        _dot(rel_acc, e_th) / ell + st * ct * lam_dot**2,
+        (_dot(rel_acc, e_la) / ell - 2.0 * ct * theta_dot * lam_dot) / st,
+    ]
+    if len(y) > 7:
+        dy += [(gamma - y[7]) * c.lag_rate, (phi - y[8]) * c.lag_rate]
+    return a_heli, a_load, tension, frames, dy, (v * e_t[0], v * e_t[1], v * e_t[2])
+
+
+def _evaluate(sys, y):
+    """:func:`_model` on the fast path for real input, on numpy scalars otherwise (or on a math error)."""
+    y = np.asarray(y)
+    if y.dtype.kind != "c":
+        try:
+            return _model(sys, y.astype(float, copy=False).tolist(), math)
+        except (ValueError, ZeroDivisionError, OverflowError):  # outside the model's range: inf/NaN as numpy gives
+            pass
+    return _model(sys, list(y), np)
 
 
 def forces(sys: SlungLoad, y):
@@ -139,60 +239,30 @@ def forces(sys: SlungLoad, y):
     tension : scalar
         Tether tension, > 0 when taut [force].
     frames : tuple
-        Unit vectors (e_t, e_n, e_o, e_r, e_θ, e_λ).
+        Unit vectors (e_t, e_n, e_o, e_r, e_θ, e_λ), ndarrays of shape (3,).
     """
-    v, gamma, phi, theta, lam, theta_dot, lam_dot = y[:7]
-    frames = _frames(gamma, phi, theta, lam)
-    e_t, e_n, e_o, e_r, e_th, e_la = frames
-    M, m, ell, g = sys.helicopter_mass, sys.load_mass, sys.tether_length, sys.gravity
-    down = np.array([0.0, 0.0, 1.0])
-
-    rel = ell * e_r
-    rel_dot = ell * (theta_dot * e_th + lam_dot * np.sin(theta) * e_la)
-    v_load = v * e_t + rel_dot
-    # sqrt of the dot product, not abs(): keeps the function analytic for the complex step
-    speed_load = np.sqrt(v_load @ v_load)
-
-    if len(y) == 7:  # thrust in flight-path axes (the paper)
-        f_heli = (sys.thrust_tangential - sys.helicopter_drag * v * v) * e_t + sys.thrust_normal * e_n + M * g * down
-    else:  # thrust in the lagging axes [γ_T, ψ_T]
-        f_t, f_n = _frames(y[7], y[8], theta, lam)[:2]
-        f_heli = (sys.thrust_tangential * f_t + sys.thrust_normal * f_n - sys.helicopter_drag * v * v * e_t
-                  + M * g * down)
-    f_load = -sys.load_drag * speed_load * v_load + m * g * down
-    # d²/dt² |rel|²/2 = 0 fixes the tension
-    tension = (rel @ (f_load / m - f_heli / M) + rel_dot @ rel_dot) / (ell * (1.0 / m + 1.0 / M))
-    a_heli = (f_heli + tension * e_r) / M
-    a_load = (f_load - tension * e_r) / m
-    return a_heli, a_load, tension, frames
+    a_heli, a_load, tension, frames, *_ = _evaluate(sys, y)
+    return np.array(a_heli), np.array(a_load), tension, tuple(np.array(e) for e in frames)
 
 
-def rhs(t, y, sys: SlungLoad):
+def tension(sys: SlungLoad, y) -> float:
+    """Tether tension at the real state ``y`` [force] (:func:`forces` ``[2]``, for events and histories)."""
+    return float(_evaluate(sys, y)[2])
+
+
+def rhs(t, y, sys: SlungLoad, *, position=False):
     """Time derivative of ``[v, γ, φ, θ, λ, θ̇, λ̇]`` (for ``solve_ivp``).
 
     With the lag states ``[γ_T, ψ_T]`` (9 components, ``sys.thrust_lag`` > 0)
     their derivatives (γ − γ_T)/τ, (φ − ψ_T)/τ follow (0 for τ = inf).
+    With ``position=True`` the helicopter's inertial velocity v e_t
+    (x forward, y right, z down) [length/time] is appended: the derivative
+    of its position, for integrating the flight path alongside.
     Valid while v > 0, |γ| < π/2 and 0 < θ < π (spherical tether angles are
     singular with the load straight below).
     """
-    v, gamma, phi, theta, lam, theta_dot, lam_dot = y[:7]
-    a_heli, a_load, _, (e_t, e_n, e_o, e_r, e_th, e_la) = forces(sys, y)
-    ell = sys.tether_length
-    st, ct = np.sin(theta), np.cos(theta)
-    rel_acc = a_load - a_heli
-    dy = [
-        a_heli @ e_t,
-        (a_heli @ e_n) / v,
-        (a_heli @ e_o) / (v * np.cos(gamma)),
-        theta_dot,
-        lam_dot,
-        (rel_acc @ e_th) / ell + st * ct * lam_dot**2,
-        ((rel_acc @ e_la) / ell - 2.0 * ct * theta_dot * lam_dot) / st,
-    ]
-    if len(y) > 7:
-        rate = 1.0 / sys.thrust_lag  # 0 for τ = inf: thrust fixed in inertial axes
-        dy += [(gamma - y[7]) * rate, (phi - y[8]) * rate]
-    return np.array(dy)
+    *_, dy, v_heli = _evaluate(sys, y)
+    return np.array(dy + list(v_heli) if position else dy)
 
 
 def jacobian(sys: SlungLoad, y0=None, step=1e-30) -> np.ndarray:

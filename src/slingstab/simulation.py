@@ -290,13 +290,10 @@ def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, 
         if calls[0] > MAX_EVALUATIONS:
             raise InputError(f"the integration needed more than {MAX_EVALUATIONS:,} steps; shorten --duration "
                              f"or loosen --rtol/--atol")
-        dy = nonlinear.rhs(t, y[:n], sys)
-        v, gamma, phi = y[0], y[1], y[2]
-        pos = v * np.array([math.cos(gamma) * math.cos(phi), math.cos(gamma) * math.sin(phi), -math.sin(gamma)])
-        return np.concatenate([dy, pos])
+        return nonlinear.rhs(t, y[:n], sys, position=True)  # ... and the helicopter's velocity v e_t
 
     def slack(t, y):
-        return float(nonlinear.forces(sys, y[:n])[2])
+        return nonlinear.tension(sys, y[:n])
 
     def pole(t, y):  # the tether angles' chart is singular with the load straight below/above
         return min(y[3] - _THETA_MARGIN, math.pi - _THETA_MARGIN - y[3])
@@ -478,7 +475,7 @@ def simulate_response(
     # load relative to the helicopter: ℓ e_r
     th, la = states[3], states[4]
     rel = ell * np.array([np.sin(th) * np.cos(la), np.sin(th) * np.sin(la), np.cos(th)])
-    tension = np.array([float(nonlinear.forces(sys, states[:, i])[2]) for i in range(states.shape[1])])
+    tension = np.array([nonlinear.tension(sys, states[:, i]) for i in range(states.shape[1])])
 
     fits = {}
     n = t_eval.size if mirror is None else mirror.shape[1]
@@ -516,7 +513,7 @@ def simulate_response(
     res = SimulationResult(
         params=(m, ell, dw, b), perturbation=perturbation, thrust_lag=tau, time=t_eval, states=states,
         helicopter_position=heli, load_position=rel, tension=tension, trim=trim,
-        trim_tension=float(nonlinear.forces(sys, trim)[2]), load_weight=m * sys.gravity,
+        trim_tension=nonlinear.tension(sys, trim), load_weight=m * sys.gravity,
         fits=fits, dominant=dominant, duration=T, method=method, rtol=rtol, atol=atol,
         slack=is_slack, slack_time=slack_time, stop_reason=stop, dimensional=dimensional,
         time_scale=time_scale, length_scale=length_scale, nfev=nfev, warnings=warnings,
