@@ -341,7 +341,7 @@ def resolve_point(
 
 def check_stem(name, option):
     """A plain file stem: no directory part, no leading dot, no control characters, fits NAME_MAX."""
-    from .config import NAME_RE, MAX_NAME_LENGTH
+    from .stems import NAME_RE, MAX_NAME_LENGTH
 
     if not NAME_RE.match(name or "") or len(name) > MAX_NAME_LENGTH:
         raise InputError(f"{option} must be a plain file stem of at most {MAX_NAME_LENGTH} letters, digits, "

@@ -34,6 +34,7 @@ from pydantic import (
 from pydantic_core import PydanticCustomError
 
 from .errors import InputError
+from .stems import MAX_NAME_LENGTH, NAME_RE  # noqa: F401  (public names re-exported)
 
 SUPPORTED_VERSION = 1
 PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio")
@@ -254,10 +255,6 @@ class Grid(Strict):
         return [p for p in self.parameters() if isinstance(getattr(self, p), list)]
 
 
-#: A chart name is a file stem; \Z, not $, so that "c1\n" is refused.
-NAME_RE = re.compile(r"\A[A-Za-z0-9][A-Za-z0-9_.-]*\Z")
-#: Longest chart name: ".NAME.<8>.yaml" temporaries must fit the 255-byte NAME_MAX.
-MAX_NAME_LENGTH = 200
 Format = Literal["png", "svg", "pdf"]
 
 
