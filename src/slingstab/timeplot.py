@@ -28,7 +28,7 @@ def response_figure(res, title=None):
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from .simulation import history_table
+    from .history import history_table
 
     names, values = history_table(res)
     col = {n: values[:, i] for i, n in enumerate(names)}
