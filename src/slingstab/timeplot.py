@@ -81,8 +81,11 @@ def response_figure(res, title=None):
     ax[7].set_ylabel(f"helicopter altitude change [{lunit}]")
     for a in axes[-1]:
         a.set_xlabel(f"time [{tunit}]")
+    locator = _in_view_locator()
     for a in ax:
         a.grid(True, lw=0.4, alpha=0.6)
+        a.xaxis.set_major_locator(locator())
+        a.yaxis.set_major_locator(locator())
 
     ts = res.time_scale
     m, ell, dw, b = res.params
@@ -107,6 +110,31 @@ def response_figure(res, title=None):
 
 
 _SIZE = (11.0, 10.0)  # [in]
+
+
+def _in_view_locator():
+    """matplotlib's AutoLocator without the ticks it places beyond the view limits.
+
+    AutoLocator returns about one tick past each end of the axis; matplotlib
+    builds a tick object (five artists) for each and then draws only those
+    inside the view.  Dropping them before saves a quarter of the 140 tick
+    objects of this figure and draws the same picture: the ticks drawn are the
+    same, and ScalarFormatter's offset, exponent and decimals depend on the
+    in-view ticks only (its decimals are those of the tick step; with fewer than
+    two ticks in view the full list is kept, as it also looks at the limits).
+    """
+    import numpy as np
+    from matplotlib.ticker import AutoLocator
+
+    class InViewLocator(AutoLocator):
+        def __call__(self):
+            locs = np.asarray(super().__call__())
+            lo, hi = sorted(self.axis.get_view_interval())
+            pad = 1e-6 * (hi - lo)  # wider than matplotlib's own "inside" test: never drops a drawn tick
+            inside = locs[(locs >= lo - pad) & (locs <= hi + pad)]
+            return inside if inside.size >= 2 else locs
+
+    return InViewLocator
 
 
 def _fixed_layout(fig, title_lines):
