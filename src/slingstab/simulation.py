@@ -2,7 +2,8 @@
 
 The first-principles model :func:`slingstab.nonlinear.rhs` (two point masses,
 rigid tether, square-law drag, no linearization) is integrated with
-:func:`scipy.integrate.solve_ivp` from the trim state plus a small
+:func:`slingstab.ode.solve_ivp` (DOP853; other methods by
+:func:`scipy.integrate.solve_ivp`) from the trim state plus a small
 perturbation.  The growth/decay rate and the frequency of the response are
 then *measured* from the time history and set beside the dominant
 eigenvalue of the linear subsystem the perturbation excites.
@@ -25,6 +26,7 @@ import numpy as np
 
 from . import nonlinear, simverdict, stability
 from .errors import InputError
+from .history import history_csv, history_table  # noqa: F401  (public names re-exported)
 from .rates import (  # noqa: F401  (public names re-exported)
     ModeFit, default_duration, linear_range, matrix_pencil, measure, measurement_window, state_derivatives,
     upper_members,
@@ -270,10 +272,16 @@ def _check_params(params):
 def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, unit_name):
     """solve_ivp of the extended state [minimal coordinates, helicopter position].
 
-    Stops at tether slack (tension = 0), at the poles of the tether angles
-    and at a near-zero speed.  Returns (t, Y, nfev, stop_reason, slack_time).
+    DOP853 (the default) is :func:`slingstab.ode.solve_ivp`, a port of SciPy's
+    that spares the import of :mod:`scipy.integrate`; the other methods are
+    :func:`scipy.integrate.solve_ivp`'s.  Stops at tether slack (tension = 0),
+    at the poles of the tether angles and at a near-zero speed.  Returns
+    (t, Y, nfev, stop_reason, slack_time).
     """
-    from scipy.integrate import solve_ivp
+    if method == "DOP853":
+        from .ode import solve_ivp
+    else:
+        from scipy.integrate import solve_ivp
 
     calls = [0]
     n = y0.size  # 7 minimal coordinates, + [γ_T, ψ_T] with a thrust lag
@@ -283,13 +291,10 @@ def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, 
         if calls[0] > MAX_EVALUATIONS:
             raise InputError(f"the integration needed more than {MAX_EVALUATIONS:,} steps; shorten --duration "
                              f"or loosen --rtol/--atol")
-        dy = nonlinear.rhs(t, y[:n], sys)
-        v, gamma, phi = y[0], y[1], y[2]
-        pos = v * np.array([math.cos(gamma) * math.cos(phi), math.cos(gamma) * math.sin(phi), -math.sin(gamma)])
-        return np.concatenate([dy, pos])
+        return nonlinear.rhs(t, y[:n], sys, position=True)  # ... and the helicopter's velocity v e_t
 
     def slack(t, y):
-        return float(nonlinear.forces(sys, y[:n])[2])
+        return nonlinear.tension(sys, y[:n])
 
     def pole(t, y):  # the tether angles' chart is singular with the load straight below/above
         return min(y[3] - _THETA_MARGIN, math.pi - _THETA_MARGIN - y[3])
@@ -305,8 +310,9 @@ def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, 
         return np.array([0.0]), Y0[:, None], 0, "tether slack at t = 0", 0.0
     t_eval = np.linspace(0.0, T, samples)
     kw = {"max_step": max_step} if max_step else {}
-    sol = solve_ivp(f, (0.0, T), Y0, method=method, t_eval=t_eval, rtol=rtol, atol=atol,
-                    events=(slack, pole, stall), **kw)
+    if method != "DOP853":
+        kw["method"] = method
+    sol = solve_ivp(f, (0.0, T), Y0, t_eval=t_eval, rtol=rtol, atol=atol, events=(slack, pole, stall), **kw)
     stop, slack_time = None, None
     sol.t = np.asarray(sol.t, dtype=float)  # scipy returns a plain list when it fails before the first t_eval
     sol.y = np.asarray(sol.y, dtype=float).reshape(Y0.size, sol.t.size)
@@ -355,7 +361,9 @@ def simulate_response(
         Length of the run (time unit as above); default
         :func:`default_duration`.
     method, rtol, atol :
-        Passed to :func:`scipy.integrate.solve_ivp`.
+        Integration method and tolerances of ``solve_ivp``: DOP853 by
+        :func:`slingstab.ode.solve_ivp`, the others by
+        :func:`scipy.integrate.solve_ivp`.
     dimensional : bool
         Interpret ``duration``, q and r in seconds and report in SI.
     measure_odd : bool
@@ -468,7 +476,7 @@ def simulate_response(
     # load relative to the helicopter: ℓ e_r
     th, la = states[3], states[4]
     rel = ell * np.array([np.sin(th) * np.cos(la), np.sin(th) * np.sin(la), np.cos(th)])
-    tension = np.array([float(nonlinear.forces(sys, states[:, i])[2]) for i in range(states.shape[1])])
+    tension = np.array([nonlinear.tension(sys, states[:, i]) for i in range(states.shape[1])])
 
     fits = {}
     n = t_eval.size if mirror is None else mirror.shape[1]
@@ -506,63 +514,10 @@ def simulate_response(
     res = SimulationResult(
         params=(m, ell, dw, b), perturbation=perturbation, thrust_lag=tau, time=t_eval, states=states,
         helicopter_position=heli, load_position=rel, tension=tension, trim=trim,
-        trim_tension=float(nonlinear.forces(sys, trim)[2]), load_weight=m * sys.gravity,
+        trim_tension=nonlinear.tension(sys, trim), load_weight=m * sys.gravity,
         fits=fits, dominant=dominant, duration=T, method=method, rtol=rtol, atol=atol,
         slack=is_slack, slack_time=slack_time, stop_reason=stop, dimensional=dimensional,
         time_scale=time_scale, length_scale=length_scale, nfev=nfev, warnings=warnings,
     )
     res.verdict = simverdict.judge(res)  # withdraws fits that are no eigenvalue measurements
     return res
-
-
-def history_table(res: SimulationResult) -> tuple[list[str], np.ndarray]:
-    """Column names and values of the time histories in the user's units.
-
-    Nondimensional: time in v/g, speed in trim speeds, lengths in v²/g.
-    Dimensional: seconds, m/s, metres and feet.  Angles in degrees.
-    Tension in load weights (m g).
-    """
-    from .vehicle import FOOT
-
-    ts, ls = res.time_scale, res.length_scale
-    deg = np.degrees
-    s = res.states
-    cols = {}
-    if res.dimensional:
-        cols["time_s"] = res.time * ts
-        cols["speed_m_s"] = s[0] * ls / ts
-    else:
-        cols["time"] = res.time
-        cols["speed"] = s[0]
-    cols["u"] = s[0] / res.trim[0] - 1.0
-    cols["gamma_deg"] = deg(s[1])
-    cols["heading_phi_deg"] = deg(s[2])
-    cols["theta_deg"] = deg(s[3])
-    cols["lambda_deg"] = deg(s[4])
-    rate_unit = "deg_s" if res.dimensional else "deg_per_unit"
-    cols[f"theta_dot_{rate_unit}"] = deg(s[5]) / ts
-    cols[f"lambda_dot_{rate_unit}"] = deg(s[6]) / ts
-    if s.shape[0] > 7:  # thrust lag: the thrust axes' pitch and heading
-        cols["thrust_gamma_T_deg"] = deg(s[7])
-        cols["thrust_psi_T_deg"] = deg(s[8])
-    for axis, row in zip("xyz", res.load_position):
-        if res.dimensional:
-            cols[f"load_{axis}_rel_m"] = row * ls
-            cols[f"load_{axis}_rel_ft"] = row * ls / FOOT
-        else:
-            cols[f"load_{axis}_rel"] = row
-    climb = -(res.helicopter_position[2])
-    if res.dimensional:
-        cols["helicopter_altitude_change_m"] = climb * ls
-        cols["helicopter_altitude_change_ft"] = climb * ls / FOOT
-    else:
-        cols["helicopter_altitude_change"] = climb
-    cols["tension_per_load_weight"] = res.tension / res.load_weight
-    return list(cols), np.column_stack(list(cols.values()))
-
-
-def history_csv(res: SimulationResult) -> str:
-    names, values = history_table(res)
-    lines = [",".join(names)]
-    lines += [",".join(f"{x:.10g}" if math.isfinite(x) else "" for x in row) for row in values]  # no NaN in CSV
-    return "\n".join(lines) + "\n"
