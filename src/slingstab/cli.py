@@ -867,7 +867,7 @@ def simulate(
     """
     p, veh = resolve_point(**point)
     tau = thrust_lag_value(thrust_lag, p, veh)
-    from . import charts, outputs, simulation, timeplot
+    from . import background, outputs, simulation
 
     pert = simulation.parse_perturbations(perturb)
     fmts = _formats(formats) or ("png",)
@@ -875,8 +875,12 @@ def simulate(
     simulation.check_options(duration=duration, method=method.value, rtol=rtol, atol=atol,
                              time_scale=p.unit_time if veh is not None else 1.0)
     outputs.check_directory(out_dir)  # refused before the run, but created only after it succeeded
-    res = simulation.simulate_response(p, pert, duration=duration, method=method.value, rtol=rtol, atol=atol,
-                                       dimensional=veh is not None, thrust_lag=tau)
+    # integrate in a forked child (where a core is idle) while matplotlib loads here for the figure
+    with background.start(simulation.simulate_response, p, pert, duration=duration, method=method.value,
+                          rtol=rtol, atol=atol, dimensional=veh is not None, thrust_lag=tau) as run:
+        from . import charts, timeplot
+
+        res = run.result()
     directory = outputs.ensure_directory(out_dir)
     fig = timeplot.response_figure(res)
     paths = [directory / f"{name}.{fmt}" for fmt in fmts] + [directory / f"{name}.csv"]

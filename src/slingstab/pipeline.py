@@ -15,6 +15,7 @@ import numpy as np
 
 from . import config as cfg
 from . import outputs, sweep
+from .background import busy_cores, jobs_setting  # noqa: F401  (busy_cores: the gate, re-exported)
 from .errors import InputError
 
 REGION_FIELDS = {
@@ -305,7 +306,7 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
     More than one only where it pays and is safe: several charts, all of them
     small grids (large ones use every core in the compiled kernel already),
     more than one idle core (by default: the cores not busy with other work
-    now, see :func:`busy_cores`), and the ``fork`` start method (the workers
+    now, see :func:`slingstab.background.busy_cores`), and the ``fork`` start method (the workers
     inherit the imported libraries instead of importing them again).  ``jobs``
     or ``SLINGSTAB_JOBS`` set the number regardless of the load.
     """
@@ -313,8 +314,7 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
     import os
 
     if jobs is None:
-        env = os.environ.get("SLINGSTAB_JOBS", "").strip()
-        jobs = int(env) if env.isdigit() else None
+        jobs = jobs_setting()
     if jobs is None:
         try:
             jobs = len(os.sched_getaffinity(0))
@@ -329,27 +329,6 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
     if any(grid_size(c) > PARALLEL_MAX_POINTS for c in config.charts):
         return 1
     return jobs
-
-
-def busy_cores(loadavg_file="/proc/loadavg") -> float:
-    """Cores busy with other work now [-].
-
-    Linux: the tasks runnable at this moment (the fourth field of
-    ``/proc/loadavg``) less this process.  The 1-minute load average (as
-    ``make -l`` uses it) lags: it still counts, for a minute, the previous
-    command of a script that runs one command after another, and so would keep
-    an idle machine's second core unused.  Elsewhere: that load average.
-    """
-    import os
-
-    try:
-        with open(loadavg_file, encoding="ascii") as fh:
-            return max(0, int(fh.read().split()[3].split("/")[0]) - 1)
-    except (OSError, ValueError, IndexError):
-        try:
-            return os.getloadavg()[0]
-        except (AttributeError, OSError):  # pragma: no cover - no load average
-            return 0.0
 
 
 def _worker(conn, config, raw, dpi=None):
