@@ -274,3 +274,65 @@ def test_negative_tether_names_the_option_and_the_value():
 def test_config_file_errors_name_the_path_as_given():
     refused(run("validate", "/dev/zero"), "/dev/zero: more than 1 MiB")
     refused(run("validate", ""), "'': cannot read config")
+
+
+# --------------------------------------------------------------------------
+# Red-team findings on the 1.0 speed work (each was an internal error or a false message)
+# --------------------------------------------------------------------------
+def test_case_ii_with_a_thrust_lag_is_neutrally_stable_not_an_internal_error():
+    """D/W = 0 makes the lag quartic's Routh table degenerate; one point must work as a grid does."""
+    import json as _json
+
+    for tau in ("0.5", "inf"):
+        r = run("modes", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "0", "--thrust-lag", tau, "--json")
+        assert r.returncode == 0, r.stderr
+        doc = _json.loads(r.stdout)
+        assert doc["verdict"] == "marginal"
+        pendulum = [e for e in doc["lateral"]["eigenvalues"] if abs(e["imag"]) > 0.1]
+        # Case II: ω = √((1+m̂)/ℓ̂) = √0.75 with any thrust law, undamped
+        assert [abs(e["imag"]) for e in pendulum] == pytest.approx([0.75 ** 0.5] * 2, rel=1e-9)
+
+
+@pytest.mark.parametrize("lag", ["2 foo", "s", "nan", "2 m/m"])
+def test_bad_dimensional_thrust_lag_is_one_line(lag):
+    r = run("modes", "--ch54", "--tether", "200ft", "--thrust-lag", lag)
+    assert r.returncode == 2 and len(r.stderr.splitlines()) == 1, r.stderr
+    assert r.stderr.startswith("slingstab: error: --thrust-lag") and "KeyError" not in r.stderr
+
+
+def test_quoted_zero_drag_weight_with_a_drag_area_is_case_ii(tmp_path):
+    """--ch54 carries a load drag area; --drag-weight 0 quotes Case II, it is not an underflow."""
+    r = run("modes", "--ch54", "--tether", "200ft", "--drag-weight", "0")
+    assert r.returncode == 0, r.stderr
+    r = run("modes", "--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--speed", "100kt",
+            "--tether", "200ft", "--drag-weight", "0", "--helicopter-drag-area", "30ft^2")
+    assert r.returncode == 2 and "outside the paper's scaling: b = (K_H/M)/(K_L/m) is infinite" in r.stderr
+    assert "airspeed" not in r.stderr
+
+
+def test_dpi_too_small_to_draw_text_is_refused_before_anything_is_made(tmp_path):
+    out = tmp_path / "out"
+    r = run("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "--dpi", "5",
+            "--out-dir", out)
+    assert r.returncode == 2 and len(r.stderr.splitlines()) == 1 and "10<=x<=2400" in r.stderr, r.stderr
+    assert not out.exists()
+
+
+def test_the_small_drag_weight_the_case_ii_refusal_suggests_does_simulate(tmp_path):
+    import json as _json
+    import re
+
+    r = run("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "0", "--out-dir", tmp_path)
+    suggested = re.search(r"such as ([0-9.e-]+)", r.stderr).group(1)
+    r = run("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", suggested, "--json",
+            "--out-dir", tmp_path)
+    assert r.returncode == 0, r.stderr
+    doc = _json.loads(r.stdout)
+    assert doc["verdict"]["kind"] == "decays" and doc["relative_error"] < 1e-4
+
+
+def test_integration_budget_message_counts_evaluations(tmp_path):
+    r = run("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "--rtol", "1e-13",
+            "--atol", "1e-20", "--out-dir", tmp_path)
+    assert r.returncode == 2 and len(r.stderr.splitlines()) == 1
+    assert "more than 100,000 evaluations of the equations of motion" in r.stderr

@@ -85,7 +85,7 @@ def test_units_errors_are_located(tmp_path, run_cli):
                     "    speed: {start: 20kt, stop: 200kt}\n")
     code, _, err = run_cli("validate", path)
     assert code == 2
-    assert err.startswith("slingstab: error: v.yaml:5: charts[0].vehicle.helicopter_drag_area: '50kg' is not a area")
+    assert err.startswith("slingstab: error: v.yaml:5: charts[0].vehicle.helicopter_drag_area: '50kg' is not an area")
 
 
 def test_yaml_syntax_error_is_located(tmp_path, run_cli):

@@ -1,4 +1,6 @@
 """The unit table of slingstab.units against pint: same values, same refusals, same messages."""
+import math
+
 import pytest
 
 from slingstab import units
@@ -46,12 +48,15 @@ def test_a_product_by_space_is_not_read_as_one_name():
 
 @pytest.mark.parametrize("text,kind,fragment", [
     ("620ft", "mass", "--x: '620ft' is not a mass (it has dimension [length])"),
-    ("64ft^3", "area", "--x: '64ft^3' is not a area (it has dimension [length] ** 3)"),
+    ("64ft^3", "area", "--x: '64ft^3' is not an area (it has dimension [length] ** 3)"),
     ("2kg", "time", "--x: '2kg' is not a time (it has dimension [mass])"),
     ("620foo", "mass", "--x: cannot read '620foo' as a mass: unknown unit 'foo' (give a number and a unit, e.g. 620slug)"),
     ("620", "mass", "--x: '620' needs a unit of mass, e.g. 620slug"),
-    ("64ft^5", "area", "--x: cannot read '64ft^5' as a area: an exponent must be an integer from -4 to 4"),
+    ("64ft^5", "area", "--x: cannot read '64ft^5' as an area: an exponent must be an integer from -4 to 4"),
     ("100 kt/kt", "speed", "--x: '100 kt/kt' needs a unit of speed, e.g. 100kt"),
+    ("2 foo", "time", "--x: cannot read '2 foo' as a time: unknown unit 'foo' (give a number and a unit, e.g. 2s)"),
+    ("2", "time", "--x: '2' needs a unit of time, e.g. 2s"),
+    ("2 m/m", "time", "--x: '2 m/m' needs a unit of time, e.g. 2s"),
 ])
 def test_refusals_are_pints_one_line_messages(text, kind, fragment):
     with pytest.raises(InputError) as err:
@@ -66,3 +71,10 @@ def test_units_outside_the_table_still_go_through_pint(text, kind):
     value, unit_text = units.split(text)
     assert units._key(units._tokens(unit_text)) not in units.TABLE
     assert units.parse(text, kind, "--x") == pint_si(value, unit_text, kind)
+
+
+def test_every_kind_has_an_example_of_its_own_kind():
+    """The messages' examples ("e.g. 2s") exist for every kind and are quantities of that kind."""
+    assert set(units.EXAMPLES) == set(units.KINDS)
+    for kind, text in units.EXAMPLES.items():
+        assert math.isfinite(units.parse(text, kind, "--x")) and units.parse(text, kind, "--x") > 0

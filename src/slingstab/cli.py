@@ -162,7 +162,8 @@ OutDirOpt = Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="
 FormatOpt = Annotated[Optional[str], typer.Option(
     "--format", metavar="FMT[,FMT]",
     help="Figure formats, comma-separated: png, svg, pdf (default: a chart config's formats, else png).")]
-DpiOpt = Annotated[Optional[int], typer.Option("--dpi", min=1, max=2400, metavar="DPI",
+# below 10 dpi an 8-point label is under one pixel per em, which FreeType refuses to render
+DpiOpt = Annotated[Optional[int], typer.Option("--dpi", min=10, max=2400, metavar="DPI",
                                                help="Raster resolution of PNG figures (default 200).")]
 
 ThrustLagOpt = Annotated[Optional[str], typer.Option(
@@ -196,7 +197,7 @@ def thrust_lag_value(text, p, veh) -> float:
     from . import domain
 
     domain.check("thrust_lag", value, "--thrust-lag" if veh is None else f"--thrust-lag {t} (τ̂ = τ g/v)")
-    return value
+    return value + 0.0  # -0 is 0
 
 
 def _lag_json(tau):

@@ -264,7 +264,7 @@ def _check_params(params):
     if dw == 0:
         raise InputError(
             "D/W = 0 puts the trimmed load straight below the helicopter, where the simulation's spherical "
-            "tether angles are singular; use a small D/W such as 1e-3 (Case II is neutrally stable)"
+            "tether angles are singular; use a small D/W such as 0.01 (Case II is neutrally stable)"
         )
     return m, ell, dw, b
 
@@ -289,8 +289,8 @@ def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, 
     def f(t, y):
         calls[0] += 1
         if calls[0] > MAX_EVALUATIONS:
-            raise InputError(f"the integration needed more than {MAX_EVALUATIONS:,} steps; shorten --duration "
-                             f"or loosen --rtol/--atol")
+            raise InputError(f"the integration needed more than {MAX_EVALUATIONS:,} evaluations of the equations "
+                             f"of motion; shorten --duration, loosen --rtol/--atol or use a smaller --perturb")
         return nonlinear.rhs(t, y[:n], sys, position=True)  # ... and the helicopter's velocity v e_t
 
     def slack(t, y):

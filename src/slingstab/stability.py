@@ -259,6 +259,13 @@ def quartic_verdict(a3, a2, a1, a0, tol3, tol2, tol1, tol0) -> np.ndarray:
     round-off of zero is marginal when nothing else grows (a root at 0 for
     a₀, an imaginary pair for H₃), exactly as for the cubic.
     """
+    args = (a3, a2, a1, a0, tol3, tol2, tol1, tol0)
+    if all(np.ndim(x) == 0 for x in args):  # one point (modes): the masked assignments below need arrays
+        return _quartic_verdict(*(np.atleast_1d(x) for x in args))[0]
+    return _quartic_verdict(*args)
+
+
+def _quartic_verdict(a3, a2, a1, a0, tol3, tol2, tol1, tol0):
     h2 = a3 * a2 - a1
     t2 = np.abs(a3) * tol2 + np.abs(a2) * tol3 + tol1 + _ROUNDOFF * (np.abs(a3 * a2) + np.abs(a1))
     h3 = a1 * h2 - a3 * a3 * a0

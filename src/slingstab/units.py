@@ -233,7 +233,7 @@ def parse(text: str, kind: str, field: str) -> float:
 
 
 def _unreadable(field, shown, kind, exc) -> InputError:
-    return InputError(f"{field}: cannot read {shown!r} as a {kind}: {exc} "
+    return InputError(f"{field}: cannot read {shown!r} as {_a(kind)}: {exc} "
                       f"(give a number and a unit, e.g. {_example(kind)})")
 
 
@@ -273,16 +273,25 @@ def _pint_value(value: float, tokens, kind: str, field: str, shown: str) -> floa
         if q.dimensionless:
             raise InputError(f"{field}: {shown!r} needs a unit of {kind}, e.g. {_example(kind)}")
         if q.dimensionality != ureg.get_dimensionality(dim):
-            raise InputError(f"{field}: {shown!r} is not a {kind} (it has dimension {q.dimensionality})")
+            raise InputError(f"{field}: {shown!r} is not {_a(kind)} (it has dimension {q.dimensionality})")
         return float(q.to(si).magnitude)
     except InputError:
         raise
     except (ArithmeticError, ValueError, TypeError, KeyError, AttributeError) as exc:  # pint's errors among them
         why = ("an offset unit (degC, degF) cannot be multiplied or divided; use K"
                if "offset" in str(exc).lower() else f"{type(exc).__name__}")
-        raise InputError(f"{field}: cannot use {shown!r} as a {kind}: {why}") from None
+        raise InputError(f"{field}: cannot use {shown!r} as {_a(kind)}: {why}") from None
+
+
+#: One value of each kind as people type it, for the messages (every kind of :data:`KINDS`).
+EXAMPLES = {"mass": "620slug", "length": "200ft", "speed": "100kt", "area": "64ft^2",
+            "density": "0.002377slug/ft^3", "acceleration": "9.81m/s^2", "time": "2s"}
+
+
+def _a(kind):
+    """The kind with its article: a mass, an area."""
+    return ("an " if kind[0] in "aeiou" else "a ") + kind
 
 
 def _example(kind):
-    return {"mass": "620slug", "length": "200ft", "speed": "100kt", "area": "64ft^2",
-            "density": "0.002377slug/ft^3", "acceleration": "9.81m/s^2"}[kind]
+    return EXAMPLES[kind]

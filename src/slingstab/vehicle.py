@@ -106,10 +106,13 @@ class Vehicle:
             The airspeed is so extreme that v² or the drag over-/underflows
             floating point (the drag of a real load cannot vanish).
         """
+        if self.drag_weight == 0 and self.helicopter_drag_constant is not None:
+            raise InputError("D/W = 0 with a helicopter drag area is outside the paper's scaling: b = (K_H/M)/(K_L/m) "
+                             "is infinite; leave out --helicopter-drag-area (b = 1) or give a small D/W")
         try:
             dw = self.drag_weight_used
-            if dw == 0 and self.load_drag_area > 0:  # ½ρv²C_DS underflowed: not Case II
-                raise ZeroDivisionError
+            if dw == 0 and math.isnan(self.drag_weight) and self.load_drag_area > 0:
+                raise ZeroDivisionError  # ½ρv²C_DS underflowed: not Case II (a quoted D/W = 0 is)
             return scaling.nondimensionalize(
                 self.helicopter_mass,
                 self.load_mass,
