@@ -247,6 +247,19 @@ def _check_point(p, dimensional):
         domain.check(name, value, where)
 
 
+def _freeze_imports() -> None:
+    """Move everything imported so far out of the garbage collector's generations (``gc.freeze``).
+
+    The modules of matplotlib and friends live as long as the process; while they sit in the
+    generations, every full collection during drawing scans them again (~0.1 s of a
+    figure command).  Only the CLI does this, once its imports are done: a library user's heap is
+    left alone.  It also keeps forked workers from writing to the pages they share.
+    """
+    import gc
+
+    gc.freeze()
+
+
 def _status(quiet, *lines):
     """Status for people: stderr, unless ``-q``."""
     if not quiet:
@@ -643,8 +656,9 @@ def chart(
 
     The paths written go to stdout, one per line.
     """
-    from . import outputs, pipeline
+    from . import charts, outputs, pipeline  # noqa: F401  (charts: matplotlib, loaded before the heap is frozen)
 
+    _freeze_imports()
     fmts = _formats(formats)
     conf, raw = _load_config(config)  # validates every chart before anything is computed or written
     pipeline.check_sizes(conf)  # every refusal before the first status line or directory
@@ -881,6 +895,7 @@ def simulate(
                           rtol=rtol, atol=atol, dimensional=veh is not None, thrust_lag=tau) as run:
         from . import charts, timeplot
 
+        _freeze_imports()
         res = run.result()
     directory = outputs.ensure_directory(out_dir)
     fig = timeplot.response_figure(res)
