@@ -235,7 +235,7 @@ def test_integration_work_is_bounded(monkeypatch):
     from slingstab.errors import InputError
 
     monkeypatch.setattr(simulation, "MAX_EVALUATIONS", 100)  # this run needs about 650
-    with pytest.raises(InputError, match="more than 100 steps"):
+    with pytest.raises(InputError, match="more than 100 evaluations of the equations of motion"):
         simulation.simulate_response(model.Nondimensional(0.5, 2.0, 1.0, 1.0), {"delta": 1e-3})
 
 
