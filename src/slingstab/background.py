@@ -125,7 +125,7 @@ def start(fn, *args, **kwargs) -> Deferred:
             try:
                 data = pickle.dumps((True, fn(*args, **kwargs)), protocol=pickle.HIGHEST_PROTOCOL)
             except Exception as exc:  # noqa: BLE001 -- every failure goes to the parent, to be reported there
-                data = pickle.dumps((False, _portable(exc)), protocol=pickle.HIGHEST_PROTOCOL)
+                data = pickle.dumps((False, portable(exc)), protocol=pickle.HIGHEST_PROTOCOL)
             with os.fdopen(write, "wb") as fh:
                 fh.write(data)
         except BaseException:  # noqa: BLE001 -- e.g. the parent is gone (EPIPE); it reports, not us
@@ -136,8 +136,8 @@ def start(fn, *args, **kwargs) -> Deferred:
     return Deferred(fn, args, kwargs, pid=pid, fd=read)
 
 
-def _portable(exc):
-    """``exc`` if it survives pickling, else a RuntimeError saying what it was."""
+def portable(exc):
+    """``exc`` if it survives pickling (to cross to the parent), else a RuntimeError saying what it was."""
     try:
         pickle.loads(pickle.dumps(exc))
         return exc

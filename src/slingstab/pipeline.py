@@ -15,7 +15,7 @@ import numpy as np
 
 from . import config as cfg
 from . import outputs, sweep
-from .background import busy_cores, jobs_setting  # noqa: F401  (busy_cores: the gate, re-exported)
+from .background import busy_cores, jobs_setting, portable  # noqa: F401  (busy_cores: the gate, re-exported)
 from .errors import InputError
 
 REGION_FIELDS = {
@@ -344,19 +344,8 @@ def _worker(conn, config, raw, dpi=None):
         try:
             conn.send((i, _render(config, raw, i, dpi), None))
         except BaseException as exc:  # noqa: B036 -- every failure goes back to the parent to be reported
-            conn.send((i, None, _portable(exc)))
+            conn.send((i, None, portable(exc)))
     conn.close()
-
-
-def _portable(exc):
-    """``exc`` if it survives pickling (to cross to the parent), else a RuntimeError saying what it was."""
-    import pickle
-
-    try:
-        pickle.loads(pickle.dumps(exc))
-        return exc
-    except Exception:  # noqa: BLE001
-        return RuntimeError(f"{type(exc).__name__}: {exc}")
 
 
 def _render(config, raw, i, dpi=None):
