@@ -860,7 +860,9 @@ def simulate(
     duration: Annotated[Optional[float], typer.Option(
         "--duration", metavar="TIME",
         help="Length of the run [v/g, or s with dimensional inputs]; default from the modes.")] = None,
-    method: Annotated[Method, typer.Option("--method", help="solve_ivp integration method.")] = Method.DOP853,
+    method: Annotated[Method, typer.Option("--method", help=(
+        "Integration method: DOP853 by slingstab.ode (SciPy's steps, without importing scipy.integrate), "
+        "the others by scipy.integrate.solve_ivp."))] = Method.DOP853,
     rtol: Annotated[float, typer.Option("--rtol", metavar="NUMBER", help="Relative tolerance of the integrator.")
                     ] = 1e-10,
     atol: Annotated[float, typer.Option("--atol", metavar="NUMBER", help="Absolute tolerance of the integrator.")
