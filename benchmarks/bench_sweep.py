@@ -137,13 +137,18 @@ def main():
 
     t_eig = best_of(lambda: stability.eig_verdicts(*mesh), max(1, rep // 2))
     t_np = best_of(lambda: stability.hurwitz_verdicts(*mesh), rep)
+    # the closed form on the tensor grid, ℓ̂-independent work hoisted (the sweep's numpy engine)
+    grid = [np.empty_like(lon) for _ in range(3)]
+    t_grid = best_of(lambda: stability.grid_verdicts(*axes, out=grid), rep * 4)
     if fast is not None:
         fast(*axes, out=(lon, lat, both))  # compile or load from cache
         t_fast = best_of(lambda: fast(*axes, out=(lon, lat, both)), rep * 4)
-    else:  # without numba the sweep's fastest engine is the numpy closed form
-        t_fast = t_np
-        lon, lat, both = (np.ascontiguousarray(np.moveaxis(v, (2, 3), (0, 1))).astype(np.uint8)
-                          for v in stability.verdicts(*mesh))
+        assert all(np.array_equal(g, a) for g, a in zip(grid, (lon, lat, both)))
+    else:  # without numba the sweep's fastest engine is the numpy tensor-grid closed form
+        t_fast = t_grid
+        lon, lat, both = grid
+        flat = (np.ascontiguousarray(np.moveaxis(v, (2, 3), (0, 1))) for v in stability.verdicts(*mesh))
+        assert all(np.array_equal(f, a) for f, a in zip(flat, grid))  # same verdicts as the flat closed form
     lib = build_reference()
     ref = [np.empty_like(lon) for _ in range(3)]
     t_c = best_of(lambda: reference_classify(lib, axes, *ref), rep * 4) if lib else float("nan")
@@ -158,8 +163,9 @@ def main():
         fast(*axes, out=(lon, lat, both), thrust_lag=1.0)
         t_fast_lag = best_of(lambda: fast(*axes, out=(lon, lat, both), thrust_lag=1.0), rep * 4)
         t_fast_inf = best_of(lambda: fast(*axes, out=(lon, lat, both), thrust_lag=np.inf), rep * 4)
-    else:
+    else:  # τ̂ > 0 stays on the flat numpy closed form: its ratio is to that engine's τ̂ = 0
         t_fast_lag, t_fast_inf = t_np_lag, t_np_inf
+    t_lag_base = t_fast if fast is not None else t_np_paper
 
     s4, peak = sweep_4d(30 if args.quick else 100, "compiled" if fast is not None else "auto")
     res = {
@@ -169,6 +175,8 @@ def main():
         "points": n,
         "eig_points_per_s": n / t_eig,
         "numpy_closed_form_points_per_s": n / t_np,
+        "numpy_grid_points_per_s": n / t_grid,
+        "numpy_grid_ns_per_point": 1e9 * t_grid / n,
         "fast_points_per_s": n / t_fast,
         "compiled_points_per_s": n / t_c,
         "fast_over_eig": t_eig / t_fast,
@@ -177,8 +185,8 @@ def main():
         "compiled_ns_per_point": 1e9 * t_c / n,
         "lag_numpy_time_over_paper": t_np_lag / t_np_paper,
         "lag_inf_numpy_time_over_paper": t_np_inf / t_np_paper,
-        "lag_fast_time_over_paper": t_fast_lag / t_fast,
-        "lag_inf_fast_time_over_paper": t_fast_inf / t_fast,
+        "lag_fast_time_over_paper": t_fast_lag / t_lag_base,
+        "lag_inf_fast_time_over_paper": t_fast_inf / t_lag_base,
         "sweep_4d_points": (30 if args.quick else 100) ** 4,
         "sweep_4d_seconds": s4,
         "sweep_4d_peak_mib": peak,
@@ -197,8 +205,8 @@ def main():
     rows = [
         ("numpy.linalg.eigvals (batched, deflated)", res["eig_points_per_s"]),
         ("numpy closed form (Routh-Hurwitz)", res["numpy_closed_form_points_per_s"]),
-        ("slingstab compiled grid kernel" if res["numba"] else "slingstab fastest engine (numpy, no numba)",
-         res["fast_points_per_s"]),
+        ("numpy closed form, tensor grid (hoisted)", res["numpy_grid_points_per_s"]),
+    ] + ([("slingstab compiled grid kernel", res["fast_points_per_s"])] if res["numba"] else []) + [
         ("C scalar loop, gcc -O2 (reference)", res["compiled_points_per_s"]),
     ]
     for name, pps in rows:
@@ -207,7 +215,7 @@ def main():
           f"fast time / compiled time: {res['fast_time_over_compiled_time']:.2f} (target <= 5)")
     print(f"thrust lag τ̂ = 1 / inf, time over τ̂ = 0 (target <= 3): numpy closed form "
           f"{res['lag_numpy_time_over_paper']:.2f} / {res['lag_inf_numpy_time_over_paper']:.2f}, "
-          f"{'compiled kernel' if res['numba'] else 'fastest engine (numpy)'} "
+          f"{'compiled kernel' if res['numba'] else 'fastest lag engine (numpy closed form, flat)'} "
           f"{res['lag_fast_time_over_paper']:.2f} / {res['lag_inf_fast_time_over_paper']:.2f}")
     print(f"4-D sweep of {res['sweep_4d_points']:.0e} points: {s4:.2f} s, peak {peak:.0f} MiB")
     print(f"slingstab --help: {res['help_seconds']:.3f} s   critical-length --ch54: {res['ch54_seconds']:.3f} s")

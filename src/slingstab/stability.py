@@ -24,6 +24,8 @@ Two engines give the same verdicts:
 """
 from __future__ import annotations
 
+import functools
+import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -186,6 +188,282 @@ def _paper_bands(m, l, t, b):
 
 
 ENGINES = {"hurwitz": hurwitz_verdicts, "eig": eig_verdicts}
+
+
+# --------------------------------------------------------------------------
+# Closed form on a tensor grid: ℓ̂-independent work hoisted, ℓ̂ in blocks
+# --------------------------------------------------------------------------
+#: Grid points per block of :func:`grid_verdicts`: the ~90 ufunc calls a block costs (about
+#: 1 µs each) are amortized, the buffers stay in the L2/L3 caches (measured best on 2-core EPYC).
+GRID_BLOCK = 32768
+# 0-d operands: a ufunc converts a Python scalar on every call (half a microsecond, ~90 calls a block)
+_F0, _F4, _F27, _FR = (np.asarray(x) for x in (0.0, 4.0, 27.0, _ROUNDOFF))
+_U0, _U1, _U4, _U_GROWS = (np.asarray(x, dtype=np.uint8) for x in (0, 1, MARGINAL, STATIC | DYNAMIC))
+
+
+def _grid_rows(m, t, b):
+    """ℓ̂-independent parts of the deflated polynomials and bands, one row per (D/W, b, m̂).
+
+    Same operations in the same order as :func:`slingstab.kernels._grid_body`
+    (so the same floats); the ℓ̂ stiffness is w² = k/ℓ̂.  Shapes (n_rows, 1).
+    """
+    t, b, m = (x.reshape(-1, 1) for x in np.meshgrid(t, b, m, indexing="ij"))
+    c = 1.0 / np.sqrt(1.0 + t * t)
+    s = t * c
+    s2, c2, t2 = s * s, c * c, t * t
+    opm = 1.0 + m
+    a2 = 2.0 * t * (b + m * (s2 + b * c2)) / opm - m * t + t * (1.0 + c2)
+    g0 = 2.0 * t / opm
+    c1 = t * (1.0 - m)
+    R = _ROUNDOFF
+    return {
+        "k": opm / c, "k1": (s2 * (4.0 * b * opm - 2.0 * b * t2 * (m - 1.0) - m * (3.0 - t2)) - 3.0 * m * m * t2) / opm,
+        "g0": g0, "Rg0": R * g0, "bm": b + m, "k0": m * s2 * (1.0 + b * t2) + m * m * t2, "a2": a2,
+        "abs_a2": np.abs(a2), "a2_18": 18.0 * a2, "a2_4": 4.0 * a2 * a2 * a2, "a2a2": a2 * a2,
+        "tol2": R * (2.0 * t * (b + m * (s2 + b * c2)) / opm + m * t + t * (1.0 + c2)),
+        "t1": (s2 * (4.0 * b * opm + 2.0 * b * t2 * np.abs(m - 1.0) + m * (3.0 + t2)) + 3.0 * m * m * t2) / opm,
+        "c1c1": c1 * c1, "c1c1_4": 0.25 * (c1 * c1), "quarter_exact": 4.0 * (0.25 * (c1 * c1)) == c1 * c1,
+        "mt2": m * t2,
+        # row-constant signs: sign(a₂, tol₂) < 0 and the lateral c₁ = tan θe (1 - m̂) against its band
+        "a2neg": a2 < -(R * (2.0 * t * (b + m * (s2 + b * c2)) / opm + m * t + t * (1.0 + c2))),
+        "c1neg": c1 < -(R * t * (1.0 + m)), "c1zero": ~((c1 > R * t * (1.0 + m)) | (c1 < -(R * t * (1.0 + m)))),
+    }
+
+
+class _GridBuffers:
+    """Preallocated work arrays of one block, shape (rows, n_ℓ̂): no allocation per block."""
+
+    FLOATS = ("w2", "a1", "bw", "a0", "tol0", "ntol", "tol1", "h", "th", "x", "y", "disc")
+    BOOLS = ("p", "n", "z0", "n0", "rneg", "nh", "zh", "cplx", "st", "dy", "mg")
+
+    def __init__(self, rows, n_l):
+        for name in self.FLOATS:
+            setattr(self, name, np.empty((rows, n_l)))
+        for name in self.BOOLS:  # zeros: rows a pass leaves alone must still hold real booleans (0/1 bytes)
+            setattr(self, name, np.zeros((rows, n_l), dtype=bool))
+        self.u8 = np.empty((rows, n_l), dtype=np.uint8)
+        self.u8b = np.empty((rows, n_l), dtype=np.uint8)
+        self.row = np.empty(rows, dtype=bool)
+
+    def view(self, rows):
+        """The first ``rows`` rows of every buffer (the last, shorter block)."""
+        out = object.__new__(_GridBuffers)
+        for name in self.FLOATS + self.BOOLS + ("u8", "u8b", "row"):
+            setattr(out, name, getattr(self, name)[:rows])
+        return out
+
+
+def _sign_into(x, tol, w, pos, neg):
+    """pos = x > tol, neg = x < -tol (the kernels' ``_sign``), in place; ``w.ntol`` is scratch."""
+    np.greater(x, tol, out=pos)
+    np.negative(tol, out=w.ntol)
+    np.less(x, w.ntol, out=neg)
+
+
+def _neither_into(pos, neg, out):
+    """out = not (pos or neg).
+
+    Booleans here are combined with the logical ufuncs only: numpy 1.24's comparisons of boolean
+    arrays (``==``, ``>``, ``>=``) can store bytes other than 0 and 1 (254 for True), which the
+    uint8 views that assemble the codes would read as verdicts (README, "Library findings").
+    """
+    np.logical_or(pos, neg, out=out)
+    np.logical_not(out, out=out)
+
+
+def _codes_into(st, dy, mg, w, out):
+    """out = STATIC·st + DYNAMIC·dy + MARGINAL·mg as uint8, where mg counts only if st, dy are both False."""
+    np.logical_or(st, dy, out=w.p)
+    np.logical_not(w.p, out=w.p)
+    np.logical_and(mg, w.p, out=mg)  # marginal only when nothing grows
+    np.add(dy.view(np.uint8), dy.view(np.uint8), out=w.u8)  # DYNAMIC = 2
+    np.bitwise_or(st.view(np.uint8), w.u8, out=out)
+    np.multiply(mg.view(np.uint8), _U4, out=w.u8)
+    np.bitwise_or(out, w.u8, out=out)
+
+
+def _grid_cubic_block(r, inv_l, w, out):
+    """Longitudinal verdicts of one block (:func:`cubic_verdict` with the kernel's floats)."""
+    np.multiply(r["k"], inv_l, out=w.w2)
+    np.add(w.w2, r["k1"], out=w.a1)
+    np.multiply(r["bm"], w.w2, out=w.bw)
+    np.subtract(w.bw, r["k0"], out=w.x)
+    np.multiply(r["g0"], w.x, out=w.a0)
+    np.add(w.bw, r["k0"], out=w.x)
+    np.multiply(r["Rg0"], w.x, out=w.tol0)
+    _sign_into(w.a0, w.tol0, w, w.p, w.n0)
+    _neither_into(w.p, w.n0, w.z0)  # neither > tol nor < -tol
+    np.add(w.w2, r["t1"], out=w.x)
+    np.multiply(_FR, w.x, out=w.tol1)
+    np.negative(w.tol1, out=w.ntol)
+    np.less(w.a1, w.ntol, out=w.rneg)
+    np.logical_or(w.rneg, r["a2neg"], out=w.rneg)
+    # Hurwitz determinant a₂a₁ - a₀ and its band |a₂|tol₁ + |a₁|tol₂ + tol₀
+    np.multiply(r["a2"], w.a1, out=w.h)
+    np.subtract(w.h, w.a0, out=w.h)
+    np.multiply(r["abs_a2"], w.tol1, out=w.th)
+    np.absolute(w.a1, out=w.x)
+    np.multiply(w.x, r["tol2"], out=w.x)
+    np.add(w.th, w.x, out=w.th)
+    np.add(w.th, w.tol0, out=w.th)
+    _sign_into(w.h, w.th, w, w.p, w.nh)
+    _neither_into(w.p, w.nh, w.zh)
+    _grid_complex_into(r, w)
+    np.logical_not(w.cplx, out=w.st)
+    np.logical_and(w.rneg, w.st, out=w.st)  # three real roots, one of a₂, a₁ < 0
+    np.logical_or(w.st, w.n0, out=w.st)
+    np.logical_and(w.cplx, w.nh, out=w.dy)
+    np.logical_and(w.cplx, w.zh, out=w.mg)
+    np.logical_or(w.mg, w.z0, out=w.mg)
+    _codes_into(w.st, w.dy, w.mg, w, out)
+
+
+def _grid_complex_into(r, w):
+    """w.cplx = discriminant < 0, on the rows where it can matter (elsewhere left as is).
+
+    The pair's kind decides only where a₁ or a₂ is negative or the Hurwitz
+    determinant is not positive (``w.p`` = H > band on entry); on the benchmark's
+    grid a quarter of the (D/W, b, m̂) rows, so those rows are gathered first.
+    """
+    np.logical_not(w.p, out=w.mg)
+    np.logical_or(w.rneg, w.mg, out=w.mg)  # rneg or not H > band (mg is scratch here)
+    np.any(w.mg, axis=1, out=w.row)
+    sel = np.flatnonzero(w.row)
+    if sel.size > 0.6 * w.row.size:
+        _discriminant_into(r["a2_18"], r["a2_4"], r["a2a2"], w.a1, w.a0, w.x, w.y, w.disc)
+        np.less(w.disc, _F0, out=w.cplx)
+    elif sel.size:
+        k = sel.size  # the band buffers (bw, tol0, tol1, th, h) are free by now
+        a1, a0 = np.take(w.a1, sel, axis=0, out=w.bw[:k]), np.take(w.a0, sel, axis=0, out=w.tol0[:k])
+        d = _discriminant_into(r["a2_18"][sel], r["a2_4"][sel], r["a2a2"][sel], a1, a0, w.tol1[:k], w.th[:k],
+                               w.h[:k])
+        w.cplx[sel] = d < _F0
+
+
+def _discriminant_into(a2_18, a2_4, a2a2, a1, a0, x, y, d):
+    """d = 18a₂a₁a₀ - 4a₂³a₀ + a₂²a₁² - 4a₁³ - 27a₀², term by term as the kernel rounds it; returns d.
+
+    ``a2_18``, ``a2_4``, ``a2a2`` are the row constants 18a₂, 4a₂³, a₂²; x, y scratch.
+    """
+    np.multiply(a2_18, a1, out=d)
+    np.multiply(d, a0, out=d)
+    np.multiply(a2_4, a0, out=x)
+    np.subtract(d, x, out=d)
+    np.multiply(a2a2, a1, out=x)
+    np.multiply(x, a1, out=x)
+    np.add(d, x, out=d)
+    np.multiply(_F4, a1, out=x)
+    np.multiply(x, a1, out=x)
+    np.multiply(x, a1, out=x)
+    np.subtract(d, x, out=d)
+    np.multiply(_F27, a0, out=y)
+    np.multiply(y, a0, out=y)
+    np.subtract(d, y, out=d)
+    return d
+
+
+def _grid_quadratic_block(r, w, out):
+    """Lateral verdicts of one block (:func:`quadratic_verdict`); needs ``w.w2`` from the cubic.
+
+    With c₁'s sign fixed per row the quadratic's verdict is short: c₁ < 0 gives
+    STATIC + (complex roots), else STATIC·(c₀ < 0) + MARGINAL·(c₀ ≈ 0, or complex
+    roots with c₁ ≈ 0) (complex roots need c₀ > 0).
+    """
+    np.subtract(w.w2, r["mt2"], out=w.a1)  # c₀ (a₁'s buffer is free now)
+    np.add(w.w2, r["mt2"], out=w.x)
+    np.multiply(_FR, w.x, out=w.tol0)
+    _sign_into(w.a1, w.tol0, w, w.p, w.n0)
+    _neither_into(w.p, w.n0, w.z0)
+    if r["quarter_exact"].all():  # c₁² < 4c₀ exactly as c₁²/4 < c₀: one pass fewer
+        np.less(r["c1c1_4"], w.a1, out=w.cplx)
+    else:
+        np.multiply(_F4, w.a1, out=w.x)
+        np.less(r["c1c1"], w.x, out=w.cplx)
+    np.logical_and(w.cplx, r["c1zero"], out=w.mg)
+    np.logical_or(w.mg, w.z0, out=w.mg)
+    np.multiply(w.mg.view(np.uint8), _U4, out=out)
+    np.bitwise_or(out, w.n0.view(np.uint8), out=out)
+    np.add(w.cplx.view(np.uint8), _U1, out=w.u8)  # the rows with c₁ < 0
+    np.copyto(out, w.u8, where=r["c1neg"])
+
+
+def _combine_into(lon, lat, w, out):
+    """out = :func:`combine` (lon, lat): the growing flags, else the marginal one."""
+    np.bitwise_or(lon, lat, out=out)
+    np.bitwise_and(out, _U_GROWS, out=w.u8)
+    np.equal(w.u8, _U0, out=w.p)
+    np.multiply(w.p.view(np.uint8), _U4, out=w.u8b)  # MARGINAL where nothing grows, else 0
+    np.bitwise_or(w.u8, w.u8b, out=w.u8b)
+    np.bitwise_and(out, w.u8b, out=out)
+
+
+def grid_verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0, out=None, block=GRID_BLOCK, threads=1):
+    """Closed-form verdicts on the tensor grid of four 1-D axes, ℓ̂-independent work hoisted.
+
+    The numpy counterpart of :func:`slingstab.kernels.classify_grid` (τ̂ = 0):
+    per (D/W, b, m̂) the polynomial parts and bands that do not depend on ℓ̂
+    are computed once (:func:`_grid_rows`), then the ℓ̂-dependent tests run in
+    blocks of about ``block`` points through preallocated buffers.  The floats
+    are the kernel's, so the verdicts are the kernel's (and those of
+    :func:`hurwitz_verdicts` on the meshgrid).
+
+    Parameters
+    ----------
+    mass_ratio, length, drag_weight, ballistic_ratio : array_like, 1-D
+        Axis values of m̂, ℓ̂, D/W, b [-] (length-1 axes for fixed values).
+    out : tuple of three uint8 arrays, shape (n_D/W, n_b, n_m̂, n_ℓ̂), optional
+        Where to write (longitudinal, lateral, combined); C-contiguous, or at least
+        viewable as (rows, n_ℓ̂) without a copy (else ValueError).
+    block : int
+        Points per block (rounded to whole ℓ̂ rows).
+    threads : int or None
+        Threads sharing the blocks (numpy releases the GIL in its loops); None: one
+        per core.  Default 1: a second thread was slower on this project's 2 busy
+        cores.  The result does not depend on it.
+
+    Returns
+    -------
+    longitudinal, lateral, combined : ndarray of uint8, shape (n_m̂, n_ℓ̂, n_D/W, n_b)
+        Views in the argument order (stored with ℓ̂ innermost), as the kernel's.
+    """
+    m, l, t, b = (np.ascontiguousarray(np.atleast_1d(np.asarray(a, dtype=float))) for a in
+                  (mass_ratio, length, drag_weight, ballistic_ratio))
+    shape = (t.size, b.size, m.size, l.size)
+    if out is None:
+        out = tuple(np.empty(shape, np.uint8) for _ in range(3))
+    flat = [a.reshape(-1, l.size) for a in out]
+    if not all(np.may_share_memory(f, a) for f, a in zip(flat, out)):  # reshape copied: results would be lost
+        raise ValueError("grid_verdicts: out must be viewable as (rows, n_ℓ̂) without a copy (C-contiguous)")
+    rows = _grid_rows(m, t, b)
+    n_rows, step = flat[0].shape[0], max(1, int(block) // l.size)
+    starts = range(0, n_rows, step)
+    n_threads = (os.cpu_count() or 1) if threads is None else int(threads)
+    n_threads = max(1, min(len(starts), n_threads))
+    job = functools.partial(_grid_blocks, rows, (1.0 / l)[None, :], flat, step)
+    if n_threads == 1:
+        job(starts)
+    else:
+        import concurrent.futures  # only with threads: the point commands import this module too
+
+        with concurrent.futures.ThreadPoolExecutor(n_threads) as pool:
+            for done in [pool.submit(job, starts[i::n_threads]) for i in range(n_threads)]:
+                done.result()  # re-raises a worker's exception
+    return tuple(a.transpose(2, 3, 0, 1) for a in out)
+
+
+def _grid_blocks(rows, inv_l, flat, step, starts):
+    """Classify the blocks of rows starting at ``starts`` (one thread's share) into ``flat``."""
+    n_rows, n_l = flat[0].shape
+    buffers = _GridBuffers(min(step, n_rows), n_l)
+    with np.errstate(all="ignore"):  # per thread: numpy's error state is thread-local
+        for start in starts:
+            stop = min(start + step, n_rows)
+            w = buffers if stop - start == buffers.w2.shape[0] else buffers.view(stop - start)
+            r = {k: v[start:stop] for k, v in rows.items()}
+            lon, lat, both = (a[start:stop] for a in flat)
+            _grid_cubic_block(r, inv_l, w, lon)
+            _grid_quadratic_block(r, w, lat)
+            _combine_into(lon, lat, w, both)
 
 
 # --------------------------------------------------------------------------

@@ -288,14 +288,16 @@ def sweep_response(
         Continuous fields to return too, see :data:`FIELDS`.
     engine : {"auto", "compiled", "hurwitz", "eig"}
         ``"compiled"``: the numba grid kernel (:mod:`slingstab.kernels`);
-        ``"hurwitz"``, ``"eig"``: :func:`slingstab.stability.verdicts`;
+        ``"hurwitz"``, ``"eig"``: :func:`slingstab.stability.verdicts` (``"hurwitz"``
+        without fields at τ̂ = 0: :func:`slingstab.stability.grid_verdicts`, one D/W slice
+        at a time);
         ``"auto"``: compiled for grids of at least :data:`COMPILED_THRESHOLD`
         points when numba is installed, else hurwitz.  All give the same verdicts.
     chunk_size : int
         Points evaluated at once by the numpy engines (bounds the memory of
         the batched linear algebra, not of the result).
     progress : callable(done, total), optional
-        Called after each chunk.
+        Called after each chunk (each D/W slice on the tensor-grid paths).
     memory_limit : int, optional
         Bytes the result may take; default half the physical memory.
 
@@ -318,7 +320,10 @@ def sweep_response(
     check_size(total, len(fields), memory_limit)
     engine = _resolve_engine(engine, total)
     if engine == "compiled" and not fields:
-        return _compiled_grid(axes, shape, progress)
+        return _tensor_grid(axes, shape, progress, _compiled_slice)
+    if engine == "hurwitz" and not fields and not np.any(axes.get("thrust_lag", 0.0)):
+        # verdicts only at τ̂ = 0: the closed form with the ℓ̂-independent work hoisted (same verdicts)
+        return _tensor_grid(axes, shape, progress, _numpy_slice)
     lon = np.empty(total, dtype=np.uint8)
     lat = np.empty(total, dtype=np.uint8)
     out_fields = {f: np.empty(total) for f in fields}
@@ -349,10 +354,22 @@ def sweep_response(
     )
 
 
-def _compiled_grid(axes, shape, progress):
-    """Verdicts only, by the compiled kernel, one (τ̂, D/W) slice at a time."""
+def _compiled_slice(m, l, t, b, out, thrust_lag):
     from . import kernels
 
+    kernels.classify_grid(m, l, t, b, out=out, thrust_lag=thrust_lag)
+
+
+def _numpy_slice(m, l, t, b, out, thrust_lag):
+    stability.grid_verdicts(m, l, t, b, out=out)  # τ̂ = 0 only: sweep_response checks
+
+
+def _tensor_grid(axes, shape, progress, classify):
+    """Verdicts only, by a tensor-grid classifier, one (τ̂, D/W) slice at a time.
+
+    ``classify(m, l, t, b, out, thrust_lag)`` fills ``out`` (three uint8 arrays,
+    shape (1, n_b, n_m̂, n_ℓ̂)) as :func:`slingstab.kernels.classify_grid` does.
+    """
     n_m, n_l, n_t, n_b = shape[:4]
     tau = axes.get("thrust_lag", np.zeros(1))
     n_k = tau.size
@@ -362,8 +379,7 @@ def _compiled_grid(axes, shape, progress):
     per_slice = n_b * n_m * n_l
     for ik in range(n_k):
         for it in range(n_t):
-            kernels.classify_grid(m, l, t[it:it + 1], b, out=tuple(a[ik, it:it + 1] for a in out),
-                                  thrust_lag=float(tau[ik]))
+            classify(m, l, t[it:it + 1], b, tuple(a[ik, it:it + 1] for a in out), float(tau[ik]))
             if progress is not None:
                 progress((ik * n_t + it + 1) * per_slice, n_k * n_t * per_slice)
     lon, lat, both = (a.transpose(3, 4, 1, 2, 0) for a in out)

@@ -1,0 +1,130 @@
+"""stability.grid_verdicts (numpy, ℓ̂-independent work hoisted) against the flat closed form and the kernel.
+
+Not timed: the benchmark measures speed.  These tests run with or without numba.
+"""
+import numpy as np
+import pytest
+
+from slingstab import analytic, kernels, stability, sweep
+
+
+def _reference(ax):
+    """The kernel's verdicts, stored (n_D/W, n_b, n_m̂, n_ℓ̂): compiled, or its body as plain Python."""
+    m, l, t, b = (np.asarray(a, dtype=float) for a in ax)
+    out = tuple(np.empty((t.size, b.size, m.size, l.size), np.uint8) for _ in range(3))
+    if kernels.available():
+        kernels.classify_grid(m, l, t, b, out=out)
+    else:  # without numba the body's helpers are plain functions
+        kernels._grid_body(m, l, t, b, *out)
+    return tuple(a.transpose(2, 3, 0, 1) for a in out)
+
+
+def _edge_axes():
+    """D/W = 0 and tiny, b ≠ 1, m̂ at and around 1 and 1 + cos²θe, ℓ̂ at and around the critical lengths."""
+    t = np.array([0.0, 1e-8, 0.05, 0.4, 1.0, 3.0])
+    b = np.array([0.05, 1.0, 3.0])
+    mc = np.asarray(analytic.critical_mass_ratio_longitudinal(t[1:]))  # 1 + cos²θe
+    near = lambda x: np.concatenate([x, np.nextafter(x, 0), np.nextafter(x, np.inf), x * (1 - 1e-12),  # noqa: E731
+                                     x * (1 + 1e-12), x * (1 - 1e-9), x * (1 + 1e-9)])
+    m = np.unique(np.concatenate([[0.3, 2.5], near(np.array([1.0])), near(mc)]))
+    mm, tt, bb = (x.ravel() for x in np.meshgrid(m[::4], t[2:], b, indexing="ij"))
+    lc = np.concatenate([analytic.critical_length(mm, tt), analytic.critical_length_longitudinal(mm, tt, bb)])
+    l = np.unique(np.concatenate([np.geomspace(0.05, 100, 9), near(lc[::7])]))
+    return [m, l, t, b]
+
+
+def test_edge_grid_equals_the_flat_closed_form_and_the_kernel():
+    ax = _edge_axes()
+    lon, lat, both = stability.grid_verdicts(*ax)
+    h_lon, h_lat = stability.hurwitz_verdicts(*np.meshgrid(*ax, indexing="ij"))
+    np.testing.assert_array_equal(lon, h_lon)
+    np.testing.assert_array_equal(lat, h_lat)
+    np.testing.assert_array_equal(both, stability.combine(h_lon, h_lat))
+    for got, ref in zip((lon, lat, both), _reference(ax)):
+        np.testing.assert_array_equal(got, ref)
+    # the grid does reach the boundaries: every verdict kind shows up
+    assert {stability.STABLE, stability.STATIC, stability.DYNAMIC, stability.MARGINAL} <= set(np.unique(both))
+    assert stability.MARGINAL in lon[:, :, 0] and stability.MARGINAL in lat[:, :, 0]  # D/W = 0: Case II
+
+
+def test_blocks_threads_and_out_do_not_change_the_verdicts():
+    ax = _edge_axes()
+    ref = stability.grid_verdicts(*ax)
+    shape = (ax[2].size, ax[3].size, ax[0].size, ax[1].size)
+    for block, threads in ((1, 1), (1, 2), (7 * ax[1].size, 2), (10**9, 1)):
+        out = tuple(np.full(shape, 255, np.uint8) for _ in range(3))
+        got = stability.grid_verdicts(*ax, out=out, block=block, threads=threads)
+        for g, r in zip(got, ref):
+            np.testing.assert_array_equal(g, r)
+        assert all(np.shares_memory(g, o) for g, o in zip(got, out))
+
+
+def test_out_must_be_contiguous():
+    ax = [np.array([0.5, 2.0]), np.geomspace(0.1, 10, 4), np.array([0.3]), np.array([1.0, 2.0])]
+    out = tuple(np.empty((1, 2, 2, 4), np.uint8).transpose(0, 2, 1, 3) for _ in range(3))  # b, m̂ swapped
+    with pytest.raises(ValueError):
+        stability.grid_verdicts(*ax, out=out)
+
+
+def _spy(monkeypatch):
+    calls = []
+    real = stability.grid_verdicts
+    monkeypatch.setattr(stability, "grid_verdicts", lambda *a, **k: calls.append(a) or real(*a, **k))
+    return calls
+
+
+def test_sweep_hurwitz_verdicts_only_goes_through_the_grid_path(monkeypatch):
+    ax = [np.geomspace(0.02, 5, 9), np.geomspace(0.05, 100, 11), np.array([0.0, 0.1, 1.0]), np.array([0.5, 1.0])]
+    calls = _spy(monkeypatch)
+    done = []
+    r = sweep.sweep_response(*ax, engine="hurwitz", progress=lambda d, t: done.append((d, t)))
+    assert len(calls) == 3  # one D/W slice at a time
+    assert done == [(k * 9 * 11 * 2, 3 * 9 * 11 * 2) for k in (1, 2, 3)]
+    flat = sweep.sweep_response(*ax, engine="hurwitz", fields=("eq16",))  # fields: the flat chunks
+    assert len(calls) == 3
+    for name in ("longitudinal", "lateral", "combined"):
+        np.testing.assert_array_equal(getattr(r, name), getattr(flat, name))
+    assert r.shape == flat.shape == (9, 11, 3, 2)
+
+
+def test_sweep_thrust_lag_axis(monkeypatch):
+    ax = [np.geomspace(0.02, 5, 5), np.geomspace(0.05, 100, 6), np.array([0.2, 1.0]), 1.0]
+    calls = _spy(monkeypatch)
+    zero = sweep.sweep_response(*ax, thrust_lag=[0.0, 0.0], engine="hurwitz")
+    assert len(calls) == 4 and zero.shape == (5, 6, 2, 1, 2)
+    lagged = sweep.sweep_response(*ax, thrust_lag=[0.0, 1.0], engine="hurwitz")  # τ̂ > 0: the flat path
+    assert len(calls) == 4
+    for name in ("longitudinal", "lateral", "combined"):
+        np.testing.assert_array_equal(getattr(zero, name)[..., 1], getattr(lagged, name)[..., 0])
+    lon, lat, both = stability.verdicts(*np.meshgrid(*(np.atleast_1d(a) for a in ax), indexing="ij"),
+                                        thrust_lag=1.0)
+    np.testing.assert_array_equal(lagged.combined[..., 1], both)
+
+
+def test_auto_without_numba_uses_the_grid_path(monkeypatch):
+    monkeypatch.setattr(kernels, "available", lambda: False)
+    ax = [np.geomspace(0.02, 5, 100), np.geomspace(0.05, 100, 100), np.geomspace(0.01, 5, 50), np.array([1.0, 2.0])]
+    assert sweep.engine_for("auto", 10**6) == "hurwitz"
+    calls = _spy(monkeypatch)
+    r = sweep.sweep_response(*ax, engine="auto")
+    assert len(calls) == 50 and r.size >= sweep.COMPILED_THRESHOLD
+    lon, lat, both = stability.verdicts(*np.meshgrid(*ax, indexing="ij"))
+    for name, ref in zip(("longitudinal", "lateral", "combined"), (lon, lat, both)):
+        np.testing.assert_array_equal(getattr(r, name), ref)
+
+
+def test_grid_codes_do_not_read_numpys_boolean_bytes():
+    """numpy 1.24.0 stores 254 for True in comparisons of boolean arrays (the floors CI run has it);
+    the grid assembles its uint8 codes from boolean bytes, so it combines booleans by logical ufuncs only."""
+    a, b = np.zeros((4, 40), bool), np.zeros((4, 40), bool)
+    b[:, ::3] = True
+    stored = set(np.unique(np.greater(b, a).view(np.uint8)).tolist())
+    if np.__version__ == "1.24.0":
+        assert stored == {0, 254}  # the library finding (README): fixed in later numpy
+    else:
+        assert stored <= {0, 1, 254}
+    out = np.empty_like(a)
+    stability._neither_into(b, a, out)
+    assert set(np.unique(out.view(np.uint8)).tolist()) == {0, 1}
+    codes = np.concatenate([v.ravel() for v in stability.grid_verdicts(*_edge_axes())])
+    assert set(np.unique(codes).tolist()) <= {0, 1, 2, 3, 4}
