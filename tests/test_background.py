@@ -101,3 +101,17 @@ def test_simulate_refusal_inside_the_integration_is_one_line_either_way(tmp_path
     assert r1.stderr == r2.stderr and r1.stderr.startswith("slingstab: error: D/W = 0 puts the trimmed load")
     assert len(r1.stderr.splitlines()) == 1
     assert not o1.exists() and not o2.exists()
+
+
+def test_no_fork_where_it_is_not_safe(monkeypatch):
+    """macOS has fork, but its system frameworks may not survive it: one process there, whatever the setting."""
+    import sys as _sys
+
+    from slingstab import pipeline
+
+    monkeypatch.setattr(_sys, "platform", "darwin")
+    monkeypatch.setenv("SLINGSTAB_JOBS", "2")
+    assert not background.fork_is_safe()
+    assert not background.start(_square_sum, [3]).forked
+    conf = type("C", (), {"charts": [object(), object()]})()
+    assert pipeline.parallel_jobs(conf, 2) == 1

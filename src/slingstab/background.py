@@ -18,6 +18,7 @@ from __future__ import annotations
 import os
 import pickle
 import signal
+import sys
 
 
 def busy_cores(loadavg_file="/proc/loadavg") -> float:
@@ -46,6 +47,16 @@ def idle_cores() -> int:
     except (AttributeError, OSError):  # pragma: no cover - not Linux
         cores = os.cpu_count() or 1
     return max(1, int(cores - busy_cores()))
+
+
+def fork_is_safe() -> bool:
+    """True on Linux: a forked child of a process that has loaded numpy and matplotlib is safe there.
+
+    macOS has ``fork`` too, but system frameworks (Accelerate, the Objective-C runtime) may
+    not survive it, which is why multiprocessing defaults to spawn there; slingstab then stays
+    in one process.
+    """
+    return hasattr(os, "fork") and sys.platform.startswith("linux")
 
 
 def jobs_setting() -> int | None:
@@ -111,7 +122,7 @@ def start(fn, *args, **kwargs) -> Deferred:
     ``SLINGSTAB_JOBS=1`` always runs it here; any larger value forks regardless of the load.
     """
     jobs = jobs_setting()
-    if not hasattr(os, "fork") or (jobs if jobs is not None else idle_cores()) < 2:
+    if not fork_is_safe() or (jobs if jobs is not None else idle_cores()) < 2:
         return Deferred(fn, args, kwargs)
     read, write = os.pipe()
     pid = os.fork()

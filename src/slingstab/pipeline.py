@@ -15,7 +15,7 @@ import numpy as np
 
 from . import config as cfg
 from . import outputs, sweep
-from .background import busy_cores, jobs_setting, portable  # noqa: F401  (busy_cores: the gate, re-exported)
+from .background import busy_cores, fork_is_safe, jobs_setting, portable  # noqa: F401  (busy_cores: re-exported)
 from .errors import InputError
 
 REGION_FIELDS = {
@@ -324,7 +324,7 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
         # start-up of matplotlib's fonts and parsers
         jobs = max(1, int(jobs - busy_cores()))
     jobs = min(int(jobs), len(config.charts))
-    if jobs <= 1 or "fork" not in multiprocessing.get_all_start_methods():
+    if jobs <= 1 or not fork_is_safe() or "fork" not in multiprocessing.get_all_start_methods():
         return 1
     if any(grid_size(c) > PARALLEL_MAX_POINTS for c in config.charts):
         return 1
