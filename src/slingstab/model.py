@@ -306,8 +306,11 @@ def thrust_rotation_response(mass_ratio, length, drag_weight, ballistic_ratio=1.
     return B_lon, B_lat
 
 
-def _with_lag(A, B, col, kappa):
-    """Append the lag state to A: thrust rotation (x_T - x[col]) and its lag law."""
+def _with_lag(A, B, col, thrust_lag):
+    """Append the lag state to A: thrust rotation (x_T - x[col]) and its lag law, broadcast over τ̂."""
+    kappa = lag_rate(thrust_lag)
+    A = np.broadcast_to(A, np.broadcast_shapes(A.shape, kappa.shape + (1, 1)))
+    B, kappa = np.broadcast_to(B, A.shape[:-1]), np.broadcast_to(kappa, A.shape[:-2])
     n = A.shape[-1]
     out = np.zeros(A.shape[:-2] + (n + 1, n + 1))
     out[..., :n, :n] = A
@@ -343,9 +346,7 @@ def longitudinal_matrix_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0
     """
     A = longitudinal_matrix(mass_ratio, length, drag_weight, ballistic_ratio)
     B = thrust_rotation_response(mass_ratio, length, drag_weight, ballistic_ratio)[0]
-    kappa = lag_rate(thrust_lag)
-    A = np.broadcast_to(A, np.broadcast_shapes(A.shape, kappa.shape + (1, 1)))
-    return _with_lag(A, np.broadcast_to(B, A.shape[:-1]), 1, np.broadcast_to(kappa, A.shape[:-2]))
+    return _with_lag(A, B, 1, thrust_lag)
 
 
 def lateral_matrix_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=np.inf):
@@ -365,9 +366,7 @@ def lateral_matrix_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thr
     """
     L = lateral_matrix(mass_ratio, length, drag_weight, ballistic_ratio)
     B = thrust_rotation_response(mass_ratio, length, drag_weight, ballistic_ratio)[1]
-    kappa = lag_rate(thrust_lag)
-    L = np.broadcast_to(L, np.broadcast_shapes(L.shape, kappa.shape + (1, 1)))
-    return _with_lag(L, np.broadcast_to(B, L.shape[:-1]), 0, np.broadcast_to(kappa, L.shape[:-2]))
+    return _with_lag(L, B, 0, thrust_lag)
 
 
 def longitudinal_rigid_mode_lag(mass_ratio, drag_weight, ballistic_ratio=1.0):
