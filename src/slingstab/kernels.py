@@ -154,6 +154,30 @@ def _combine(lon, lat):
     return unstable if unstable != 0 else (lon | lat) & MARGINAL
 
 
+@_njit(inline="always")
+def _paper_row(t, b, m):
+    """ℓ̂-independent parts of the paper's deflated polynomials and bands at one (D/W, b, m̂).
+
+    Returns (k, a₂, k₁, g₀, k₀, tol₂, t₁, c₁, tol_c₁, m̂t²): w² = k/ℓ̂, a₁ = w² + k₁,
+    a₀ = g₀((b+m̂)w² - k₀), c₀ = w² - m̂t² (see :func:`_grid_body`).
+    """
+    R = _ROUNDOFF
+    c = 1.0 / math.sqrt(1.0 + t * t)
+    s = t * c
+    s2, c2, t2 = s * s, c * c, t * t
+    opm = 1.0 + m
+    return (opm / c,
+            2.0 * t * (b + m * (s2 + b * c2)) / opm - m * t + t * (1.0 + c2),
+            (s2 * (4.0 * b * opm - 2.0 * b * t2 * (m - 1.0) - m * (3.0 - t2)) - 3.0 * m * m * t2) / opm,
+            2.0 * t / opm,
+            m * s2 * (1.0 + b * t2) + m * m * t2,
+            R * (2.0 * t * (b + m * (s2 + b * c2)) / opm + m * t + t * (1.0 + c2)),
+            (s2 * (4.0 * b * opm + 2.0 * b * t2 * abs(m - 1.0) + m * (3.0 + t2)) + 3.0 * m * m * t2) / opm,
+            t * (1.0 - m),
+            R * t * (1.0 + m),
+            m * t2)
+
+
 def _grid_body(m_ax, l_ax, t_ax, b_ax, lon, lat, both):
     """lon, lat, both: (nt, nb, nm, nl) uint8, filled in place."""
     nt, nb, nm, nl = t_ax.size, b_ax.size, m_ax.size, l_ax.size
@@ -164,20 +188,7 @@ def _grid_body(m_ax, l_ax, t_ax, b_ax, lon, lat, both):
         ib = (job // nm) % nb
         im = job % nm
         t, b, m = t_ax[it], b_ax[ib], m_ax[im]
-        c = 1.0 / math.sqrt(1.0 + t * t)
-        s = t * c
-        s2, c2, t2 = s * s, c * c, t * t
-        opm = 1.0 + m
-        k = opm / c  # w² = k / ℓ̂
-        a2 = 2.0 * t * (b + m * (s2 + b * c2)) / opm - m * t + t * (1.0 + c2)
-        k1 = (s2 * (4.0 * b * opm - 2.0 * b * t2 * (m - 1.0) - m * (3.0 - t2)) - 3.0 * m * m * t2) / opm
-        g0 = 2.0 * t / opm
-        k0 = m * s2 * (1.0 + b * t2) + m * m * t2
-        tol2 = R * (2.0 * t * (b + m * (s2 + b * c2)) / opm + m * t + t * (1.0 + c2))
-        t1 = (s2 * (4.0 * b * opm + 2.0 * b * t2 * abs(m - 1.0) + m * (3.0 + t2)) + 3.0 * m * m * t2) / opm
-        c1 = t * (1.0 - m)
-        tolc1 = R * t * (1.0 + m)
-        mt2 = m * t2
+        k, a2, k1, g0, k0, tol2, t1, c1, tolc1, mt2 = _paper_row(t, b, m)
         for il in range(nl):
             w2 = k * inv_l[il]
             a1 = w2 + k1
@@ -199,22 +210,9 @@ def _grid_lag_body(m_ax, l_ax, t_ax, b_ax, kappa, lon, lat, both):
         ib = (job // nm) % nb
         im = job % nm
         t, b, m = t_ax[it], b_ax[ib], m_ax[im]
+        k, a2, k1, g0, k0, tol2, t1, c1, tolc1, mt2 = _paper_row(t, b, m)  # the paper's cubic and bands
         c = 1.0 / math.sqrt(1.0 + t * t)
-        s = t * c
-        s2, c2, t2 = s * s, c * c, t * t
-        opm = 1.0 + m
-        bm = b + m
-        k = opm / c
-        # the paper's cubic (as in _grid_body) and its bands
-        a2 = 2.0 * t * (b + m * (s2 + b * c2)) / opm - m * t + t * (1.0 + c2)
-        k1 = (s2 * (4.0 * b * opm - 2.0 * b * t2 * (m - 1.0) - m * (3.0 - t2)) - 3.0 * m * m * t2) / opm
-        g0 = 2.0 * t / opm
-        k0 = m * s2 * (1.0 + b * t2) + m * m * t2
-        tol2 = R * (2.0 * t * (b + m * (s2 + b * c2)) / opm + m * t + t * (1.0 + c2))
-        t1 = (s2 * (4.0 * b * opm + 2.0 * b * t2 * abs(m - 1.0) + m * (3.0 + t2)) + 3.0 * m * m * t2) / opm
-        c1 = t * (1.0 - m)
-        tolc1 = R * t * (1.0 + m)
-        mt2 = m * t2
+        t2, c2, opm, bm = t * t, c * c, 1.0 + m, b + m
         # Q∞ (model.inertial_thrust_coefficients), ℓ̂-independent parts
         e3 = t * (b * (m * (1.0 + c2) + 3.0) + c2 + 3.0 * m + 1.0) / opm
         e2c = t2 * (2.0 * (b * b + m) + 3.0 * b * opm * (1.0 + c2)) / opm
