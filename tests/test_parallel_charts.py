@@ -13,7 +13,7 @@ from pathlib import Path
 import pytest
 
 from slingstab import config as cfg
-from slingstab import pipeline
+from slingstab import background, pipeline
 
 CONFIG = textwrap.dedent("""\
     version: 1
@@ -86,11 +86,11 @@ def test_parallel_only_for_several_small_charts(config_file, tmp_path):
 def test_busy_cores_counts_what_runs_now_not_the_last_minute(tmp_path):
     f = tmp_path / "loadavg"
     f.write_text("3.97 2.10 1.50 1/115 7625\n")  # a minute of load, but only this process runs now
-    assert pipeline.busy_cores(f) == 0
+    assert background.busy_cores(f) == 0
     f.write_text("0.10 0.10 0.10 4/115 7625\n")  # three others run now
-    assert pipeline.busy_cores(f) == 3
+    assert background.busy_cores(f) == 3
     f.write_text("garbage\n")
-    assert pipeline.busy_cores(f) == pytest.approx(os.getloadavg()[0], abs=1.0)  # falls back to the average
+    assert background.busy_cores(f) == pytest.approx(os.getloadavg()[0], abs=1.0)  # falls back to the average
 
 
 def test_workers_only_on_idle_cores(config_file, monkeypatch):
@@ -98,7 +98,7 @@ def test_workers_only_on_idle_cores(config_file, monkeypatch):
     monkeypatch.delenv("SLINGSTAB_JOBS", raising=False)
     monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1, 2, 3})
     for busy, jobs in ((0, 3), (1, 3), (2, 2), (3, 1), (7.5, 1)):
-        monkeypatch.setattr(pipeline, "busy_cores", lambda busy=busy: busy)
+        monkeypatch.setattr(background, "busy_cores", lambda busy=busy: busy)
         assert pipeline.parallel_jobs(conf) == jobs, busy
 
 

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import config as cfg
 from . import outputs, sweep
-from .background import busy_cores, fork_is_safe, jobs_setting, portable  # noqa: F401  (busy_cores: re-exported)
+from .background import fork_is_safe, idle_cores, jobs_setting, portable
 from .errors import InputError
 
 REGION_FIELDS = {
@@ -311,18 +311,13 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
     or ``SLINGSTAB_JOBS`` set the number regardless of the load.
     """
     import multiprocessing
-    import os
 
     if jobs is None:
         jobs = jobs_setting()
     if jobs is None:
-        try:
-            jobs = len(os.sched_getaffinity(0))
-        except (AttributeError, OSError):  # pragma: no cover - not Linux
-            jobs = os.cpu_count() or 1
         # only idle cores help: on a busy machine a second process just costs the duplicated
         # start-up of matplotlib's fonts and parsers
-        jobs = max(1, int(jobs - busy_cores()))
+        jobs = idle_cores()
     jobs = min(int(jobs), len(config.charts))
     if jobs <= 1 or not fork_is_safe() or "fork" not in multiprocessing.get_all_start_methods():
         return 1
