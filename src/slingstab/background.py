@@ -116,6 +116,15 @@ class Deferred:
         return False
 
 
+def child_signals() -> None:
+    """Signals in a forked child: SIGINT and SIGHUP reach the whole process group, and the parent
+    handles them and ends its children (SIGTERM, left at its default)."""
+    for name in ("SIGINT", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def start(fn, *args, **kwargs) -> Deferred:
     """Run ``fn(*args, **kwargs)`` in a forked child where a second core is idle, else later here.
 
@@ -130,9 +139,7 @@ def start(fn, *args, **kwargs) -> Deferred:
         code = 0
         try:
             os.close(read)
-            for name in ("SIGINT", "SIGHUP"):
-                signal.signal(getattr(signal, name), signal.SIG_IGN)
-            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+            child_signals()
             try:
                 data = pickle.dumps((True, fn(*args, **kwargs)), protocol=pickle.HIGHEST_PROTOCOL)
             except Exception as exc:  # noqa: BLE001 -- every failure goes to the parent, to be reported there

@@ -15,7 +15,7 @@ import numpy as np
 
 from . import config as cfg
 from . import outputs, sweep
-from .background import fork_is_safe, idle_cores, jobs_setting, portable
+from .background import child_signals, fork_is_safe, idle_cores, jobs_setting, portable
 from .errors import InputError
 
 REGION_FIELDS = {
@@ -328,13 +328,7 @@ def parallel_jobs(config: cfg.Config, jobs=None) -> int:
 
 def _worker(conn, config, raw, dpi=None):
     """Body of a forked drawing process: render the chart indices it is sent until it gets None."""
-    import signal
-
-    # the parent handles Ctrl-C and hang-ups and then ends the workers with SIGTERM
-    for name in ("SIGINT", "SIGHUP"):
-        if hasattr(signal, name):
-            signal.signal(getattr(signal, name), signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    child_signals()
     while (i := conn.recv()) is not None:
         try:
             conn.send((i, _render(config, raw, i, dpi), None))
