@@ -1,5 +1,7 @@
 import json
 import os
+import shutil
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +16,21 @@ if os.environ.get("CI"):
 from slingstab import cli
 
 ROOT = Path(__file__).resolve().parents[1]
+#: The installed console script, as people run it (next to this interpreter, else on PATH).
+SCRIPT = shutil.which("slingstab", path=str(Path(sys.executable).parent)) or shutil.which("slingstab")
+
+
+def assert_one_line(err: str, start="slingstab: error: ", fragment=""):
+    """``err`` is one line starting with ``start``, containing ``fragment``, and no traceback."""
+    assert err.endswith("\n") and err.count("\n") == 1, repr(err)
+    assert err.startswith(start) and "Traceback" not in err, err
+    assert fragment in err, err
+
+
+def assert_refused(r, fragment="", code=2):
+    """A finished run refused with exit ``code`` and one line on stderr."""
+    assert r.returncode == code, (r.returncode, r.stderr)
+    assert_one_line(r.stderr, fragment=fragment)
 
 
 @pytest.fixture

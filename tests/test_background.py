@@ -1,17 +1,13 @@
 """slingstab.background: the integration in a forked child gives exactly what it gives in-process."""
 import json
 import os
-import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
 from slingstab import background
+from conftest import SCRIPT
 from slingstab.errors import InputError
-
-SCRIPT = shutil.which("slingstab", path=str(Path(sys.executable).parent)) or shutil.which("slingstab")
 
 
 def _square_sum(xs, offset=0):

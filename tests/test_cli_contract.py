@@ -10,7 +10,6 @@ from __future__ import annotations
 import contextlib
 import json
 import os
-import shutil
 import signal
 import stat
 import subprocess
@@ -23,8 +22,8 @@ from pathlib import Path
 import pytest
 
 from test_config import GOOD
+from conftest import SCRIPT, assert_one_line, assert_refused
 
-SCRIPT = shutil.which("slingstab", path=str(Path(sys.executable).parent)) or shutil.which("slingstab")
 POINT = ("--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1")
 
 
@@ -49,17 +48,6 @@ def run(command, *args, timeout=60, **kw):
     if "stdout" in kw:
         kw.setdefault("stderr", subprocess.PIPE)
     return subprocess.run(argv(command, *args), text=True, timeout=timeout, **kw)
-
-
-def assert_one_line(err: str, start="slingstab: error: ", fragment=""):
-    assert err.endswith("\n") and err.count("\n") == 1, repr(err)
-    assert err.startswith(start) and "Traceback" not in err, err
-    assert fragment in err, err
-
-
-def assert_refused(r, fragment="", code=2):
-    assert r.returncode == code, (r.returncode, r.stderr)
-    assert_one_line(r.stderr, fragment=fragment)
 
 
 def assert_config_refused(r, fragment=""):

@@ -7,7 +7,6 @@ user does, and asserts one line on stderr, the exit code, and that no file
 from __future__ import annotations
 
 import os
-import shutil
 import signal
 import subprocess
 import sys
@@ -16,8 +15,8 @@ import time
 from pathlib import Path
 
 import pytest
+from conftest import SCRIPT, assert_refused as refused
 
-SCRIPT = shutil.which("slingstab", path=str(Path(sys.executable).parent)) or shutil.which("slingstab")
 POINT = ["--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1"]
 CH54 = ["--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--load-drag-area", "64ft^2"]
 
@@ -25,17 +24,6 @@ CH54 = ["--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--load-drag-
 def run(*args, timeout=120, **kw):
     kw.setdefault("capture_output", "stdout" not in kw and "stderr" not in kw)
     return subprocess.run([SCRIPT, *map(str, args)], text=True, timeout=timeout, **kw)
-
-
-def one_line(err: str, start="slingstab: error: ", fragment=""):
-    assert err.endswith("\n") and err.count("\n") == 1, repr(err)
-    assert err.startswith(start) and "Traceback" not in err, err
-    assert fragment in err, err
-
-
-def refused(r, fragment="", code=2):
-    assert r.returncode == code, (r.returncode, r.stderr)
-    one_line(r.stderr, fragment=fragment)
 
 
 def leftovers(directory: Path):

@@ -1,16 +1,11 @@
 """--thrust-lag on modes, critical-length and sweep, run as the installed console script."""
 import json
-import shutil
 import subprocess
-import sys
-from pathlib import Path
 
-import numpy as np
 import pytest
 
 from slingstab import analytic, stability
-
-SCRIPT = shutil.which("slingstab", path=str(Path(sys.executable).parent)) or shutil.which("slingstab")
+from conftest import SCRIPT
 
 
 def run(*args):

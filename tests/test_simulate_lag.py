@@ -10,16 +10,13 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
 import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
 from slingstab import stability
+from conftest import SCRIPT
 
-SCRIPT = shutil.which("slingstab", path=str(Path(sys.executable).parent)) or shutil.which("slingstab")
 TOL = 0.02  # issue 12: measured within 2 % of the predicted dominant eigenvalue
 
 
