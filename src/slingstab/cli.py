@@ -307,8 +307,6 @@ def resolve_point(
             raise InputError("give either nondimensional (--mass-ratio, --length) or dimensional inputs, not both")
         if ballistic_ratio is not None and helicopter_drag_area is not None:
             raise InputError("give either --ballistic-ratio or --helicopter-drag-area, not both")
-        from . import units
-
         kw = {}
         if tether is not None:
             kw["tether_length"] = _positive(tether, "length", "--tether")
