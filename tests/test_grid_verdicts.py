@@ -113,18 +113,14 @@ def test_auto_without_numba_uses_the_grid_path(monkeypatch):
         np.testing.assert_array_equal(getattr(r, name), ref)
 
 
-def test_grid_codes_do_not_read_numpys_boolean_bytes():
-    """numpy 1.24.0 stores 254 for True in comparisons of boolean arrays (the floors CI run has it);
-    the grid assembles its uint8 codes from boolean bytes, so it combines booleans by logical ufuncs only."""
-    a, b = np.zeros((4, 40), bool), np.zeros((4, 40), bool)
-    b[:, ::3] = True
-    stored = set(np.unique(np.greater(b, a).view(np.uint8)).tolist())
-    if np.__version__ == "1.24.0":
-        assert stored == {0, 254}  # the library finding (README): fixed in later numpy
-    else:
-        assert stored <= {0, 1, 254}
-    out = np.empty_like(a)
-    stability._neither_into(b, a, out)
-    assert set(np.unique(out.view(np.uint8)).tolist()) == {0, 1}
-    codes = np.concatenate([v.ravel() for v in stability.grid_verdicts(*_edge_axes())])
-    assert set(np.unique(codes).tolist()) <= {0, 1, 2, 3, 4}
+def test_grid_codes_are_verdicts_on_every_numpy():
+    """Whatever bytes a numpy build stores for True in boolean comparisons (numpy 1.24.0 stores 254 on
+    some CPUs, 1 or 254 on others), the grid's uint8 codes are verdicts 0-4 equal to the scalar test's."""
+    ax = _edge_axes()
+    lon, lat, both = stability.grid_verdicts(*ax)
+    for codes in (lon, lat, both):
+        assert set(np.unique(codes).tolist()) <= {0, 1, 2, 3, 4}
+    ref_lon, ref_lat, ref_both = stability.verdicts(*np.meshgrid(*ax, indexing="ij"))
+    np.testing.assert_array_equal(lon, ref_lon)
+    np.testing.assert_array_equal(lat, ref_lat)
+    np.testing.assert_array_equal(both, ref_both)
