@@ -8,6 +8,7 @@ gives byte-identical PNG and SVG.
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import io
 from pathlib import Path
 
@@ -48,6 +49,8 @@ DYNAMIC_COLOR = "#08519c"
 ANALYTIC_COLOR = "#d62728"
 SPLIT_COLOR = "#636363"
 
+OURS_COLOR = "#7b3294"
+
 # boundary fields per subsystem: (field, kind)
 BOUNDARIES = {
     "longitudinal": (("a0", "static"), ("hurwitz", "dynamic"), ("lon_split", "split")),
@@ -56,9 +59,51 @@ BOUNDARIES = {
 BOUNDARIES["combined"] = BOUNDARIES["longitudinal"] + BOUNDARIES["lateral"]
 
 
-def style():
-    """Context manager applying the slingstab style file."""
-    return matplotlib.rc_context(fname=str(STYLE))
+#: (width [in], height [in], base text size [pt]) of the figures being made; None: the chart's own.
+_LAYOUT = contextvars.ContextVar("slingstab_layout", default=(None, None, None))
+#: The style file's text sizes, scaled together when a chart sets its ``font_size``.
+_SIZE_KEYS = ("font.size", "axes.titlesize", "axes.labelsize", "legend.fontsize", "xtick.labelsize",
+              "ytick.labelsize")
+
+
+def _font_rc(points):
+    """rc settings giving base text size ``points`` [pt], the style's other sizes in proportion."""
+    if points is None:
+        return {}
+    own = matplotlib.rc_params_from_file(str(STYLE), use_default_template=False)
+    base = float(own["font.size"])
+    return {k: float(own[k]) * points / base for k in _SIZE_KEYS}
+
+
+def style(points: float | None = None):
+    """Context manager applying the slingstab style file, with base text size ``points`` [pt] when given
+    (else the one :func:`layout` set, else the style's 9 pt)."""
+    return matplotlib.rc_context(fname=str(STYLE), rc=_font_rc(points if points is not None else _LAYOUT.get()[2]))
+
+
+@contextlib.contextmanager
+def layout(width: float | None = None, height: float | None = None, points: float | None = None):
+    """Make the figures inside ``width`` × ``height`` [in] with base text size ``points`` [pt].
+
+    A missing height keeps each chart's own aspect ratio, a missing width its own width.
+    Titles, axis labels, legends and ticks keep the style's proportions to ``points``;
+    the figure remembers it for :func:`render`.
+    """
+    token = _LAYOUT.set((width, height, points))
+    try:
+        yield
+    finally:
+        _LAYOUT.reset(token)
+
+
+def _make_figure(figsize) -> Figure:
+    """A Figure of the chart's own ``figsize`` [in], or of the size :func:`layout` asks for."""
+    width, height, points = _LAYOUT.get()
+    w0, h0 = figsize
+    w = w0 if width is None else width
+    fig = Figure(figsize=(w, height if height is not None else h0 * w / w0))
+    fig.slingstab_font_size = points  # render() lays ticks out with it again at draw time
+    return fig
 
 
 #: Default raster resolution of saved figures [dpi]: sharp enough for a paper.
@@ -92,7 +137,7 @@ def save(fig: Figure, path, fileset=None, dpi: int | None = None) -> Path:
     if fmt == "png":  # bytes first, then written like any other file (atomic; devices, FIFOs)
         content = render(fig, fmt, dpi)
         return (fileset or outputs).write_bytes(path, content)
-    with style():
+    with style(getattr(fig, "slingstab_font_size", None)):
         if fileset is not None:
             return fileset.save_figure(fig, path, metadata=_metadata(fmt), dpi=dpi or DPI)
         return outputs.save_figure(fig, path, metadata=_metadata(fmt), dpi=dpi or DPI)
@@ -106,7 +151,7 @@ PNG_COMPRESSION = 3
 def render(fig: Figure, fmt: str, dpi: int | None = None) -> bytes:
     """The bytes :func:`save` writes for format ``fmt`` (also used by the drawing worker processes)."""
     dpi = dpi or DPI
-    with style():
+    with style(getattr(fig, "slingstab_font_size", None)):
         if fmt == "png":
             return _png(fig, dpi)
         buf = io.BytesIO()
@@ -211,41 +256,132 @@ def _grid2d(arr, idx, x, y):
 
 
 def _new_figure(rows, cols, panel=(4.4, 3.6), extra_height=0.9):
-    fig = Figure(figsize=(max(6.4, panel[0] * cols), panel[1] * rows + extra_height))
+    fig = _make_figure((max(6.4, panel[0] * cols), panel[1] * rows + extra_height))
     axes = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True)
     return fig, axes.ravel()
 
 
-def _zero_contour(ax, X, Y, Z, **kw):
-    """Contour Z = 0 when Z changes sign on the panel (smooth, interpolated)."""
-    Z = np.asarray(Z, dtype=float)
-    finite = np.isfinite(Z)
-    if not finite.any() or Z[finite].min() >= 0 or Z[finite].max() <= 0:
+def _separating(codes, reach: int = 1) -> np.ndarray:
+    """True at the grid points within ``reach`` cells of a point with another verdict.
+
+    A boundary line is drawn only there: where it separates regions of differing
+    verdicts, not where it runs through one region (Eq. (16)'s m̂ = 1 across the
+    static region, a dynamic boundary inside a region that is unstable anyway).
+    """
+    c = np.asarray(codes)
+    padded = np.pad(c, reach, mode="edge")
+    out = np.zeros(c.shape, dtype=bool)
+    for di in range(2 * reach + 1):
+        for dj in range(2 * reach + 1):
+            out |= padded[di:di + c.shape[0], dj:dj + c.shape[1]] != c
+    return out
+
+
+def _crosses(Z) -> bool:
+    """Whether the masked field changes sign between two neighbouring unmasked points."""
+    s = np.ma.filled(np.sign(Z), 0.0)
+    return bool((s[:, 1:] * s[:, :-1] < 0).any() or (s[1:, :] * s[:-1, :] < 0).any())
+
+
+def _zero_contour(ax, X, Y, Z, where=None, **kw):
+    """Contour Z = 0 (smooth, interpolated) where it changes sign, inside ``where`` when given."""
+    Z = np.ma.masked_invalid(np.asarray(Z, dtype=float))
+    if where is not None:
+        Z = np.ma.masked_where(~where, Z)
+    if not _crosses(Z):
         return False
-    ax.contour(X, Y, np.ma.masked_invalid(Z), levels=[0.0], **kw)
+    ax.contour(X, Y, Z, levels=[0.0], **kw)
     return True
 
 
+#: Closed forms of the paper itself (b = 1, τ̂ = 0): the only ones labelled "paper".
+PAPER_FORMS = ("eq13", "eq12", "eq16")
+LINE_STYLES = {  # kind -> (colour, width, dashes, legend label)
+    "static": (STATIC_COLOR, 1.5, None, "static boundary (computed)"),
+    "dynamic": (DYNAMIC_COLOR, 1.5, None, "dynamic boundary (computed)"),
+    "split": (SPLIT_COLOR, 0.8, None, "divergence / oscillation divide"),
+    "paper": (ANALYTIC_COLOR, 1.2, (0, (4, 3)), "paper (analytic, b = 1)"),
+    "ours": (OURS_COLOR, 1.2, (0, (1.5, 1.5)), "closed form, b ≠ 1 (not in the paper)"),
+    "lag": (ANALYTIC_COLOR, 1.2, (0, (4, 3)), "closed form (static, with lag)"),
+}
+
+
 def _analytic_fields(subsystem, b, lagged=False):
-    """Analytic boundary fields (sweep field names) and their labels."""
+    """[(sweep field, line kind)] of the closed-form boundaries a panel can show."""
     if lagged:  # with a thrust lag only the static boundaries have closed forms
-        law = r" $\times(1+\hat{\tau}\,\tan\theta_e\,(b+\hat{m})/(1+\hat{m}))$"
-        lat = [("eq13_lag", r"Eq. (13) $\hat{\ell}_c$" + law)]
-        lon = lat if b == 1 else [("lon_static_lag", r"$\hat{\ell}_{c,lon}$" + law)]
-        return {"longitudinal": lon, "lateral": lat}.get(subsystem, lat + ([] if b == 1 else lon))
-    lon = [("eq13", r"Eq. (13) $\hat{\ell}_c$"), ("eq12", r"Eq. (12) $\hat{m} = 1+\cos^2\theta_e$")] if b == 1 \
-        else [("lon_static", r"$\hat{\ell}_{c,lon}$ (b ≠ 1)")]
-    lat = [("eq13", r"Eq. (13)/(17) $\hat{\ell}_c$"), ("eq16", r"Eq. (16) $\hat{m} = 1$")]
-    if subsystem == "longitudinal":
-        return lon
-    if subsystem == "lateral":
-        return lat
-    seen, out = set(), []
-    for name, label in lon + lat:
-        if name not in seen:
-            seen.add(name)
-            out.append((name, label))
-    return out
+        lon = [("eq13_lag", "lag")] if b == 1 else [("lon_static_lag", "lag")]
+        lat = [("eq13_lag", "lag")]
+    else:
+        lon = [("eq13", "paper"), ("eq12", "paper")] if b == 1 else [("lon_static", "ours")]
+        lat = [("eq13", "paper"), ("eq16", "paper")]
+    chosen = {"longitudinal": lon, "lateral": lat}.get(subsystem, lon + lat)
+    return list(dict.fromkeys(chosen))
+
+
+def _to_fine(Z, shape):
+    """Bilinear interpolation (in index space) of a [y, x] field onto a grid refined by integer factors.
+
+    The refined axes (:func:`slingstab.refine.fine_axis`) insert their points at equal index
+    fractions, so this is the field the contour of the coarse grid interpolates anyway; a NaN
+    (an undefined field) spreads to the cells beside it.
+    """
+    Z = np.asarray(Z, dtype=float)
+    for axis, n in enumerate(shape):
+        m = Z.shape[axis]
+        if m == n or m < 2:
+            continue
+        pos = np.arange(n) * (m - 1) / (n - 1)
+        i0 = np.minimum(np.floor(pos).astype(int), m - 2)
+        w = pos - i0
+        a, b = np.take(Z, i0, axis=axis), np.take(Z, i0 + 1, axis=axis)
+        w = w[:, None] if axis == 0 else w[None, :]
+        with np.errstate(invalid="ignore"):
+            Z = np.where(w == 0, a, a * (1 - w) + b * w)
+    return Z
+
+
+#: Fine cells on either side of a boundary line within which the verdicts must differ for it to be drawn.
+SEPARATION_REACH = 2
+
+
+def _draw_boundaries(ax, grids, fields, names, lines):
+    """Zero contours of ``fields[name]`` ([y, x] on the coarse grid) where they separate differing verdicts.
+
+    ``grids``: (X, Y, codes) of the coarse grid and, when refined, of the fine one; the lines are
+    then traced on the fine grid, so that a line beside a thin region is judged by the region's
+    refined verdicts.  Legend handles go into ``lines``.
+    """
+    X, Y, codes = grids[-1]
+    near = _separating(codes, SEPARATION_REACH if len(grids) > 1 else 1)
+    for name, kind in names:
+        if name not in fields:
+            continue
+        color, lw, dashes, label = LINE_STYLES[kind]
+        style_kw = {"linestyles": [dashes]} if dashes else {}
+        Z = _to_fine(fields[name], codes.shape)
+        if _zero_contour(ax, X, Y, Z, near, colors=color, linewidths=lw, **style_kw):
+            lines.setdefault(kind, Line2D([], [], color=color, lw=lw, ls=dashes or "-", label=label))
+
+
+def _fill(ax, X, Y, codes, cmap, norm):
+    ax.pcolormesh(X, Y, codes, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+
+
+#: Width of a legend column [em of the legend's text]: the longest label and its handle.
+LEGEND_COLUMN_EM = 17
+
+
+def _region_legend(fig, present, lines):
+    """Patches of the verdicts that appear and the lines that were drawn, nothing else.
+
+    As many columns (at most 3) as fit across the figure at the legend's text size.
+    """
+    em = matplotlib.font_manager.FontProperties(size=matplotlib.rcParams["legend.fontsize"]).get_size_in_points()
+    ncol = int(max(1, min(3, fig.get_figwidth() * 72 // (LEGEND_COLUMN_EM * em))))
+    handles = [Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
+               for i in range(len(REGION_NAMES)) if i in present]
+    handles += [lines[k] for k in LINE_STYLES if k in lines]
+    fig.legend(handles=handles, loc="outside lower center", ncol=ncol, frameon=False)
 
 
 def _set_scales(ax, xscale, yscale):
@@ -253,57 +389,53 @@ def _set_scales(ax, xscale, yscale):
     ax.set_yscale(yscale)
 
 
+REGION_CMAP = ListedColormap(REGION_COLORS)
+REGION_NORM = BoundaryNorm(np.arange(-0.5, len(REGION_COLORS) + 0.5), len(REGION_COLORS))
+
+
 def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = "combined", *,
                           overlay_analytic: bool = True, title: str | None = None,
-                          xscale: str = "linear", yscale: str = "linear", limit=None) -> Figure:
+                          xscale: str = "linear", yscale: str = "linear", limit=None,
+                          fine: SweepResult | None = None) -> Figure:
     """Stable / static / dynamic / static+dynamic regions on the (x, y) plane.
 
     ``limit``: optional (label, result) of a sweep at a limiting value of the
     y parameter (e.g. τ̂ = inf) over the same x axis, drawn as a strip above
     each panel, so that a limit a log axis cannot reach is still shown.
+    ``fine``: the same verdicts refined near the boundaries
+    (:func:`slingstab.refine.refine_panels`), drawn instead of the grid's own.
 
     The fill comes from the verdicts; the boundaries are zero contours of
     continuous fields of ``result`` (``a0``, ``hurwitz``, ``c0``, ``c1``, and
     the analytic ``eq13``, ``eq12``, ``eq16``, ``lon_static`` when
-    ``overlay_analytic``), so they are smooth curves, not pixel edges.
+    ``overlay_analytic``), so they are smooth curves, not pixel edges, drawn
+    only where they separate differing verdicts.  The legend lists only the
+    regions and lines that appear.
     """
     with style():
         panels, rows, cols, fixed = _panels(result, x, y)
         fig, axes = _new_figure(rows, cols)
         X, Y = np.meshgrid(result.axes[x], result.axes[y])
-        cmap = ListedColormap(REGION_COLORS)
-        norm = BoundaryNorm(np.arange(-0.5, 5.5), cmap.N)
-        present = set()
-        handles_lines = {}
+        fine_mesh = None if fine is None else np.meshgrid(fine.axes[x], fine.axes[y])
+        present, lines = set(), {}
+        lagged = "thrust_lag" in result.parameters
         for ax, (ptitle, idx) in zip(axes, panels):
-            codes = _grid2d(region_codes(result.verdict(subsystem)), idx, x, y)
-            present |= set(np.unique(codes).tolist())
-            ax.pcolormesh(X, Y, codes, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
-            for name, kind in BOUNDARIES[subsystem]:
-                color, lw, label = {"static": (STATIC_COLOR, 1.5, "static boundary (computed)"),
-                                    "dynamic": (DYNAMIC_COLOR, 1.5, "dynamic boundary (computed)"),
-                                    "split": (SPLIT_COLOR, 0.8, "divergence / oscillation divide")}[kind]
-                if name in result.fields and _zero_contour(ax, X, Y, _grid2d(result.fields[name], idx, x, y),
-                                                           colors=color, linewidths=lw):
-                    handles_lines.setdefault(kind, Line2D([], [], color=color, lw=lw, label=label))
+            grids = [(X, Y, _grid2d(region_codes(result.verdict(subsystem)), idx, x, y))]
+            if fine is not None:
+                grids.append((*fine_mesh, _grid2d(region_codes(fine.verdict(subsystem)), idx, x, y)))
+            present |= set(np.unique(grids[-1][2]).tolist())
+            _fill(ax, *grids[-1], REGION_CMAP, REGION_NORM)
+            names = list(BOUNDARIES[subsystem])
             if overlay_analytic:
                 b = float(result.axes["ballistic_ratio"][idx[3]]) if not isinstance(idx[3], slice) else None
-                for name, label in _analytic_fields(subsystem, b, "thrust_lag" in result.parameters):
-                    if name in result.fields and _zero_contour(
-                            ax, X, Y, _grid2d(result.fields[name], idx, x, y),
-                            colors=ANALYTIC_COLOR, linewidths=1.2, linestyles=[(0, (4, 3))]):
-                        handles_lines.setdefault("analytic", Line2D(
-                            [], [], color=ANALYTIC_COLOR, lw=1.2, ls=(0, (4, 3)),
-                            label="closed form (static, with lag)" if "thrust_lag" in result.parameters
-                            else "paper (analytic)"))
+                names += _analytic_fields(subsystem, b, lagged)
+            fields = {n: _grid2d(result.fields[n], idx, x, y) for n, _ in names if n in result.fields}
+            _draw_boundaries(ax, grids, fields, names, lines)
             if limit is not None:
-                _limit_strip(ax, limit, subsystem, idx, x, y, cmap, norm, present)
+                _limit_strip(ax, limit, subsystem, idx, x, y, REGION_CMAP, REGION_NORM, present)
             _finish_panel(ax, result, x, y, xscale, yscale, ptitle)
         _label_edges(axes, rows, cols, x, y)
-        handles = [Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
-                   for i in range(5) if i < 4 or i in present]
-        handles += [handles_lines[k] for k in ("static", "dynamic", "split", "analytic") if k in handles_lines]
-        fig.legend(handles=handles, loc="outside lower center", ncol=3, frameon=False)
+        _region_legend(fig, present, lines)
         fig.suptitle(title or f"{subsystem.capitalize()} stability" + (f", {fixed}" if fixed else ""))
     return fig
 
@@ -370,7 +502,7 @@ def critical_length_plot(curves: CriticalLengthCurves, subsystem: str = "combine
                          title: str | None = None) -> Figure:
     """ℓ̂c against D/W on log axes (Fig. 3); lateral solid, longitudinal dashed when b ≠ 1."""
     with style():
-        fig = Figure(figsize=(6.0, 4.6))
+        fig = _make_figure((6.0, 4.6))
         ax = fig.subplots()
         colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
         for k, (m, b) in enumerate(zip(curves.mass_ratio, curves.ballistic_ratio)):
@@ -410,7 +542,7 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
     from .analytic import critical_length, critical_length_longitudinal, static_length_factor
 
     with style():
-        fig = Figure(figsize=(6.4, 4.8))
+        fig = _make_figure((6.4, 4.8))
         ax = fig.subplots()
         colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
         tau = curves.thrust_lag
@@ -463,7 +595,7 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
                                overlay_analytic: bool = True, title: str | None = None) -> Figure:
     """Dimensional ℓc [ft] against airspeed [kt], Eq. (18), with its asymptote and the vehicle's point."""
     with style():
-        fig = Figure(figsize=(6.0, 4.6))
+        fig = _make_figure((6.0, 4.6))
         ax = fig.subplots()
         v = curves.speed / KT
         b1 = curves.ballistic_ratio == 1.0
@@ -489,7 +621,7 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
             tag = "" if b1 else (f" ({which}, governs)" if which == governs and len(points) > 1 else f" ({which})")
             offset, va = _label_offset(v, curve / FT, ref_v, value / FT)
             ax.annotate(f"{label}, {ref_v:.0f} kt: {value / FT:.0f} ft{tag}", (ref_v, value / FT), xytext=offset,
-                        textcoords="offset points", fontsize=8, va=va)
+                        textcoords="offset points", fontsize="small", va=va)
         ax.set_yscale("log")
         ax.set_xlim(v.min(), v.max())
         ax.set_xlabel("airspeed v [kt]")

@@ -273,10 +273,57 @@ def check_mathtext(text: str) -> None:
             raise ValueError(f"is not valid mathtext: ${math_part[:40]}$ ({first[:60]})") from None
 
 
+#: Smallest and largest figure width or height [m] (20 mm: a thumbnail; 1 m: a poster).
+FIGURE_EXTENT = (0.02, 1.0)
+#: Smallest and largest base text size [pt].
+FONT_SIZES = (4.0, 36.0)
+INCH = 0.0254  # [m]
+
+
+class FigureSpec(Strict):
+    """A chart's printed size and text size, e.g. a journal column: ``{width: 89mm, font_size: 8}``.
+
+    ``width``, ``height``: lengths with their unit (``3.5in``, ``89mm``, ``8.9cm``); a missing height
+    keeps the chart's own aspect ratio.  ``font_size``: the base text size [pt]; titles, labels,
+    legends and ticks keep their proportions to it.  The pixel size of a PNG is the size times the dpi.
+    """
+
+    width: Optional[str] = None
+    height: Optional[str] = None
+    font_size: Optional[float] = None
+
+    @field_validator("width", "height", mode="before")
+    @classmethod
+    def _extent(cls, v, info):
+        if v is None:
+            return v
+        value = _parse_unit(v, "length", info.field_name)
+        lo, hi = FIGURE_EXTENT
+        if not lo <= value <= hi:
+            raise ValueError(f"must be from {lo * 1000:g} mm to {hi * 1000:g} mm (got {v!r})")
+        return str(v)
+
+    @field_validator("font_size")
+    @classmethod
+    def _points(cls, v):
+        lo, hi = FONT_SIZES
+        if v is not None and not lo <= v <= hi:
+            raise ValueError(f"must be from {lo:g} to {hi:g} (points) (got {v!r})")
+        return v
+
+    def inches(self, name: str) -> Optional[float]:
+        """``width`` or ``height`` [in], None when not given."""
+        from . import units
+
+        text = getattr(self, name)
+        return None if text is None else units.parse(text, "length", name) / INCH
+
+
 class ChartBase(Strict):
     name: str
     title: Optional[str] = Field(None, max_length=MAX_TITLE_LENGTH)
     formats: list[Format] = Field(default_factory=lambda: ["png"], min_length=1)
+    figure: FigureSpec = Field(default_factory=FigureSpec)
 
     @field_validator("title")
     @classmethod

@@ -82,15 +82,27 @@ def _scale(spec):
 
 
 def figure(chart, data):
-    """The matplotlib Figure of one chart."""
+    """The matplotlib Figure of one chart, at the size and text size of its ``figure`` settings."""
+    from . import charts
+
+    spec = chart.figure
+    with charts.layout(spec.inches("width"), spec.inches("height"), spec.font_size):
+        return _draw(chart, data)
+
+
+def _draw(chart, data):
+    """The chart kind's figure at its own size."""
     from . import charts
 
     if isinstance(chart, cfg.GridChart):
         x, y = chart.axes()
         kw = dict(title=chart.title, xscale=_scale(getattr(chart.grid, x)), yscale=_scale(getattr(chart.grid, y)))
         if chart.kind == "stability-region":
+            from .refine import refine_panels
+
             return charts.stability_region_plot(data, x, y, chart.subsystem, overlay_analytic=chart.overlay_analytic,
-                                                limit=_lag_limit(chart, x, y), **kw)
+                                                limit=_lag_limit(chart, x, y),
+                                                fine=refine_panels(data, chart.subsystem, x, y), **kw)
         return charts.growth_rate_plot(data, x, y, chart.subsystem, **kw)
     if isinstance(chart, cfg.CriticalLengthChart):
         return charts.critical_length_plot(data, chart.subsystem, title=chart.title)
