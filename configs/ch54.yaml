@@ -20,3 +20,14 @@ charts:
     speed: {start: 20kt, stop: 200kt, num: 181}
     overlay_analytic: true
     formats: [png]
+
+  # The operational question: which airspeeds and tether lengths are stable for this helicopter and load?
+  - name: ch54-region
+    kind: stability-region-speed
+    subsystem: combined
+    vehicle:
+      preset: ch54
+      helicopter_drag_area: 50ft^2
+    speed: {start: 20kt, stop: 160kt, num: 141}
+    tether: {start: 50ft, stop: 50000ft, num: 161, spacing: log}
+    formats: [png]

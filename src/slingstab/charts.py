@@ -23,6 +23,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 from . import outputs  # noqa: E402
+from .vehicle import FOOT, KNOT  # noqa: E402
 from .sweep import PARAMETERS, CriticalLengthCurves, SpeedCurves, SweepResult  # noqa: E402
 
 STYLE = Path(__file__).with_name("slingstab.mplstyle")
@@ -303,6 +304,7 @@ LINE_STYLES = {  # kind -> (colour, width, dashes, legend label)
     "paper": (ANALYTIC_COLOR, 1.2, (0, (4, 3)), "paper (analytic, b = 1)"),
     "ours": (OURS_COLOR, 1.2, (0, (1.5, 1.5)), "closed form, b ≠ 1 (not in the paper)"),
     "lag": (ANALYTIC_COLOR, 1.2, (0, (4, 3)), "closed form (static, with lag)"),
+    "eq18": (ANALYTIC_COLOR, 1.2, (0, (4, 3)), r"critical length $\ell_c(v)$, Eq. (18) (paper)"),
 }
 
 
@@ -577,8 +579,8 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
     return fig
 
 
-FT = 0.3048
-KT = 1852.0 / 3600.0
+#: Metres per unit of the lengths a vehicle chart can show.
+LENGTH_UNITS = {"ft": FOOT, "m": 1.0}
 
 
 def _label_offset(x, y, x0, y0):
@@ -591,24 +593,36 @@ def _label_offset(x, y, x0, y0):
     return ((8, -8), "top") if ahead > y0 else ((8, 6), "bottom")
 
 
+def _readable_log_axis(axis):
+    """Labels at 1, 2 and 5 of every decade of a log axis, written out (20,000, not 2×10⁴)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    axis.set_minor_locator(LogLocator(base=10, subs=(3.0, 4.0, 6.0, 7.0, 8.0, 9.0)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}" if v >= 1 else f"{v:.3g}"))
+    axis.set_minor_formatter(NullFormatter())
+
+
 def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", subsystem: str = "combined",
-                               overlay_analytic: bool = True, title: str | None = None) -> Figure:
-    """Dimensional ℓc [ft] against airspeed [kt], Eq. (18), with its asymptote and the vehicle's point."""
+                               overlay_analytic: bool = True, title: str | None = None,
+                               length_unit: str = "ft") -> Figure:
+    """Dimensional ℓc [ft or m] against airspeed [kt], Eq. (18), with its asymptote and the vehicle's point."""
+    unit = LENGTH_UNITS[length_unit]
     with style():
         fig = _make_figure((6.0, 4.6))
         ax = fig.subplots()
-        v = curves.speed / KT
+        v = curves.speed / KNOT
         b1 = curves.ballistic_ratio == 1.0
         if subsystem in ("lateral", "combined") or b1:
-            ax.plot(v, curves.lateral / FT, color="C0",
+            ax.plot(v, curves.lateral / unit, color="C0",
                     label="Eq. (18): lateral" + (" = longitudinal (b = 1)" if b1 and subsystem != "lateral" else ""))
         if not b1 and subsystem in ("longitudinal", "combined"):
-            ax.plot(v, curves.longitudinal / FT, color="C1", ls=(0, (5, 3)),
+            ax.plot(v, curves.longitudinal / unit, color="C1", ls=(0, (5, 3)),
                     label=f"longitudinal, b = {_fmt(curves.ballistic_ratio)}")
         if overlay_analytic:
-            ax.axhline(curves.asymptote / FT, color="0.35", ls=(0, (4, 3)), lw=1.0,
-                       label=f"asymptote (M+m)/$K_L$ = {curves.asymptote / FT:.0f} ft")
-        ref_v = curves.reference_speed / KT
+            ax.axhline(curves.asymptote / unit, color="0.35", ls=(0, (4, 3)), lw=1.0,
+                       label=f"asymptote (M+m)/$K_L$ = {curves.asymptote / unit:,.0f} {length_unit}")
+        ref_v = curves.reference_speed / KNOT
         governs = "longitudinal" if curves.reference_longitudinal < curves.reference_lateral * (1 - 1e-12) \
             else "lateral"
         points = [(curves.reference_lateral, curves.lateral, "C0", "lateral")]
@@ -617,18 +631,64 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
         if subsystem == "longitudinal" and not b1:
             points = points[1:]
         for value, curve, color, which in points:
-            ax.plot([ref_v], [value / FT], "o", color=color, ms=6, mec="k", mew=0.6)
+            ax.plot([ref_v], [value / unit], "o", color=color, ms=6, mec="k", mew=0.6)
             tag = "" if b1 else (f" ({which}, governs)" if which == governs and len(points) > 1 else f" ({which})")
-            offset, va = _label_offset(v, curve / FT, ref_v, value / FT)
-            ax.annotate(f"{label}, {ref_v:.0f} kt: {value / FT:.0f} ft{tag}", (ref_v, value / FT), xytext=offset,
-                        textcoords="offset points", fontsize="small", va=va)
+            offset, va = _label_offset(v, curve / unit, ref_v, value / unit)
+            ax.annotate(f"{label}, {ref_v:.0f} kt: {value / unit:,.0f} {length_unit}{tag}", (ref_v, value / unit),
+                        xytext=offset, textcoords="offset points", fontsize="small", va=va)
         ax.set_yscale("log")
+        _readable_log_axis(ax.yaxis)
         ax.set_xlim(v.min(), v.max())
         ax.set_xlabel("airspeed v [kt]")
-        ax.set_ylabel(r"critical tether length $\ell_c$ [ft]")
+        ax.set_ylabel(rf"critical tether length $\ell_c$ [{length_unit}]")
         ax.grid(True, which="both", lw=0.3, color="0.85")
         ax.legend(loc="upper right", frameon=False)
         fig.suptitle(title or f"Critical length vs airspeed, {label}")
+    return fig
+
+
+def stability_region_speed_plot(grid, *, fine=None, label: str = "vehicle", subsystem: str = "combined",
+                                overlay_analytic: bool = True, title: str | None = None, length_unit: str = "ft",
+                                log_tether: bool = False) -> Figure:
+    """Stable / static / dynamic regions of one vehicle over airspeed [kt] × tether length [ft or m].
+
+    ``grid``: a :class:`slingstab.dimensional.VehicleGrid`; ``fine``: (speeds [m/s], tethers [m],
+    codes [tether, speed]) refined near the boundaries (:func:`slingstab.refine.refine_codes`).
+    The critical length, Eq. (18) (the zero of ``eq13``; ``lon_static`` for b ≠ 1), and the
+    computed boundaries are drawn where they separate differing verdicts.
+    """
+    unit = LENGTH_UNITS[length_unit]
+    with style():
+        fig, axes = _new_figure(1, 1, panel=(6.0, 4.4))
+        ax = axes[0]
+        X, Y = np.meshgrid(grid.speed / KNOT, grid.tether / unit)
+        grids = [(X, Y, region_codes(grid.verdict(subsystem)).T)]
+        if fine is not None:
+            fv, fl, fcodes = fine
+            grids.append((*np.meshgrid(fv / KNOT, fl / unit), region_codes(fcodes)))
+        _fill(ax, *grids[-1], REGION_CMAP, REGION_NORM)
+        b = grid.ballistic_ratio
+        names = list(BOUNDARIES[subsystem])
+        if overlay_analytic:
+            names += [("eq18", "eq18") if n == "eq13" else (n, k) for n, k in _analytic_fields(subsystem, b)]
+        fields = {("eq18" if n == "eq13" else n): f.T for n, f in grid.fields.items()}
+        lines = {}
+        _draw_boundaries(ax, grids, fields, names, lines)
+        ax.set_xlim(X.min(), X.max())
+        ax.set_ylim(Y.min(), Y.max())
+        if log_tether:
+            ax.set_yscale("log")
+            _readable_log_axis(ax.yaxis)
+        ax.set_xlabel("airspeed v [kt]")
+        ax.set_ylabel(rf"tether length $\ell$ [{length_unit}]")
+        _region_legend(fig, set(np.unique(grids[-1][2]).tolist()), lines)
+        ref = grid.reference_speed / KNOT
+        dw = float(np.interp(grid.reference_speed, grid.speed, grid.drag_weight)) if X.min() <= ref <= X.max() \
+            else None
+        where = f"D/W = {_fmt(dw)} at {ref:.0f} kt" if dw is not None else \
+            f"D/W = {_fmt(grid.drag_weight[0])} … {_fmt(grid.drag_weight[-1])}"
+        fig.suptitle(title or f"{label}: {subsystem} stability, $\\hat{{m}}$ = {_fmt(grid.mass_ratio)}, "
+                              f"b = {_fmt(b)}, {where}")
     return fig
 
 

@@ -697,17 +697,38 @@ def sweep(
     thrust_lag: Annotated[Optional[str], typer.Option(
         "--thrust-lag", metavar=RANGE, help=f"τ̂ = τ g/v: {RangeHelp}, or inf; adds a thrust_lag column. "
                                             "Default 0 (the paper).")] = None,
+    ch54: Ch54Opt = False,
+    helicopter_mass: HeliMassOpt = None,
+    load_mass: LoadMassOpt = None,
+    load_drag_area: LoadAreaOpt = None,
+    helicopter_drag_area: HeliAreaOpt = None,
+    air_density: DensityOpt = None,
+    speed: Annotated[Optional[str], typer.Option(
+        "--speed", metavar="QUANTITY[:QUANTITY:NUM[:log]]",
+        help="With a vehicle: airspeeds, e.g. 20kt:120kt:51 (default: the vehicle's own).")] = None,
+    tether: Annotated[Optional[str], typer.Option(
+        "--tether", metavar="QUANTITY[:QUANTITY:NUM[:log]]",
+        help="With a vehicle: tether lengths, e.g. 50ft:5000ft:60:log.")] = None,
     quiet: QuietOpt = False,
 ):
     """Verdicts on a grid as CSV, one row per point, without a figure.
 
-    The grid comes from a config's grid chart or from the parameter flags. The engine that ran is said on stderr.
+    The grid comes from a config's grid chart, from the parameter flags, or from a vehicle (--ch54 or
+    --helicopter-mass, --load-mass, ...) over --speed × --tether in your units (columns speed_kt,
+    speed_m_s, tether_ft, tether_m, then the nondimensional point). The engine that ran is said on stderr.
     """
     from . import outputs
     from . import sweep as sw
 
     flags = {"mass_ratio": mass_ratio, "length": length, "drag_weight": drag_weight,
              "ballistic_ratio": ballistic_ratio}
+    vehicle_options = {"helicopter_mass": helicopter_mass, "load_mass": load_mass, "load_drag_area": load_drag_area,
+                       "helicopter_drag_area": helicopter_drag_area, "air_density": air_density, "ch54": ch54}
+    if ch54 or any(v is not None for v in (*vehicle_options.values(), speed, tether)):
+        if config is not None or thrust_lag is not None or any(v is not None for v in flags.values()):
+            raise InputError("a vehicle sweep (--ch54 or --helicopter-mass ..., --speed, --tether) takes no config, "
+                             "--mass-ratio, --length, --drag-weight, --ballistic-ratio or --thrust-lag")
+        return _vehicle_sweep(vehicle_options, speed, tether, output, growth, quiet)
     if config is not None:
         if any(v is not None for v in flags.values()):
             raise InputError("give a config or the parameter flags, not both")
@@ -749,6 +770,39 @@ def sweep(
         rows = sw.write_grid_csv(fh, result, fields=fields)
     print(output)
     _status(quiet, f"{output}: {rows} rows, {why}")
+
+
+def _vehicle_sweep(options, speed, tether, output, growth, quiet):
+    """``sweep`` over airspeed × tether length of one vehicle, written as CSV in the user's units."""
+    from . import dimensional, outputs
+
+    if tether is None:
+        raise InputError("--tether is needed with a vehicle (lengths, e.g. 50ft:5000ft:60:log)")
+    speeds = None if speed is None else dimensional.quantity_range(speed, "speed", "--speed")
+    tethers = dimensional.quantity_range(tether, "length", "--tether")
+    if speeds is None and not options["ch54"]:
+        raise InputError("dimensional inputs need --speed (airspeeds, e.g. 20kt:120kt:51)")
+    first = None if options["ch54"] else speed.split(":")[0]
+    _, veh = resolve_point(**options, speed=first, need_length=False)
+    if speeds is None:
+        speeds = [veh.speed]
+    from . import sweep as sw
+
+    sw.check_size(len(speeds) * len(tethers), 1 if growth else 0)
+    if output != "-" and (os.path.isdir(output) or output.endswith(("/", os.sep))):
+        raise InputError(f"--output {output!r} is a directory; give a CSV file name")
+    fields = ("growth_rate",) if growth else ()
+    grid = dimensional.vehicle_sweep(veh, speeds, tethers, fields=fields)
+    if output == "-":
+        dimensional.write_csv(sys.stdout, grid, fields)
+        return
+    from pathlib import Path
+
+    outputs.ensure_directory(Path(output).parent if str(Path(output).parent) else ".")
+    with outputs.atomic_path(Path(output)) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
+        rows = dimensional.write_csv(fh, grid, fields)
+    print(output)
+    _status(quiet, f"{output}: {rows} rows, engine hurwitz")
 
 
 def _refuse_overwriting_input(output: str, config: str) -> None:

@@ -18,7 +18,7 @@ import os
 import re
 import stat
 from pathlib import Path
-from typing import Annotated, Any, Literal, Optional, Union
+from typing import Annotated, Any, ClassVar, Literal, Optional, Union
 
 import yaml
 from pydantic import (
@@ -501,6 +501,17 @@ class VehicleSpec(Strict):
                                           "drag_weight may be added)", {"loc": (fixed[0],)})
         return self
 
+    def length_unit(self) -> str:
+        """"ft" for the preset or a vehicle given in imperial units (slug, lb, ft²), else "m"."""
+        from . import units
+
+        if self.preset is not None:
+            return "ft"
+        for text in (self.load_mass, self.helicopter_mass, self.load_drag_area, self.helicopter_drag_area):
+            if text is not None and re.search(r"slug|lb|ft|in|sq_ft", units.split(text)[1]):
+                return "ft"
+        return "m"
+
     def build(self):
         """The :class:`~slingstab.vehicle.Vehicle` in SI units."""
         from . import units, vehicle
@@ -526,15 +537,19 @@ class VehicleSpec(Strict):
         )
 
 
-class SpeedRange(Strict):
+class QuantityRange(Strict):
+    """``num`` values from ``start`` to ``stop``, quantities with units of the class's ``KIND``."""
+
+    KIND: ClassVar[str] = "speed"
     start: str
     stop: str
     num: int = Field(200, ge=2, le=MAX_AXIS_POINTS)
+    spacing: Literal["linear", "log"] = "linear"
 
     @field_validator("start", "stop", mode="before")
     @classmethod
-    def _speed(cls, v):
-        if not _parse_unit(v, "speed", "speed") > 0:
+    def _quantity(cls, v, info):
+        if not _parse_unit(v, cls.KIND, info.field_name) > 0:
             raise ValueError(f"must be > 0 (got {v!r})")
         return str(v)
 
@@ -542,51 +557,102 @@ class SpeedRange(Strict):
     def _order(self):
         from . import units
 
-        if units.parse(self.start, "speed", "start") >= units.parse(self.stop, "speed", "stop"):
+        if units.parse(self.start, self.KIND, "start") >= units.parse(self.stop, self.KIND, "stop"):
             raise PydanticCustomError("located", "must be greater than start", {"loc": ("stop",)})
         return self
 
-    def values(self):
-        import numpy as np
-
+    def ends(self) -> tuple[float, float]:
+        """(start, stop) in SI units."""
         from . import units
 
-        return np.linspace(units.parse(self.start, "speed", "start"), units.parse(self.stop, "speed", "stop"),
-                           self.num)
+        return units.parse(self.start, self.KIND, "start"), units.parse(self.stop, self.KIND, "stop")
+
+    def values(self):
+        """The values in SI units [m/s or m]."""
+        import numpy as np
+
+        return (np.geomspace if self.spacing == "log" else np.linspace)(*self.ends(), self.num)
 
 
-class CriticalLengthSpeedChart(ChartBase):
-    """Dimensional ℓc (ft) against airspeed (kt), Eq. (18)."""
+class SpeedRange(QuantityRange):
+    """Airspeeds, e.g. ``{start: 20kt, stop: 120kt, num: 101}``."""
 
-    kind: Literal["critical-length-speed"]
+    KIND: ClassVar[str] = "speed"
+
+
+class TetherRange(QuantityRange):
+    """Tether lengths, e.g. ``{start: 50ft, stop: 20000ft, num: 161, spacing: log}``."""
+
+    KIND: ClassVar[str] = "length"
+    num: int = Field(161, ge=2, le=MAX_AXIS_POINTS)
+
+
+def _vehicle_domain(spec, speed: SpeedRange, tether: Optional[TetherRange] = None):
+    """Refuse a vehicle chart whose m̂, D/W, b (and ℓ̂) at the ends of its ranges leave their domains."""
+    from . import domain, units
+
+    try:
+        veh = spec.build()
+    except InputError as exc:
+        raise PydanticCustomError("located", "{msg}", {"loc": ("vehicle",), "msg": str(exc)}) from None
+    lengths = [] if tether is None else [("tether", end, getattr(tether, end)) for end in ("start", "stop")]
+    for end in ("start", "stop"):
+        text = getattr(speed, end)
+        try:
+            p = veh.at_speed(units.parse(text, "speed", end)).nondimensional()
+        except InputError as exc:
+            raise PydanticCustomError("located", "{msg}", {"loc": ("speed", end), "msg": str(exc)}) from None
+        checks = [(name, getattr(p, name), ("speed", end), text) for name in
+                  ("mass_ratio", "drag_weight", "ballistic_ratio")]
+        checks += [("length", units.parse(t, "length", e) / p.unit_length, (key, e), f"{t} and {text}")
+                   for key, e, t in lengths]
+        for name, value, loc, at in checks:
+            why = domain.problem(name, value)
+            if why is not None:
+                raise PydanticCustomError("located", "{what} at {at} is outside its domain: {why}",
+                                          {"loc": loc, "what": name.replace("_", " "), "at": at, "why": why})
+
+
+LengthUnit = Literal["ft", "m"]
+
+
+class VehicleChart(ChartBase):
+    """Charts of one dimensional vehicle over a range of airspeeds."""
+
     subsystem: Subsystem = "combined"
     vehicle: VehicleSpec
     speed: SpeedRange
     overlay_analytic: bool = True
+    #: unit of the tether lengths drawn; default: the vehicle's own (ft for slug or lb inputs and the preset)
+    length_unit: Optional[LengthUnit] = None
+
+    def unit(self) -> str:
+        """The length unit of the figure: ``length_unit``, else the vehicle's own."""
+        return self.length_unit or self.vehicle.length_unit()
+
+
+class CriticalLengthSpeedChart(VehicleChart):
+    """Dimensional ℓc (ft or m) against airspeed (kt), Eq. (18)."""
+
+    kind: Literal["critical-length-speed"]
 
     @model_validator(mode="after")
     def _in_domain(self):
         """m̂, D/W at both ends of the speed range and b inside their domains (what chart will compute)."""
-        from . import domain
+        _vehicle_domain(self.vehicle, self.speed)
+        return self
 
-        try:
-            veh = self.vehicle.build()
-        except InputError as exc:
-            raise PydanticCustomError("located", "{msg}", {"loc": ("vehicle",), "msg": str(exc)}) from None
-        for end in ("start", "stop"):
-            from . import units
 
-            try:
-                p = veh.at_speed(units.parse(getattr(self.speed, end), "speed", end)).nondimensional()
-            except InputError as exc:
-                raise PydanticCustomError("located", "{msg}", {"loc": ("speed", end), "msg": str(exc)}) from None
-            for name in ("mass_ratio", "drag_weight", "ballistic_ratio"):
-                why = domain.problem(name, getattr(p, name))
-                if why is not None:
-                    raise PydanticCustomError(
-                        "located", "{what} at {speed} is outside its domain: {why}",
-                        {"loc": ("speed", end), "what": name.replace("_", " "), "speed": getattr(self.speed, end),
-                         "why": why})
+class StabilityRegionSpeedChart(VehicleChart):
+    """Stability regions of one vehicle over airspeed (kt) × tether length (ft or m), critical length on it."""
+
+    kind: Literal["stability-region-speed"]
+    tether: TetherRange
+
+    @model_validator(mode="after")
+    def _in_domain(self):
+        """m̂, D/W, b and ℓ̂ at the corners of the speed × tether plane inside their domains."""
+        _vehicle_domain(self.vehicle, self.speed, self.tether)
         return self
 
 
@@ -616,10 +682,11 @@ class CriticalLengthLagChart(ChartBase):
 
 Chart = Annotated[
     Union[StabilityRegionChart, GrowthRateChart, CriticalLengthChart, CriticalLengthSpeedChart,
-          CriticalLengthLagChart],
+          CriticalLengthLagChart, StabilityRegionSpeedChart],
     Field(discriminator="kind"),
 ]
-KINDS = ("stability-region", "critical-length", "critical-length-speed", "growth-rate", "critical-length-lag")
+KINDS = ("stability-region", "critical-length", "critical-length-speed", "growth-rate", "critical-length-lag",
+         "stability-region-speed")
 
 
 class Config(Strict):

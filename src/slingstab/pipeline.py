@@ -59,6 +59,11 @@ def compute(chart, progress=None):
                                             axis_values(g.ballistic_ratio))
     if isinstance(chart, cfg.CriticalLengthSpeedChart):
         return sweep.critical_length_vs_speed(chart.vehicle.build(), chart.speed.values())
+    if isinstance(chart, cfg.StabilityRegionSpeedChart):
+        from . import dimensional
+
+        return dimensional.vehicle_sweep(chart.vehicle.build(), chart.speed.values(), chart.tether.values(),
+                                         fields=region_fields(chart.subsystem, chart.overlay_analytic))
     if isinstance(chart, cfg.CriticalLengthLagChart):
         from . import critical
 
@@ -109,8 +114,15 @@ def _draw(chart, data):
     if isinstance(chart, cfg.CriticalLengthLagChart):
         return charts.critical_length_lag_plot(data, title=chart.title)
     label = "CH-54" if chart.vehicle.preset == "ch54" else "vehicle"
-    return charts.critical_length_speed_plot(data, label=label, subsystem=chart.subsystem,
-                                             overlay_analytic=chart.overlay_analytic, title=chart.title)
+    kw = dict(label=label, subsystem=chart.subsystem, overlay_analytic=chart.overlay_analytic, title=chart.title,
+              length_unit=chart.unit())
+    if isinstance(chart, cfg.StabilityRegionSpeedChart):
+        from . import dimensional, refine
+
+        fine = refine.refine_codes(data.verdict(chart.subsystem).T, data.speed, data.tether,
+                                   dimensional.verdicts_at(chart.vehicle.build(), chart.subsystem))
+        return charts.stability_region_speed_plot(data, fine=fine, log_tether=chart.tether.spacing == "log", **kw)
+    return charts.critical_length_speed_plot(data, **kw)
 
 
 def governing(lateral, longitudinal) -> np.ndarray:
@@ -134,6 +146,10 @@ def csv_to(fh, chart, data) -> None:
     if isinstance(chart, cfg.GridChart):
         extra = () if chart.kind == "stability-region" else (GROWTH_FIELD[chart.subsystem],)
         sweep.write_grid_csv(fh, data, fields=extra)
+    elif isinstance(chart, cfg.StabilityRegionSpeedChart):
+        from . import dimensional
+
+        dimensional.write_csv(fh, data)
     elif isinstance(chart, cfg.CriticalLengthChart):
         k, n = data.lateral.shape
         lat, lon = data.lateral.ravel(), data.longitudinal.ravel()
@@ -184,6 +200,14 @@ def check_sizes(config: cfg.Config) -> None:
         total = grid_size(chart)
         if total:
             sweep.check_size(total, len(chart_fields(chart)))
+
+
+def region_fields(subsystem: str, overlay_analytic: bool) -> tuple[str, ...]:
+    """The continuous fields a stability-region chart at τ̂ = 0 contours."""
+    fields = REGION_FIELDS[subsystem]
+    if not overlay_analytic:
+        fields = tuple(f for f in fields if f in ("a0", "hurwitz", "c0", "c1", "lon_split", "lat_split"))
+    return fields
 
 
 def chart_fields(chart) -> tuple[str, ...]:
