@@ -6,7 +6,7 @@ Regenerate on purpose with:
 import numpy as np
 import pytest
 
-from slingstab import charts, sweep, vehicle
+from slingstab import analytic, charts, dimensional, refine, stability, sweep, vehicle
 from slingstab.pipeline import REGION_FIELDS
 
 # the baselines fix their own resolution, so they stay comparable whatever the default dpi
@@ -18,14 +18,30 @@ COMPARE = dict(baseline_dir="baseline", style=str(charts.STYLE), tolerance=2,
 def test_stability_region_lateral():
     res = sweep.sweep_response(np.linspace(0.05, 3, 41), np.linspace(0.2, 20, 41), 1.0, 1.0,
                                fields=REGION_FIELDS["lateral"])
-    return charts.stability_region_plot(res, "length", "mass_ratio", "lateral", title="lateral, D/W = 1")
+    return charts.stability_region_plot(res, "length", "mass_ratio", "lateral", title="lateral, D/W = 1",
+                                        fine=refine.refine_panels(res, "lateral", "length", "mass_ratio"))
 
 
 @pytest.mark.mpl_image_compare(filename="region_longitudinal_b.png", **COMPARE)
 def test_stability_region_longitudinal_panels():
     res = sweep.sweep_response(np.linspace(0.05, 3, 31), np.linspace(0.2, 20, 31), 1.0, [0.25, 1.0],
                                fields=REGION_FIELDS["longitudinal"])
-    return charts.stability_region_plot(res, "length", "mass_ratio", "longitudinal")
+    return charts.stability_region_plot(res, "length", "mass_ratio", "longitudinal",
+                                        fine=refine.refine_panels(res, "longitudinal", "length", "mass_ratio"))
+
+
+def _ch54_region(subsystem="combined", area=50 * vehicle.FOOT**2, n=(41, 41)):
+    veh = vehicle.ch54(helicopter_drag_area=area)
+    speeds, tethers = np.linspace(20, 160, n[0]) * vehicle.KNOT, np.geomspace(50, 50000, n[1]) * vehicle.FOOT
+    grid = dimensional.vehicle_sweep(veh, speeds, tethers, fields=REGION_FIELDS[subsystem])
+    fine = refine.refine_codes(grid.verdict(subsystem).T, speeds, tethers, dimensional.verdicts_at(veh, subsystem))
+    return grid, fine
+
+
+@pytest.mark.mpl_image_compare(filename="region_speed_ch54.png", **COMPARE)
+def test_stability_region_speed():
+    grid, fine = _ch54_region()
+    return charts.stability_region_speed_plot(grid, fine=fine, label="CH-54", log_tether=True)
 
 
 @pytest.mark.mpl_image_compare(filename="growth_rate.png", **COMPARE)
@@ -78,3 +94,132 @@ def test_single_draw_png_is_savefig_pixel_for_pixel(make):
     assert info["Software"].startswith("slingstab ")
     assert round(info["dpi"][0]) == 150
     assert fig.dpi == 100  # the figure is left as it was
+
+
+# --------------------------------------------------------------------------
+# What a drawn figure says: legend entries, which lines exist, axis units
+# --------------------------------------------------------------------------
+def _legend(fig):
+    return [t.get_text() for t in fig.legends[0].get_texts()]
+
+
+def _vertices(ax, color):
+    """Every vertex of the contour lines drawn in ``color`` on ``ax`` (x, y columns)."""
+    from matplotlib.colors import to_rgba
+
+    pts = [np.empty((0, 2))]
+    for c in ax.collections:
+        edge = c.get_edgecolor()
+        if len(edge) and np.allclose(edge[0], to_rgba(color)):
+            pts += [p.vertices for p in c.get_paths() if len(p.vertices)]
+    return np.vstack(pts)
+
+
+def _region(m, ell, dw, b, subsystem, **kw):
+    res = sweep.sweep_response(m, ell, dw, b, fields=REGION_FIELDS[subsystem])
+    fine = refine.refine_panels(res, subsystem, "length", "mass_ratio")
+    return charts.stability_region_plot(res, "length", "mass_ratio", subsystem, fine=fine, **kw)
+
+
+def test_legend_lists_only_the_regions_and_lines_that_appear():
+    # Fig. 2b's plane: stable, static and dynamic, no point unstable both ways, nothing marginal
+    fig = _region(np.linspace(0.02, 3, 61), np.linspace(0.1, 20, 61), 1.0, 1.0, "longitudinal")
+    labels = _legend(fig)
+    assert {"stable", "static", "dynamic"} <= set(labels)
+    assert "static+dynamic" not in labels and "marginal" not in labels
+    # light loads (m̂ < 1 + cos²θe = 1.5) are never dynamically unstable: no dynamic entry at all
+    fig = _region(np.linspace(0.02, 1.2, 41), np.linspace(0.1, 20, 41), 1.0, 1.0, "longitudinal")
+    labels = _legend(fig)
+    assert "dynamic" not in labels and "dynamic boundary (computed)" not in labels
+    assert "static boundary (computed)" in labels and "stable" in labels
+
+
+def test_eq16_line_is_drawn_only_where_it_bounds_a_region():
+    """m̂ = 1 (Eq. 16) divides stable from dynamic left of ℓ̂c(m̂ = 1); right of it both sides are static."""
+    fig = _region(np.linspace(0.05, 3, 61), np.linspace(0.2, 20, 61), 1.0, 1.0, "lateral")
+    lc = float(analytic.critical_length(1.0, 1.0))  # Eq. (13) at m̂ = 1, D/W = 1
+    cell = 19.8 / 60
+    for color in (charts.ANALYTIC_COLOR, charts.DYNAMIC_COLOR):  # Eq. (16) and the computed c1 = 0
+        on_line = _vertices(fig.axes[0], color)
+        on_line = on_line[np.abs(on_line[:, 1] - 1.0) < 1e-6]
+        assert on_line.size and on_line[:, 0].min() < lc / 2
+        assert on_line[:, 0].max() < lc + 2 * cell, (color, on_line[:, 0].max(), lc)
+
+
+def test_paper_label_only_on_the_papers_b1_forms():
+    m, ell = np.linspace(0.05, 3, 31), np.linspace(0.2, 20, 31)
+    paper, ours = charts.LINE_STYLES["paper"][3], charts.LINE_STYLES["ours"][3]
+    labels = _legend(_region(m, ell, 1.0, 0.25, "longitudinal"))
+    assert ours in labels and paper not in labels
+    labels = _legend(_region(m, ell, 1.0, 1.0, "longitudinal"))
+    assert paper in labels and ours not in labels
+    labels = _legend(_region(m, ell, 1.0, 0.25, "combined"))  # lateral Eq. (13): the paper's for every b
+    assert "b ≠ 1" in ours and ours in labels and paper in labels
+
+
+def test_refined_fill_is_the_verdicts_at_the_fine_points():
+    """Near Fig. 2b's boundaries the fill is the exact verdicts of a grid 4× finer, not grid-cell steps."""
+    m, ell = np.linspace(0.02, 3, 161), np.linspace(0.1, 20, 161)
+    res = sweep.sweep_response(m, ell, 1.0, 1.0)
+    fine = refine.refine_panels(res, "longitudinal", "length", "mass_ratio")
+    assert fine.shape == (641, 641, 1, 1)
+    fm, fl = fine.axes["mass_ratio"], fine.axes["length"]
+    assert np.array_equal(fm[::4], m) and np.array_equal(fl[::4], ell)
+    exact = stability.verdicts(*np.meshgrid(fm, fl, indexing="ij"), np.ones(1), np.ones(1))[0]
+    wrong = fine.longitudinal[:, :, 0, 0] != exact
+    assert wrong.mean() < 1e-3  # only regions that touch no grid point may be missed
+    coarse = np.repeat(np.repeat(res.longitudinal[:-1, :-1, 0, 0], 4, 0), 4, 1)
+    assert (coarse != exact[:-1, :-1]).sum() > 20 * wrong.sum()  # what the grid's own cells got wrong
+
+
+def test_speed_chart_length_unit_and_readable_log_ticks():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    veh = vehicle.ch54()
+    s = sweep.critical_length_vs_speed(veh, np.linspace(20, 200, 40) * vehicle.KNOT)
+    for unit, factor in (("ft", 1.0), ("m", vehicle.FOOT)):
+        fig = charts.critical_length_speed_plot(s, label="CH-54", length_unit=unit)
+        FigureCanvasAgg(fig).draw()
+        ax = fig.axes[0]
+        assert ax.get_ylabel().endswith(f"[{unit}]")
+        lo, hi = ax.get_ylim()
+        labels = [t.get_text() for t in ax.get_yticklabels() if t.get_text() and lo <= t.get_position()[1] <= hi]
+        values = [float(t.replace(",", "")) for t in labels]
+        assert len(values) >= 3  # 1, 2 and 5 of each decade, written out, not just 10^4 and 10^5
+        assert any(np.log10(v) % 1 > 0.1 for v in values) and all("^" not in t for t in labels)
+        legend = [t.get_text() for t in ax.get_legend().get_texts()]
+        assert f"= {8224 * factor:,.0f} {unit}" in legend[-1]  # the asymptote (M+m)/K_L in that unit
+        assert f"100 kt: {9806 * factor:,.0f} {unit}" in [t.get_text() for t in ax.texts][0]
+
+
+def test_region_speed_chart_axes_and_critical_length():
+    """CH-54 with 50 ft² of helicopter drag (b = 0.055): the boundary at 100 kt is the 3112 ft of Eq. (18)'s
+    longitudinal counterpart, drawn in feet against knots."""
+    grid, fine = _ch54_region(n=(57, 81))
+    fig = charts.stability_region_speed_plot(grid, fine=fine, label="CH-54", log_tether=True)
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "airspeed v [kt]" and ax.get_ylabel().endswith("[ft]")
+    assert "b = 0.0551" in fig.get_suptitle() and "D/W = 1.54 at 100 kt" in fig.get_suptitle()
+    labels = _legend(fig)
+    assert labels[:2] == ["stable", "static"] and "dynamic" not in labels
+    assert charts.LINE_STYLES["ours"][3] in labels
+    line = _vertices(ax, charts.STATIC_COLOR)
+    order = np.argsort(line[:, 0])
+    assert np.interp(100.0, line[order, 0], line[order, 1]) == pytest.approx(3112, rel=0.005)
+    # the lateral Eq. (18) length (9806 ft) lies inside the static region: not drawn
+    assert charts.LINE_STYLES["eq18"][3] not in labels
+
+
+def test_layout_sets_size_and_text_size():
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    s = sweep.critical_length_vs_speed(vehicle.ch54(), np.linspace(20, 200, 20) * vehicle.KNOT)
+    with charts.layout(width=3.5, points=7):
+        fig = charts.critical_length_speed_plot(s)
+    assert fig.get_figwidth() == 3.5 and fig.get_figheight() == pytest.approx(3.5 * 4.6 / 6.0)
+    png, _ = _pixels(charts.render(fig, "png", dpi=100))
+    assert png.shape[:2] == (round(3.5 * 4.6 / 6.0 * 100), 350)
+    FigureCanvasAgg(fig).draw()
+    ax = fig.axes[0]
+    assert ax.xaxis.label.get_fontsize() == pytest.approx(7)
+    assert ax.get_xticklabels()[0].get_fontsize() == pytest.approx(7 * 8 / 9)

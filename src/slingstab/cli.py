@@ -723,8 +723,9 @@ def sweep(
     flags = {"mass_ratio": mass_ratio, "length": length, "drag_weight": drag_weight,
              "ballistic_ratio": ballistic_ratio}
     vehicle_options = {"helicopter_mass": helicopter_mass, "load_mass": load_mass, "load_drag_area": load_drag_area,
-                       "helicopter_drag_area": helicopter_drag_area, "air_density": air_density, "ch54": ch54}
+                       "helicopter_drag_area": helicopter_drag_area, "air_density": air_density}
     if ch54 or any(v is not None for v in (*vehicle_options.values(), speed, tether)):
+        vehicle_options["ch54"] = ch54
         if config is not None or thrust_lag is not None or any(v is not None for v in flags.values()):
             raise InputError("a vehicle sweep (--ch54 or --helicopter-mass ..., --speed, --tether) takes no config, "
                              "--mass-ratio, --length, --drag-weight, --ballistic-ratio or --thrust-lag")

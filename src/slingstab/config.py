@@ -288,9 +288,12 @@ class FigureSpec(Strict):
     legends and ticks keep their proportions to it.  The pixel size of a PNG is the size times the dpi.
     """
 
-    width: Optional[str] = None
-    height: Optional[str] = None
-    font_size: Optional[float] = None
+    width: Optional[str] = Field(None, description="Figure width, a length with its unit (3.5in, 89mm, 8.9cm); "
+                                                   "default: the chart's own (6 to 6.4 in, wider with panels).")
+    height: Optional[str] = Field(None, description="Figure height, a length with its unit; default: the chart's "
+                                                    "own aspect ratio at the given width.")
+    font_size: Optional[float] = Field(None, description="Base text size [pt], 4 to 36 (default 9); titles, "
+                                                         "labels, legends and ticks keep their proportions to it.")
 
     @field_validator("width", "height", mode="before")
     @classmethod
@@ -623,8 +626,9 @@ class VehicleChart(ChartBase):
     vehicle: VehicleSpec
     speed: SpeedRange
     overlay_analytic: bool = True
-    #: unit of the tether lengths drawn; default: the vehicle's own (ft for slug or lb inputs and the preset)
-    length_unit: Optional[LengthUnit] = None
+    length_unit: Optional[LengthUnit] = Field(
+        None, description="Unit of the tether lengths drawn: ft or m; default: the vehicle's own (ft for the preset "
+                          "and for slug, lb or ft² inputs, else m).")
 
     def unit(self) -> str:
         """The length unit of the figure: ``length_unit``, else the vehicle's own."""
