@@ -40,7 +40,7 @@ def _ch54_region(subsystem="combined", area=50 * vehicle.FOOT**2, n=(41, 41)):
 
 @pytest.mark.mpl_image_compare(filename="region_speed_ch54.png", **COMPARE)
 def test_stability_region_speed():
-    grid, fine = _ch54_region()
+    grid, fine = _ch54_region(n=(57, 81))
     return charts.stability_region_speed_plot(grid, fine=fine, label="CH-54", log_tether=True)
 
 

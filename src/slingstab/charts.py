@@ -342,7 +342,8 @@ def _to_fine(Z, shape):
     return Z
 
 
-#: Fine cells on either side of a boundary line within which the verdicts must differ for it to be drawn.
+#: Fine cells on either side of a boundary line within which the verdicts must differ for it to be drawn
+#: (at least; and at least half a grid cell, the error of a contour interpolated on the grid).
 SEPARATION_REACH = 2
 
 
@@ -354,7 +355,8 @@ def _draw_boundaries(ax, grids, fields, names, lines):
     refined verdicts.  Legend handles go into ``lines``.
     """
     X, Y, codes = grids[-1]
-    near = _separating(codes, SEPARATION_REACH if len(grids) > 1 else 1)
+    factor = (codes.shape[0] - 1) // max(grids[0][2].shape[0] - 1, 1)
+    near = _separating(codes, max(SEPARATION_REACH, factor // 2) if len(grids) > 1 else 1)
     for name, kind in names:
         if name not in fields:
             continue
