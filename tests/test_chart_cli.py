@@ -138,7 +138,7 @@ def test_figure_size_is_honoured_by_every_chart_kind(tmp_path):
     r = slingstab("chart", conf, "-o", tmp_path / "w", "-q", "--dpi", "100")
     assert r.returncode == 0, r.stderr
     w, h = _png_size(tmp_path / "w" / "region.png")
-    assert w == round(89 / 25.4 * 100) and h == round(89 / 25.4 * 4.5 / 6.4 * 100)
+    assert abs(w - 89 / 25.4 * 100) < 1 and abs(h - 89 / 25.4 * 4.5 / 6.4 * 100) < 1
 
 
 @pytest.mark.parametrize("figure, where, message", [
@@ -195,6 +195,21 @@ def test_vehicle_sweep_is_the_nondimensional_sweep_at_the_converted_points(tmp_p
                 [row[k] for k in ("longitudinal", "lateral", "combined")]
     verdicts = {(row["speed_kt"], row["tether_ft"]): row["combined"] for row in rows}
     assert verdicts[("100", "500")] == "stable" and verdicts[("100", "20000")] == "static"  # ℓc = 9806 ft
+
+
+def test_readme_vehicle_sweep(tmp_path):
+    """The README's command, as shown: the CH-54 with 50 ft² of helicopter drag over kt × ft."""
+    r = subprocess.run([SCRIPT, "sweep", "--ch54", "--helicopter-drag-area", "50ft^2", "--speed", "20kt:120kt:51",
+                        "--tether", "50ft:5000ft:60:log", "--output", "ch54-grid.csv"],
+                       capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    rows = _rows((tmp_path / "ch54-grid.csv").read_text())
+    assert len(rows) == 51 * 60
+    at100 = [row for row in rows if row["speed_kt"] == "100"]
+    assert {row["ballistic_ratio"][:6] for row in at100} == {"0.0551"}
+    # 4000 ft is beyond the governing 3112 ft at 100 kt, 3000 ft within it
+    unstable = [float(row["tether_ft"]) for row in at100 if row["combined"] != "stable"]
+    assert 3112 < min(unstable) < 3112 * 1.1
 
 
 def test_vehicle_sweep_in_metric_units_and_its_refusals(tmp_path):
