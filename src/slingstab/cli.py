@@ -717,7 +717,6 @@ def sweep(
     --helicopter-mass, --load-mass, ...) over --speed × --tether in your units (columns speed_kt,
     speed_m_s, tether_ft, tether_m, then the nondimensional point). The engine that ran is said on stderr.
     """
-    from . import outputs
     from . import sweep as sw
 
     flags = {"mass_ratio": mass_ratio, "length": length, "drag_weight": drag_weight,
@@ -742,12 +741,25 @@ def sweep(
             raise InputError("give the thrust lag in the config's grid (thrust_lag), not as a flag with a config")
         values.append(_lag_axis(thrust_lag))
         sw.check_size(math.prod(len(v) for v in values), 1 if growth else 0)  # five axes, not the four checked
-    if output != "-" and os.path.isdir(output):  # checked before the work, as the rename would fail
+    _check_csv_output(output)
+    _grid_sweep(values, output, growth, engine, quiet)
+
+
+def _check_csv_output(output: str) -> None:
+    """Refuse, before the work, an ``--output`` that is a directory (the rename would fail)."""
+    if output != "-" and os.path.isdir(output):
         from .errors import OutputError
 
         raise OutputError(output, IsADirectoryError(21, "Is a directory"))
     if output != "-" and output.endswith(("/", os.sep)):
         raise InputError(f"--output {output!r} ends in '/', a directory path; give a CSV file name")
+
+
+def _grid_sweep(values, output, growth, engine, quiet):
+    """Sweep the nondimensional axes ``values`` and write the CSV (stdout for ``-``)."""
+    from . import outputs
+    from . import sweep as sw
+
     total = math.prod(len(v) for v in values)
     fields = ("growth_rate",) if growth else ()
     ran = sw.engine_for(engine.value, total, fields)
@@ -790,8 +802,7 @@ def _vehicle_sweep(options, speed, tether, output, growth, quiet):
     from . import sweep as sw
 
     sw.check_size(len(speeds) * len(tethers), 1 if growth else 0)
-    if output != "-" and (os.path.isdir(output) or output.endswith(("/", os.sep))):
-        raise InputError(f"--output {output!r} is a directory; give a CSV file name")
+    _check_csv_output(output)
     fields = ("growth_rate",) if growth else ()
     grid = dimensional.vehicle_sweep(veh, speeds, tethers, fields=fields)
     if output == "-":
