@@ -239,6 +239,10 @@ def test_region_speed_chart_writes_its_grid_in_the_users_units(tmp_path):
     # the governing (longitudinal, b = 0.055) critical length at 100 kt is 3112 ft
     assert tethers[stable].max() < 3112 < tethers[~stable].min()
     assert _png_size(tmp_path / "ch54-region.png")[0] > 1000
+    # sweep of that chart: the same rows
+    r = slingstab("sweep", ROOT / "configs" / "ch54.yaml", "--chart", "ch54-region", "--output", tmp_path / "s.csv")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "s.csv").read_text() == (tmp_path / "ch54-region.csv").read_text()
 
 
 @pytest.mark.parametrize("vehicle_yaml, unit", [

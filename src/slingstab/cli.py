@@ -734,6 +734,11 @@ def sweep(
             raise InputError("give a config or the parameter flags, not both")
         _refuse_overwriting_input(output, config)
         values = _config_grid(config, chart_name, growth)
+        if not isinstance(values, list):  # a stability-region-speed chart: its vehicle over speed × tether
+            if thrust_lag is not None:
+                raise InputError("a vehicle sweep takes no --thrust-lag")
+            return _write_vehicle_sweep(values.vehicle.build(), values.speed.values(), values.tether.values(),
+                                        output, growth, quiet)
     else:
         values = _sweep_axes(flags, growth)
     if thrust_lag is not None:
@@ -787,7 +792,7 @@ def _grid_sweep(values, output, growth, engine, quiet):
 
 def _vehicle_sweep(options, speed, tether, output, growth, quiet):
     """``sweep`` over airspeed × tether length of one vehicle, written as CSV in the user's units."""
-    from . import dimensional, outputs
+    from . import dimensional
 
     if tether is None:
         raise InputError("--tether is needed with a vehicle (lengths, e.g. 50ft:5000ft:60:log)")
@@ -797,8 +802,12 @@ def _vehicle_sweep(options, speed, tether, output, growth, quiet):
         raise InputError("dimensional inputs need --speed (airspeeds, e.g. 20kt:120kt:51)")
     first = None if options["ch54"] else speed.split(":")[0]
     _, veh = resolve_point(**options, speed=first, need_length=False)
-    if speeds is None:
-        speeds = [veh.speed]
+    _write_vehicle_sweep(veh, [veh.speed] if speeds is None else speeds, tethers, output, growth, quiet)
+
+
+def _write_vehicle_sweep(veh, speeds, tethers, output, growth, quiet):
+    """The vehicle's verdicts at every speed × tether [SI] as CSV (stdout for ``-``)."""
+    from . import dimensional, outputs
     from . import sweep as sw
 
     sw.check_size(len(speeds) * len(tethers), 1 if growth else 0)
@@ -843,6 +852,7 @@ def _have_numba():
 
 
 def _config_grid(config, chart_name, growth):
+    """The axes of the config's grid chart, or the stability-region-speed chart named by ``--chart``."""
     from . import config as cfg
     from . import pipeline
     from . import sweep as sw
@@ -850,6 +860,10 @@ def _config_grid(config, chart_name, growth):
     conf, _ = _load_config(config)
     grids = [c for c in conf.charts if isinstance(c, cfg.GridChart)]
     if chart_name is not None:
+        named = [c for c in conf.charts if c.name == chart_name and isinstance(c, cfg.StabilityRegionSpeedChart)]
+        if named:
+            sw.check_size(named[0].speed.num * named[0].tether.num, 1 if growth else 0)
+            return named[0]
         grids = [c for c in grids if c.name == chart_name]
         if not grids:
             raise InputError(f"{config}: no grid chart named {chart_name!r}")
