@@ -28,6 +28,6 @@ charts:
     vehicle:
       preset: ch54
       helicopter_drag_area: 50ft^2
-    speed: {start: 20kt, stop: 160kt, num: 141}
-    tether: {start: 50ft, stop: 50000ft, num: 161, spacing: log}
+    speed: {start: 20kt, stop: 160kt, num: 71}
+    tether: {start: 50ft, stop: 50000ft, num: 121, spacing: log}
     formats: [png]

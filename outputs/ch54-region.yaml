@@ -9,11 +9,11 @@ charts:
   speed:
     start: 20kt
     stop: 160kt
-    num: 141
+    num: 71
   tether:
     start: 50ft
     stop: 50000ft
-    num: 161
+    num: 121
     spacing: log
   formats:
   - png

@@ -232,7 +232,7 @@ def test_region_speed_chart_writes_its_grid_in_the_users_units(tmp_path):
     r = slingstab("chart", ROOT / "configs" / "ch54.yaml", "-o", tmp_path, "-q")
     assert r.returncode == 0, r.stderr
     rows = _rows((tmp_path / "ch54-region.csv").read_text())
-    assert len(rows) == 141 * 161
+    assert len(rows) == 71 * 121
     at100 = [row for row in rows if row["speed_kt"] == "100"]
     tethers = np.array([float(row["tether_ft"]) for row in at100])
     stable = np.array([row["combined"] == "stable" for row in at100])
