@@ -269,13 +269,11 @@ def _separating(codes, reach: int = 1) -> np.ndarray:
     verdicts, not where it runs through one region (Eq. (16)'s m̂ = 1 across the
     static region, a dynamic boundary inside a region that is unstable anyway).
     """
+    from scipy.ndimage import maximum_filter, minimum_filter
+
     c = np.asarray(codes)
-    padded = np.pad(c, reach, mode="edge")
-    out = np.zeros(c.shape, dtype=bool)
-    for di in range(2 * reach + 1):
-        for dj in range(2 * reach + 1):
-            out |= padded[di:di + c.shape[0], dj:dj + c.shape[1]] != c
-    return out
+    size = 2 * reach + 1
+    return maximum_filter(c, size=size, mode="nearest") != minimum_filter(c, size=size, mode="nearest")
 
 
 def _crosses(Z) -> bool:
@@ -355,7 +353,7 @@ def _draw_boundaries(ax, grids, fields, names, lines):
     refined verdicts.  Legend handles go into ``lines``.
     """
     X, Y, codes = grids[-1]
-    factor = (codes.shape[0] - 1) // max(grids[0][2].shape[0] - 1, 1)
+    factor = min((n - 1) // max(m - 1, 1) for n, m in zip(codes.shape, grids[0][2].shape))
     near = _separating(codes, max(SEPARATION_REACH, factor // 2) if len(grids) > 1 else 1)
     for name, kind in names:
         if name not in fields:

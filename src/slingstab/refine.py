@@ -21,9 +21,8 @@ from . import stability
 POINTS = 640
 
 
-def factor_for(*sizes: int) -> int:
-    """Subdivisions of each cell that bring the smallest of the axes' ``sizes`` to about :data:`POINTS`."""
-    n = min(sizes)
+def factor_for(n: int) -> int:
+    """Subdivisions of each interval that bring an axis of ``n`` points to about :data:`POINTS` (1 beyond)."""
     return max(1, -(-(POINTS - 1) // max(n - 1, 1)))
 
 
@@ -50,8 +49,8 @@ def fine_axis(values, factor: int) -> np.ndarray:
     return out
 
 
-def refine_codes(codes, xs, ys, verdicts_at: Callable, factor: int | None = None):
-    """A verdict map ``codes[y, x]`` on the grid ``factor`` times finer, recomputed in mixed cells only.
+def refine_codes(codes, xs, ys, verdicts_at: Callable):
+    """A verdict map ``codes[y, x]`` on a finer grid (:func:`factor_for` each axis), recomputed in mixed cells only.
 
     Parameters
     ----------
@@ -66,21 +65,21 @@ def refine_codes(codes, xs, ys, verdicts_at: Callable, factor: int | None = None
     xf, ys_fine, fine : the fine axes and the verdicts on them, shape (len(yf), len(xf))
     """
     c = np.asarray(codes)
-    factor = factor or factor_for(*c.shape)
-    if c.shape[0] < 2 or c.shape[1] < 2 or factor == 1:
+    if c.shape[0] < 2 or c.shape[1] < 2:
         return np.asarray(xs, float), np.asarray(ys, float), c.copy()
+    fy, fx = factor_for(c.shape[0]), factor_for(c.shape[1])
     corner = c[:-1, :-1]
     mixed = (corner != c[1:, :-1]) | (corner != c[:-1, 1:]) | (corner != c[1:, 1:])
-    xf, yf = fine_axis(xs, factor), fine_axis(ys, factor)
+    xf, yf = fine_axis(xs, fx), fine_axis(ys, fy)
 
     def per_point(cells):
-        fine = np.repeat(np.repeat(cells, factor, axis=0), factor, axis=1)
+        fine = np.repeat(np.repeat(cells, fy, axis=0), fx, axis=1)
         return np.pad(fine, ((0, 1), (0, 1)), mode="edge")
 
     todo = per_point(mixed)
-    todo[::factor, ::factor] = False  # the grid's own points are known
+    todo[::fy, ::fx] = False  # the grid's own points are known
     fine = per_point(corner)
-    fine[::factor, ::factor] = c
+    fine[::fy, ::fx] = c
     jy, jx = np.nonzero(todo)
     if jy.size:
         fine[jy, jx] = verdicts_at(xf[jx], yf[jy])
@@ -99,9 +98,9 @@ def refine_panels(result, subsystem: str, x: str, y: str):
     params = result.parameters
     ix, iy = params.index(x), params.index(y)
     codes = result.verdict(subsystem)
-    factor = factor_for(len(result.axes[x]), len(result.axes[y]))
     axes = dict(result.axes)
-    axes[x], axes[y] = fine_axis(result.axes[x], factor), fine_axis(result.axes[y], factor)
+    for p in (x, y):
+        axes[p] = fine_axis(result.axes[p], factor_for(len(result.axes[p])))
     out = np.empty(tuple(len(axes[p]) for p in params), dtype=np.uint8)
     others = [p for p in params if p not in (x, y)]
     for combo in np.ndindex(*(len(result.axes[p]) for p in others)):
@@ -116,6 +115,6 @@ def refine_panels(result, subsystem: str, x: str, y: str):
             verdict = stability.verdicts(*args, engine="hurwitz", thrust_lag=point.get("thrust_lag", 0.0))
             return {"longitudinal": verdict[0], "lateral": verdict[1], "combined": verdict[2]}[subsystem]
 
-        _, _, fine = refine_codes(grid, result.axes[x], result.axes[y], at, factor)
+        _, _, fine = refine_codes(grid, result.axes[x], result.axes[y], at)
         out[idx] = fine if iy < ix else fine.T
     return SweepResult(axes=axes, longitudinal=out, lateral=out, combined=out)
