@@ -643,7 +643,7 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
         ax.set_ylabel(rf"critical tether length $\ell_c$ [{length_unit}]")
         ax.grid(True, which="both", lw=0.3, color="0.85")
         ax.legend(loc="upper right", frameon=False)
-        fig.suptitle(title or f"Critical length vs airspeed, {label}")
+        fig.suptitle(title or f"Critical length vs airspeed, {label}, b = {_fmt(curves.ballistic_ratio)}")
     return fig
 
 
