@@ -261,3 +261,14 @@ def test_vehicle_charts_draw_lengths_in_the_vehicles_own_unit(vehicle_yaml, unit
     other = {"ft": "m", "m": "ft"}[unit]
     chart = config.validate(config.parse_yaml(text + f"    length_unit: {other}\n")).charts[0]
     assert pipeline.figure(chart, pipeline.compute(chart)).axes[0].get_ylabel().endswith(f"[{other}]")
+
+
+def test_region_speed_chart_refuses_a_plane_outside_the_domain_at_its_line(tmp_path):
+    conf = tmp_path / "far.yaml"
+    conf.write_text("version: 1\ncharts:\n  - name: r\n    kind: stability-region-speed\n"
+                    "    vehicle: {preset: ch54}\n    speed: {start: 1kt, stop: 100kt}\n"
+                    "    tether: {start: 1ft, stop: 100000ft}\n")
+    # ℓ̂ = ℓ g/v² = 30 480 m × 9.807 / (0.514 m/s)² ≈ 1.13e6 at 1 kt: beyond the domain's 1e6
+    assert_refused(slingstab("validate", conf), "far.yaml:7: charts[0].tether.stop: length at 100000ft and 1kt")
+    assert_refused(slingstab("chart", conf, "-o", tmp_path / "out"), "far.yaml:7")
+    assert not (tmp_path / "out").exists()
