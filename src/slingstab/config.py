@@ -277,7 +277,6 @@ def check_mathtext(text: str) -> None:
 FIGURE_EXTENT = (0.02, 1.0)
 #: Smallest and largest base text size [pt].
 FONT_SIZES = (4.0, 36.0)
-INCH = 0.0254  # [m]
 
 
 class FigureSpec(Strict):
@@ -319,7 +318,7 @@ class FigureSpec(Strict):
         from . import units
 
         text = getattr(self, name)
-        return None if text is None else units.parse(text, "length", name) / INCH
+        return None if text is None else units.parse(text, "length", name) / units.TABLE["in"][0]
 
 
 class ChartBase(Strict):
