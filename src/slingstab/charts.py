@@ -98,8 +98,8 @@ def save(fig: Figure, path, fileset=None, dpi: int | None = None) -> Path:
         return outputs.save_figure(fig, path, metadata=_metadata(fmt), dpi=dpi or DPI)
 
 
-#: zlib level of the PNG files (lossless at every level): 3 deflates as fast as 1, for files
-#: within 10 % of the default 6.
+#: zlib level of the PNG files (lossless at every level; Pillow's option): 3 deflates about as fast as
+#: 1, for files within 10 % of the default 6.
 PNG_COMPRESSION = 3
 
 
@@ -115,14 +115,16 @@ def render(fig: Figure, fmt: str, dpi: int | None = None) -> bytes:
 
 
 def _png(fig: Figure, dpi: int) -> bytes:
-    """PNG of ``fig`` from a single Agg draw, pixel for pixel what ``savefig`` gives.
+    """PNG of ``fig`` from a single Agg draw, pixel for pixel what ``savefig`` gives, encoded by Pillow.
 
     ``savefig`` draws a figure with a layout engine twice (a layout pass without
     output, then the picture); one ``FigureCanvasAgg.draw`` runs the layout and
-    draws once, which saves ~13 % of a chart's drawing time.  Face and edge
-    colours come from ``savefig.*`` as in ``savefig``; ``dpi`` [dots per inch].
+    draws once, which saves ~13 % of a chart's drawing time.  The pixels are then
+    written as ``print_png`` writes them (:func:`matplotlib.image.imsave`, Pillow).
+    Face and edge colours come from ``savefig.*`` as in ``savefig``; ``dpi`` [dots per inch].
     """
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.image import imsave
 
     saved = fig.dpi, fig.get_facecolor(), fig.get_edgecolor()
     rc = matplotlib.rcParams
@@ -133,42 +135,14 @@ def _png(fig: Figure, dpi: int) -> bytes:
             setter(own if str(rc[key]) == "auto" else rc[key])
         canvas = FigureCanvasAgg(fig)
         canvas.draw()
-        return png_bytes(np.asarray(canvas.buffer_rgba()), dpi, {"Software": _metadata("png")["Software"]})
+        buf = io.BytesIO()
+        imsave(buf, np.asarray(canvas.buffer_rgba()), format="png", origin="upper", dpi=dpi,
+               metadata=_metadata("png"), pil_kwargs={"compress_level": PNG_COMPRESSION})
+        return buf.getvalue()
     finally:
         fig.set_dpi(saved[0])
         fig.set_facecolor(saved[1])
         fig.set_edgecolor(saved[2])
-
-
-def png_bytes(rgba: np.ndarray, dpi: float, text: dict[str, str]) -> bytes:
-    """A PNG file of an 8-bit RGBA image (rows top to bottom), with its resolution and text chunks.
-
-    PNG (ISO/IEC 15948) with every row unfiltered and deflated at :data:`PNG_COMPRESSION`:
-    Pillow tries five filters on every row, which takes three times as long for files of about
-    the same size here (a chart's flat colours compress well unfiltered).  ``dpi`` [dots per
-    inch] is stored in pHYs as dots per metre; an image that is opaque everywhere is stored as
-    RGB (the same pixels, a quarter less to deflate).
-    """
-    import struct
-    import zlib
-
-    def chunk(kind: bytes, data: bytes) -> bytes:
-        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
-
-    h, w, _ = rgba.shape
-    opaque = bool((rgba[:, :, 3] == 255).all())
-    pixels = rgba[:, :, :3] if opaque else rgba
-    rows = np.zeros((h, 1 + w * pixels.shape[2]), np.uint8)  # column 0: filter type 0 (none)
-    rows[:, 1:] = pixels.reshape(h, -1)
-    per_metre = round(dpi / 0.0254)
-    return b"".join([
-        b"\x89PNG\r\n\x1a\n",
-        chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, 8, 2 if opaque else 6, 0, 0, 0)),
-        chunk(b"pHYs", struct.pack(">IIB", per_metre, per_metre, 1)),
-        *(chunk(b"tEXt", k.encode("latin-1") + b"\0" + v.encode("latin-1")) for k, v in text.items()),
-        chunk(b"IDAT", zlib.compress(rows.tobytes(), PNG_COMPRESSION)),
-        chunk(b"IEND", b""),
-    ])
 
 
 def _fmt(x) -> str:

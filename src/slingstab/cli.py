@@ -648,6 +648,10 @@ def chart(
     out_dir: OutDirOpt = "outputs",
     formats: FormatOpt = None,
     dpi: DpiOpt = None,
+    jobs: Annotated[Optional[int], typer.Option(
+        "--jobs", "-j", min=1, metavar="N",
+        help="Processes drawing charts side by side (default: one per CPU this process may use, at most "
+             "one per chart; 1: all in this process). Grids over 250,000 points are drawn in this process.")] = None,
     quiet: QuietOpt = False,
 ):
     """Draw every chart of a config: its figures, a CSV of the plotted data and a copy of its config.
@@ -670,7 +674,7 @@ def chart(
             base = [sum(sizes[:i]) for i in range(len(sizes))]
             progress = lambda i, done, n: update(base[i] + done)  # noqa: E731
         pipeline.run(conf, raw, out_dir, progress=progress, log=print, protected=(config,), formats=fmts,
-                     dpi=dpi)
+                     dpi=dpi, jobs=jobs)
 
 
 RangeHelp = "a number (fixed) or START:STOP:NUM[:log]"
@@ -1073,6 +1077,7 @@ def _exit_code(exc: BaseException) -> int:
     """Report ``exc`` in (at most) one line and return the exit code (see :mod:`slingstab.errors`)."""
     from . import errors
     from .errors import Interrupted, OutputError
+    from .workers import WorkerDied
 
     names = _names(exc)
     if isinstance(exc, SystemExit):
@@ -1083,6 +1088,9 @@ def _exit_code(exc: BaseException) -> int:
     if isinstance(exc, KeyboardInterrupt):
         _say("interrupted")
         return 130
+    if isinstance(exc, WorkerDied):  # e.g. killed by the OOM killer: the signal is named, not a bug
+        _say(str(exc))
+        return exc.exit_code
     if isinstance(exc, InputError):
         _say(f"error: {exc}")
         return 2

@@ -15,7 +15,6 @@ import numpy as np
 
 from . import config as cfg
 from . import outputs, sweep
-from .background import child_signals, fork_is_safe, idle_cores, jobs_setting, portable
 from .errors import InputError
 
 REGION_FIELDS = {
@@ -251,10 +250,10 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
     protected : iterable of paths
         Files never to write over (the input config).
     jobs : int, optional
-        Worker processes that draw small charts side by side (see
-        :func:`parallel_jobs`; default: environment ``SLINGSTAB_JOBS``, else
-        one per core up to the number of charts).  The workers only compute
-        and render into memory; every file is written here, in chart order.
+        Worker processes that draw the charts side by side (see
+        :func:`parallel_jobs`; default: one per CPU this process may use, up
+        to the number of charts; 1: all in this process).  The workers only
+        compute and render into memory; every file is written here, in chart order.
     """
     config = with_formats(config, formats)
     check_sizes(config)
@@ -264,7 +263,12 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
     n_jobs = parallel_jobs(config, jobs)
     written = []
     if n_jobs > 1:
-        for i, contents in _render_in_workers(config, raw, n_jobs, dpi):
+        from . import charts  # noqa: F401  (imported once here, inherited by the workers)
+        from .workers import in_order
+
+        drawn = in_order(lambda i: _render(config, raw, i, dpi), len(config.charts), n_jobs,
+                         what="a chart-drawing worker")
+        for i, contents in drawn:
             with outputs.FileSet() as fileset:
                 for f, content in zip(all_files[i], contents):
                     with fileset.writing(f) as tmp, open(tmp, "wb") as fh:
@@ -300,41 +304,27 @@ def _done(i, files, written, progress, log, size):
 PARALLEL_MAX_POINTS = 250_000
 
 
-def parallel_jobs(config: cfg.Config, jobs=None) -> int:
+def parallel_jobs(config: cfg.Config, jobs: int | None = None) -> int:
     """How many worker processes :func:`run` uses (1: draw in this process).
 
-    More than one only where it pays and is safe: several charts, all of them
-    small grids (large ones use every core in the compiled kernel already),
-    more than one idle core (by default: the cores not busy with other work
-    now, see :func:`slingstab.background.busy_cores`), and the ``fork`` start method (the workers
-    inherit the imported libraries instead of importing them again).  ``jobs``
-    or ``SLINGSTAB_JOBS`` set the number regardless of the load.
+    ``jobs`` (default: the CPUs this process may use,
+    :func:`slingstab.workers.usable_cpus`), never more than there are charts.
+    One process where workers cannot help or are unsafe: a grid larger than
+    :data:`PARALLEL_MAX_POINTS` (its sweep uses every core in the compiled
+    kernel already, and its results would cross between processes), or no safe
+    ``fork`` (the workers inherit the imported libraries instead of importing
+    them again, see :func:`slingstab.workers.fork_is_safe`).
     """
     import multiprocessing
 
-    if jobs is None:
-        jobs = jobs_setting()
-    if jobs is None:
-        # only idle cores help: on a busy machine a second process just costs the duplicated
-        # start-up of matplotlib's fonts and parsers
-        jobs = idle_cores()
-    jobs = min(int(jobs), len(config.charts))
+    from .workers import fork_is_safe, usable_cpus
+
+    jobs = min(usable_cpus() if jobs is None else int(jobs), len(config.charts))
     if jobs <= 1 or not fork_is_safe() or "fork" not in multiprocessing.get_all_start_methods():
         return 1
     if any(grid_size(c) > PARALLEL_MAX_POINTS for c in config.charts):
         return 1
     return jobs
-
-
-def _worker(conn, config, raw, dpi=None):
-    """Body of a forked drawing process: render the chart indices it is sent until it gets None."""
-    child_signals()
-    while (i := conn.recv()) is not None:
-        try:
-            conn.send((i, _render(config, raw, i, dpi), None))
-        except BaseException as exc:  # noqa: B036 -- every failure goes back to the parent to be reported
-            conn.send((i, None, portable(exc)))
-    conn.close()
 
 
 def _render(config, raw, i, dpi=None):
@@ -353,53 +343,3 @@ def _render(config, raw, i, dpi=None):
     contents.append(buf.getvalue().encode("utf-8"))
     contents.append(cfg.chart_yaml(raw, i).encode("utf-8"))
     return contents
-
-
-def _render_in_workers(config, raw, n_jobs, dpi=None):
-    """Yield (chart index, contents) in chart order, drawn by ``n_jobs`` forked processes.
-
-    Each worker is handed the next chart as soon as it is done with one.  A
-    failure in a worker is raised here; a worker that dies is an error, not a
-    hang; on any exit the workers are ended.
-    """
-    import multiprocessing
-    from multiprocessing.connection import wait
-
-    from . import charts  # noqa: F401  (imported once here, inherited by the workers)
-
-    ctx = multiprocessing.get_context("fork")
-    todo = iter(range(len(config.charts)))
-    procs, conns, done, ready = [], [], {}, 0
-    try:
-        for _ in range(n_jobs):
-            parent, child = ctx.Pipe()
-            proc = ctx.Process(target=_worker, args=(child, config, raw, dpi), daemon=True)
-            proc.start()
-            child.close()
-            procs.append(proc)
-            conns.append(parent)
-            parent.send(next(todo, None))
-        busy = set(conns)
-        while ready < len(config.charts):
-            for conn in wait(list(busy)):
-                try:
-                    i, contents, exc = conn.recv()
-                except EOFError:
-                    raise RuntimeError("a chart-drawing worker process died") from None
-                if exc is not None:
-                    raise exc
-                done[i] = contents
-                nxt = next(todo, None)
-                conn.send(nxt)
-                if nxt is None:
-                    busy.discard(conn)
-            while ready in done:
-                yield ready, done.pop(ready)
-                ready += 1
-    finally:
-        for proc in procs:
-            if proc.is_alive():
-                proc.terminate()
-        for proc, conn in zip(procs, conns):
-            proc.join()
-            conn.close()

@@ -53,26 +53,11 @@ def record(cls):
     """Make ``cls`` a keyword-only dataclass with the documents' pydantic configuration.
 
     The class's own docstring (None if it has none) is kept as ``_schema_description`` for the schema:
-    :mod:`dataclasses` puts a generated signature into an empty ``__doc__``.  ``repr`` and ``==``
-    are the shared :func:`_repr` and :func:`_eq` (the same results as the generated ones): every
-    generated method is code compiled at import, and these classes are made on every command.
+    :mod:`dataclasses` puts a generated signature into an empty ``__doc__``.
     """
     cls.__pydantic_config__ = CONFIG
     cls._schema_description = cls.__doc__
-    cls.__repr__, cls.__eq__, cls.__hash__ = _repr, _eq, None  # unhashable, as a dataclass with eq
-    return dataclasses.dataclass(kw_only=True, repr=False, eq=False)(cls)
-
-
-def _repr(self) -> str:
-    values = ", ".join(f"{f.name}={getattr(self, f.name)!r}" for f in dataclasses.fields(self) if f.repr)
-    return f"{type(self).__qualname__}({values})"
-
-
-def _eq(self, other):
-    if other.__class__ is not self.__class__:
-        return NotImplemented
-    names = [f.name for f in dataclasses.fields(self) if f.compare]
-    return [getattr(self, n) for n in names] == [getattr(other, n) for n in names]
+    return dataclasses.dataclass(kw_only=True)(cls)
 
 
 @record

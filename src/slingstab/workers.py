@@ -1,0 +1,177 @@
+"""Forked worker processes that compute side by side and die with their parent.
+
+:func:`in_order` hands tasks ``0 .. n-1`` to forked workers, each the next as
+soon as it is done with one, and yields their results in task order.  The
+workers inherit the imported libraries (``fork``, Linux only, see
+:func:`fork_is_safe`) and send back only bytes and exceptions; whatever is
+written is written by the parent.
+
+A worker holds nothing of its parent's that could keep it, or a reader of the
+parent's stdout, waiting once the parent is gone: it closes the other workers'
+connection ends and its parent's end of its own, points its stdout at
+``/dev/null``, and asks the kernel to kill it when the parent dies
+(``PR_SET_PDEATHSIG``), checking right after that the parent still lives (it
+may have died before the request was made).
+"""
+from __future__ import annotations
+
+import os
+import pickle
+import signal
+import sys
+
+#: ``prctl(2)`` option: the signal this process gets when its parent dies (linux/prctl.h).
+PR_SET_PDEATHSIG = 1
+
+
+class WorkerDied(Exception):
+    """A worker process ended without its answer: killed by a signal (the OOM killer, ``kill``) or exited.
+
+    Parameters
+    ----------
+    what : str
+        What the worker was, e.g. ``"a chart-drawing worker"``.
+    exitcode : int
+        :attr:`multiprocessing.Process.exitcode`: ``-n`` when killed by signal ``n``.
+
+    Attributes
+    ----------
+    exit_code : int
+        The command's exit status: 128 + n for signal n (as a shell reports a process killed by n),
+        else 3 (a worker that exits on its own is a bug).
+    """
+
+    def __init__(self, what: str, exitcode):
+        if exitcode is not None and exitcode < 0:
+            try:
+                name = signal.Signals(-exitcode).name
+            except ValueError:  # pragma: no cover - a signal Python has no name for
+                name = f"signal {-exitcode}"
+            super().__init__(f"{what} was killed by {name}")
+            self.exit_code = 128 - exitcode
+        else:
+            super().__init__(f"{what} exited with status {exitcode}")
+            self.exit_code = 3
+
+
+def fork_is_safe() -> bool:
+    """True on Linux: a forked child of a process that has loaded numpy and matplotlib is safe there.
+
+    macOS has ``fork`` too, but system frameworks (Accelerate, the Objective-C runtime) may
+    not survive it, which is why multiprocessing defaults to spawn there; work then stays
+    in one process.
+    """
+    return hasattr(os, "fork") and sys.platform.startswith("linux")
+
+
+def usable_cpus() -> int:
+    """The CPUs this process may run on (its affinity mask where the OS has one) [-]."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def portable(exc):
+    """``exc`` if it survives pickling (to cross to the parent), else a RuntimeError saying what it was."""
+    try:
+        pickle.loads(pickle.dumps(exc))
+        return exc
+    except Exception:  # noqa: BLE001
+        return RuntimeError(f"{type(exc).__name__}: {exc}")
+
+
+def _die_with_parent(parent_pid: int) -> None:
+    """Have the kernel SIGKILL this process when its parent ends; leave now if it already has."""
+    import ctypes
+
+    libc = ctypes.CDLL(None, use_errno=True)
+    libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+    if os.getppid() != parent_pid:  # the parent died before the request: no signal will come
+        os._exit(0)
+
+
+def _isolate(inherited, parent_pid: int) -> None:
+    """A new worker's set-up: its own signals, nothing of the parent's that others wait on."""
+    _die_with_parent(parent_pid)
+    # SIGINT and SIGHUP reach the whole process group: the parent handles them and ends its workers
+    # (SIGTERM, at its default here, not the parent's handler that would unwind like the parent)
+    for name in ("SIGINT", "SIGHUP"):
+        signal.signal(getattr(signal, name), signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    for conn in inherited:  # the parent's ends: held here, they would hide the parent's death
+        conn.close()
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)  # a reader of the parent's stdout (| cat) waits for no worker
+    os.close(devnull)
+
+
+def _serve(conn, fn, inherited, parent_pid):
+    """Body of a worker: answer the task numbers it is sent until it gets None or its parent is gone."""
+    _isolate(inherited, parent_pid)
+    try:
+        while (i := conn.recv()) is not None:
+            try:
+                answer = (i, fn(i), None)
+            except BaseException as exc:  # noqa: B036 -- every failure goes back to the parent to be reported
+                answer = (i, None, portable(exc))
+            conn.send(answer)
+    except (EOFError, OSError):  # the parent went away: nobody to answer
+        pass
+    conn.close()
+
+
+def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker"):
+    """Yield ``(i, fn(i))`` for ``i`` in ``range(n_tasks)``, in order, computed by ``n_jobs`` forked workers.
+
+    ``fn`` runs in the workers (inherited through ``fork``: it need not pickle); its results
+    and exceptions cross as pickles.  An exception of ``fn`` is raised here; a worker that
+    dies is a :class:`WorkerDied` (naming the signal that killed it), not a hang; on any exit
+    the workers are ended and reaped.
+
+    Parameters
+    ----------
+    what : str
+        What a worker is, for the message of :class:`WorkerDied`.
+    """
+    import multiprocessing
+    from multiprocessing.connection import wait
+
+    ctx = multiprocessing.get_context("fork")
+    todo = iter(range(n_tasks))
+    procs, conns, done, ready = {}, [], {}, 0
+    try:
+        for _ in range(n_jobs):
+            parent, child = ctx.Pipe()
+            conns.append(parent)
+            proc = ctx.Process(target=_serve, args=(child, fn, list(conns), os.getpid()), daemon=True)
+            proc.start()
+            child.close()
+            procs[parent] = proc
+            parent.send(next(todo, None))
+        busy = set(conns)
+        while ready < n_tasks:
+            for conn in wait(list(busy)):
+                try:
+                    i, result, exc = conn.recv()
+                    if exc is None:
+                        done[i] = result
+                        nxt = next(todo, None)
+                        conn.send(nxt)
+                except (EOFError, OSError):  # the worker is gone (a lost connection, not the user's stdout)
+                    procs[conn].join()
+                    raise WorkerDied(what, procs[conn].exitcode) from None
+                if exc is not None:
+                    raise exc
+                if nxt is None:
+                    busy.discard(conn)
+            while ready in done:
+                yield ready, done.pop(ready)
+                ready += 1
+    finally:
+        for proc in procs.values():
+            if proc.is_alive():
+                proc.terminate()
+        for conn, proc in procs.items():
+            proc.join()
+            conn.close()
