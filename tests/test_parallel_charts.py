@@ -1,19 +1,23 @@
-"""Charts drawn in worker processes (issue 11): same bytes as in order, same failure behaviour.
+"""Charts drawn in worker processes: same bytes as in one process, same failure behaviour, no orphans.
 
 The workers only compute and render into memory; the parent writes every
-file, so atomicity and the exit codes are those of the serial path.
+file, so atomicity and the exit codes are those of the one-process path.
+Every run here is the installed console script in a subprocess.
 """
 import os
-import shutil
+import resource
+import signal
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
 
+from conftest import SCRIPT, assert_one_line
 from slingstab import config as cfg
-from slingstab import background, pipeline
+from slingstab import pipeline
 
 CONFIG = textwrap.dedent("""\
     version: 1
@@ -43,17 +47,38 @@ CONFIG = textwrap.dedent("""\
     """)
 NAMES = {f"{n}.{ext}" for n in ("lon", "crit", "lat") for ext in ("png", "csv", "yaml")} | {"lon.svg"}
 
-
-def slingstab_exe():
-    exe = Path(sys.executable).with_name("slingstab")
-    return str(exe) if exe.exists() else shutil.which("slingstab")
-
-
 @pytest.fixture
 def config_file(tmp_path):
     path = tmp_path / "three.yaml"
     path.write_text(CONFIG)
     return path
+
+
+@pytest.fixture
+def slow_file(tmp_path):
+    """Four charts that keep two workers busy for seconds: time to signal the processes."""
+    path = tmp_path / "slow.yaml"
+    path.write_text("version: 1\ncharts:\n" + "".join(
+        f"  - name: c{k}\n    kind: stability-region\n    subsystem: combined\n    grid:\n"
+        f"      mass_ratio: {{start: 0.05, stop: 3, num: 300}}\n      length: {{start: 0.5, stop: 20, num: 300}}\n"
+        f"      drag_weight: {0.5 + k}\n" for k in range(4)))
+    return path
+
+
+@pytest.fixture
+def endless_file(tmp_path):
+    """Two charts that would keep two workers busy for minutes: what ends them is their parent's death."""
+    path = tmp_path / "endless.yaml"
+    path.write_text("version: 1\ncharts:\n" + "".join(
+        f"  - name: lag{k}\n    kind: critical-length-lag\n    grid:\n"
+        f"      mass_ratio: [0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0]\n      drag_weight: {1 + k}\n"
+        f"      thrust_lag: {{start: 0.001, stop: 1000, num: 4000, spacing: log}}\n" for k in range(2)))
+    return path
+
+
+def chart(config, out, *extra, **kw):
+    return subprocess.run([SCRIPT, "chart", str(config), "-o", str(out), *extra], capture_output=True, text=True,
+                          timeout=300, **kw)
 
 
 def test_workers_write_the_same_bytes_as_one_process(tmp_path, config_file):
@@ -62,8 +87,7 @@ def test_workers_write_the_same_bytes_as_one_process(tmp_path, config_file):
     outs = {}
     for jobs in ("1", "2"):
         out = tmp_path / f"out{jobs}"
-        proc = subprocess.run([slingstab_exe(), "chart", str(config_file), "-o", str(out)], capture_output=True,
-                              text=True, env={**os.environ, "SLINGSTAB_JOBS": jobs})
+        proc = chart(config_file, out, "--jobs", jobs)
         assert proc.returncode == 0, proc.stderr
         assert proc.stdout.splitlines() == [str(out / f"{n}.{e}") for n, es in
                                             (("lon", ("png", "svg")), ("crit", ()), ("lat", ())) for e in
@@ -83,54 +107,98 @@ def test_parallel_only_for_several_small_charts(config_file, tmp_path):
     assert pipeline.parallel_jobs(cfg.load(big)[0], 2) == 1
 
 
-def test_busy_cores_counts_what_runs_now_not_the_last_minute(tmp_path):
-    f = tmp_path / "loadavg"
-    f.write_text("3.97 2.10 1.50 1/115 7625\n")  # a minute of load, but only this process runs now
-    assert background.busy_cores(f) == 0
-    f.write_text("0.10 0.10 0.10 4/115 7625\n")  # three others run now
-    assert background.busy_cores(f) == 3
-    f.write_text("garbage\n")
-    assert background.busy_cores(f) == pytest.approx(os.getloadavg()[0], abs=1.0)  # falls back to the average
+@pytest.mark.parametrize("cpus", [1, 2])
+def test_default_jobs_are_the_cpus_this_process_may_use(config_file, cpus):
+    allowed = sorted(os.sched_getaffinity(0))
+    if len(allowed) < cpus:
+        pytest.skip(f"needs {cpus} CPUs")
+    code = (f"import os; os.sched_setaffinity(0, {set(allowed[:cpus])}); from slingstab import config, pipeline; "
+            f"print(pipeline.parallel_jobs(config.load({str(config_file)!r})[0]))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert int(r.stdout) == min(cpus, 3)
 
 
-def test_workers_only_on_idle_cores(config_file, monkeypatch):
-    conf, _ = cfg.load(config_file)
-    monkeypatch.delenv("SLINGSTAB_JOBS", raising=False)
-    monkeypatch.setattr(os, "sched_getaffinity", lambda pid: {0, 1, 2, 3})
-    for busy, jobs in ((0, 3), (1, 3), (2, 2), (3, 1), (7.5, 1)):
-        monkeypatch.setattr(background, "busy_cores", lambda busy=busy: busy)
-        assert pipeline.parallel_jobs(conf) == jobs, busy
+def test_jobs_must_be_a_positive_number(config_file, tmp_path):
+    r = chart(config_file, tmp_path / "out", "--jobs", "0")
+    assert r.returncode == 2
+    assert_one_line(r.stderr, fragment="--jobs")
+    assert not (tmp_path / "out").exists()
 
 
-def _interrupt_lateral(monkeypatch, action):
-    from slingstab import charts
-
-    real = charts.stability_region_plot
-
-    def failing(result, x, y, subsystem="combined", **kw):
-        if subsystem == "lateral":
-            action()
-        return real(result, x, y, subsystem, **kw)
-
-    monkeypatch.setattr(charts, "stability_region_plot", failing)
+def _children(pid) -> list[int]:
+    try:
+        return [int(c) for c in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+    except FileNotFoundError:
+        return []
 
 
-@pytest.mark.parametrize("what", ["interrupt", "worker dies"])
-def test_failure_in_a_worker_keeps_previous_outputs(tmp_path, config_file, run_cli, monkeypatch, what):
-    monkeypatch.setenv("SLINGSTAB_JOBS", "2")
+def _start_with_workers(config, out, n=2):
+    """The chart command with ``n`` workers, once they exist: (process, worker pids)."""
+    proc = subprocess.Popen([SCRIPT, "chart", str(config), "-o", str(out), "--jobs", str(n), "--quiet"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: resource.setrlimit(resource.RLIMIT_CORE, (0, 0)))  # SIGQUIT: no core
+    deadline = time.monotonic() + 120
+    while len(kids := _children(proc.pid)) < n and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.005)
+    if len(kids) < n:
+        proc.kill()
+        proc.communicate()
+        pytest.fail(f"the workers never appeared (exit {proc.returncode})")
+    return proc, kids
+
+
+def _gone(pid) -> bool:
+    try:
+        return Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0] in ("Z", "X")
+    except (FileNotFoundError, ProcessLookupError):
+        return True
+
+
+def _end(pids):
+    for pid in pids:
+        if not _gone(pid):
+            os.kill(pid, signal.SIGKILL)
+
+
+@pytest.mark.parametrize("signum", [signal.SIGKILL, signal.SIGQUIT, signal.SIGUSR1, signal.SIGALRM],
+                         ids=lambda s: signal.Signals(s).name)
+def test_workers_die_with_their_parent(tmp_path, endless_file, signum):
+    proc, workers = _start_with_workers(endless_file, tmp_path / "out")
+    try:
+        proc.send_signal(signum)
+        proc.communicate(timeout=30)  # EOF on stdout and stderr: no worker holds them (| cat ends)
+        assert proc.returncode == -signum
+        deadline = time.monotonic() + 10
+        while not all(map(_gone, workers)) and time.monotonic() < deadline:
+            time.sleep(0.01)
+        assert all(map(_gone, workers)), [Path(f"/proc/{p}/stat").read_text() for p in workers if not _gone(p)]
+    finally:
+        proc.kill()
+        _end(workers)
+
+
+@pytest.mark.parametrize("what", ["worker killed", "interrupt"])
+def test_failure_while_workers_draw_keeps_previous_outputs(tmp_path, slow_file, what):
     out = tmp_path / "out"
-    code, _, err = run_cli("chart", config_file, "--out-dir", out, "--quiet")
-    assert code == 0, err
+    r = chart(slow_file, out, "--quiet", "--jobs", "1")
+    assert r.returncode == 0, r.stderr
     before = {p.name: p.read_bytes() for p in out.iterdir()}
-
-    def interrupt():
-        raise KeyboardInterrupt
-
-    _interrupt_lateral(monkeypatch, interrupt if what == "interrupt" else (lambda: os._exit(7)))
-    code, _, err = run_cli("chart", config_file, "--out-dir", out, "--quiet")
-    if what == "interrupt":
-        assert code == 130 and "interrupted" in err
+    proc, workers = _start_with_workers(slow_file, out)
+    try:
+        if what == "worker killed":  # as the OOM killer would
+            os.kill(workers[0], signal.SIGKILL)
+        else:
+            proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+    finally:
+        proc.kill()
+        _end(workers)
+    if what == "worker killed":
+        assert proc.returncode == 128 + signal.SIGKILL
+        assert err == "slingstab: a chart-drawing worker was killed by SIGKILL\n"
     else:
-        assert code == 3 and "worker process died" in err and err.count("\n") == 1
+        assert proc.returncode == 130 and err == "slingstab: interrupted\n"
+    assert all(map(_gone, workers))
     after = {p.name: p.read_bytes() for p in out.iterdir()}
-    assert after == before  # no temporary files; lon and crit re-rendered identically, lat untouched
+    assert after == before  # no temporary files; charts re-drawn identically or untouched

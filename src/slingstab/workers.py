@@ -22,6 +22,9 @@ import sys
 
 #: ``prctl(2)`` option: the signal this process gets when its parent dies (linux/prctl.h).
 PR_SET_PDEATHSIG = 1
+#: Signals held back while a worker is forked, until it has its own handlers (the parent's would
+#: unwind the child as if it were the parent).
+HELD = {signal.SIGINT, signal.SIGTERM, signal.SIGHUP}
 
 
 class WorkerDied(Exception):
@@ -99,6 +102,7 @@ def _isolate(inherited, parent_pid: int) -> None:
     for name in ("SIGINT", "SIGHUP"):
         signal.signal(getattr(signal, name), signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, HELD)  # held since the fork (see in_order)
     for conn in inherited:  # the parent's ends: held here, they would hide the parent's death
         conn.close()
     devnull = os.open(os.devnull, os.O_WRONLY)
@@ -145,7 +149,11 @@ def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker"):
             parent, child = ctx.Pipe()
             conns.append(parent)
             proc = ctx.Process(target=_serve, args=(child, fn, list(conns), os.getpid()), daemon=True)
-            proc.start()
+            held = signal.pthread_sigmask(signal.SIG_BLOCK, HELD)
+            try:
+                proc.start()
+            finally:
+                signal.pthread_sigmask(signal.SIG_SETMASK, held)
             child.close()
             procs[parent] = proc
             parent.send(next(todo, None))
