@@ -5,14 +5,15 @@ import subprocess
 import sys
 import textwrap
 import time
+from pathlib import Path
 
 import pytest
 import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from conftest import ROOT
-from test_config import GOOD
+from conftest import ROOT, SCRIPT
+from test_config import GOOD, replace_nth
 
 
 def check_refused(run_cli, tmp_path, path, fragment):
@@ -133,10 +134,20 @@ def test_generated_bad_configs_never_trace_back(tmp_path, run_cli, edits):
     path.write_text(yaml.safe_dump(data, allow_unicode=True))
     code, out, err = run_cli("validate", path)
     assert code in (0, 2), err
+    assert "Traceback" not in err and "internal error" not in err, err
     if code == 2:
-        # validate lists every error, one line each
-        assert all(line.startswith("slingstab: error: gen.yaml") for line in err.splitlines()), err
-        assert "Traceback" not in err and "internal error" not in err
+        # validate lists every error, one line each, located in the file
+        assert err and all(line.startswith("slingstab: error: gen.yaml:") for line in err.splitlines()), err
+        assert out == ""
+        return
+    # valid: said so, and the chart command draws every chart it listed
+    names = [c["name"] for c in data["charts"]]
+    assert err == "" and out.startswith(f"{path}: OK, {len(names)} chart(s): "), out
+    code, out, err = run_cli("chart", path, "--out-dir", tmp_path / "out", "--quiet", "--jobs", "1")
+    assert code == 0, err
+    written = out.splitlines()
+    assert [Path(p).name for p in written if p.endswith(".yaml")] == [f"{n}.yaml" for n in names]
+    assert all(Path(p).stat().st_size > 0 for p in written)
 
 
 @settings(max_examples=100, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -188,30 +199,26 @@ def test_case2_drag_weight_zero_is_exact(run_cli):
 # --------------------------------------------------------------------------
 # Outputs
 # --------------------------------------------------------------------------
-def test_failed_chart_run_keeps_previous_outputs(tmp_path, run_cli, monkeypatch):
-    monkeypatch.setenv("SLINGSTAB_JOBS", "1")  # charts drawn in order in this process (workers: test_parallel_charts)
+def test_failed_chart_run_keeps_previous_outputs(tmp_path):
     cfg = tmp_path / "good.yaml"
-    cfg.write_text(GOOD)
+    cfg.write_text(replace_nth(replace_nth(GOOD, "num: 11}", "num: 400}", 3), "num: 11}", "num: 400}", 2))  # lat: s
     out = tmp_path / "out"
-    code, _, err = run_cli("chart", cfg, "--out-dir", out, "--quiet")
-    assert code == 0, err
+    cmd = [SCRIPT, "chart", str(cfg), "--out-dir", str(out), "--quiet", "--jobs", "1"]  # charts in order
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     assert {"lon.png", "lon.csv", "lon.yaml", "lat.png", "lat.csv", "lat.yaml"} <= set(before)
-
-    from slingstab import charts
-
-    real = charts.stability_region_plot
-    calls = []
-
-    def failing(*args, **kwargs):
-        calls.append(1)
-        if len(calls) == 2:
-            raise KeyboardInterrupt  # Ctrl-C while drawing the second chart
-        return real(*args, **kwargs)
-
-    monkeypatch.setattr(charts, "stability_region_plot", failing)
-    code, _, err = run_cli("chart", cfg, "--out-dir", out, "--quiet")
-    assert code == 130 and "interrupted" in err
+    first = (out / "lon.yaml").stat().st_ino
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120
+        while (out / "lon.yaml").stat().st_ino == first and proc.poll() is None and time.monotonic() < deadline:
+            time.sleep(0.002)  # until the first chart's new set is renamed into place
+        proc.send_signal(signal.SIGINT)  # Ctrl-C while the second chart is computed
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130 and err == "slingstab: interrupted\n", err
     after = {p.name: p.read_bytes() for p in out.iterdir()}
     assert set(after) == set(before)  # no temporary or truncated files
     for name, data in after.items():
