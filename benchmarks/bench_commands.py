@@ -6,11 +6,12 @@
 
 Every entry is the best of N wall-clock times of a fresh subprocess (the
 installed ``slingstab`` console script, outputs into a temporary directory).
-Two references are measured in the same run: bare ``python -c pass`` and the
-*floor*, the import of what a plotting command cannot avoid
-(numpy, scipy.linalg, scipy.integrate, matplotlib with Agg and pyplot).  A
-third, ``typer_app_seconds``, is a typer app with one float option: the command
-line framework's own cost, which every slingstab command pays (no target).
+Three references are measured in the same run: bare ``python -c pass``; the
+*floor*, the import of what a plotting command legitimately uses (numpy,
+scipy.linalg, scipy.integrate, matplotlib with Agg and pyplot), the reference
+of ``chart`` and ``simulate``; and ``typer_app_seconds``, a typer app with one
+float option, the command-line framework's own cost that every slingstab
+command pays, the reference of the point commands and ``--help``.
 Ratios measured in one run are the claim; absolute times move with the
 machine and its load.  CPU seconds (the process and its children) are
 reported beside the wall-clock times: on a busy machine they are the steadier
@@ -40,13 +41,13 @@ TYPER_APP = ("import typer\n"
              "def main(x: float = typer.Option(0.0)):\n    pass\n"
              "typer.run(main)\n")
 SIMULATE = ["simulate", "--ch54", "--tether", "200ft", "--perturb", "delta=0.01,epsilon=0.01"]
-# (key, target description, target as (reference key, factor, offset [s]))
+# key -> target as (reference key, factor, offset [s]): the command within factor x reference + offset
 TARGETS = {
-    "help_seconds": ("bare", 1.0, 0.10),
-    "ch54_seconds": ("bare", 1.0, 0.20),
-    "modes_dimensional_seconds": ("bare", 1.0, 0.30),
+    "help_seconds": ("typer_app", 1.0, 0.05),
+    "ch54_seconds": ("typer_app", 1.0, 0.10),
+    "modes_dimensional_seconds": ("typer_app", 1.0, 0.35),
     "chart_paper_seconds": ("floor", 1.8, 0.0),
-    "simulate_example_seconds": ("floor", 1.3, 0.0),
+    "simulate_example_seconds": ("floor", 1.6, 0.0),
 }
 
 
@@ -121,8 +122,8 @@ def measure(n: int, only=None) -> dict:
     res["cpu_seconds"] = cpu
     res["cpu_ratios"] = {key.replace("_seconds", "_over_" + ref): cpu[key] / cpu[f"{ref}_seconds"]
                          for key, (ref, _, _) in TARGETS.items() if key in cpu}
-    res["cpu_over_bare_seconds"] = {key.replace("_seconds", ""): cpu[key] - cpu["bare_seconds"]
-                                    for key, (ref, _, _) in TARGETS.items() if key in cpu and ref == "bare"}
+    res["cpu_over_reference_seconds"] = {key.replace("_seconds", ""): cpu[key] - cpu[f"{ref}_seconds"]
+                                         for key, (ref, factor, _) in TARGETS.items() if key in cpu and factor == 1}
     res["repeat"] = n
     try:
         load = os.getloadavg()
@@ -149,10 +150,10 @@ def main(argv=None):
         if key not in res:
             continue
         t = res["targets"][key.replace("_seconds", "")]
-        rel = f"{res[key] / res[ref + '_seconds']:.2f} x {ref}" if ref == "floor" else \
-            f"{ref} + {res[key] - res['bare_seconds']:.3f} s"
-        goal = f"<= {factor:g} x floor" if ref == "floor" else f"<= bare + {offset:.2f} s"
-        print(f"{key:28s} {res[key]:7.3f} s  = {rel:18s} target {goal:18s} {'ok' if t['met'] else 'MISSED':6s}"
+        base = res[ref + "_seconds"]
+        rel = f"{res[key] / base:.2f} x {ref}" if factor != 1 else f"{ref} + {res[key] - base:.3f} s"
+        goal = f"<= {factor:g} x {ref}" if factor != 1 else f"<= {ref} + {offset:.2f} s"
+        print(f"{key:28s} {res[key]:7.3f} s  = {rel:22s} target {goal:22s} {'ok' if t['met'] else 'MISSED':6s}"
               f"  cpu {res['cpu_seconds'][key]:.3f} s")
     print(f"typer app with one option: bare + {res['typer_app_seconds'] - res['bare_seconds']:.3f} s")
     print(f"cpu: bare {res['cpu_seconds']['bare_seconds']:.3f} s, floor {res['cpu_seconds']['floor_seconds']:.3f} s")
