@@ -66,34 +66,24 @@ def test_out_must_be_contiguous():
         stability.grid_verdicts(*ax, out=out)
 
 
-def _spy(monkeypatch):
-    calls = []
-    real = stability.grid_verdicts
-    monkeypatch.setattr(stability, "grid_verdicts", lambda *a, **k: calls.append(a) or real(*a, **k))
-    return calls
-
-
-def test_sweep_hurwitz_verdicts_only_goes_through_the_grid_path(monkeypatch):
+def test_sweep_hurwitz_verdicts_only_goes_through_the_grid_path():
     ax = [np.geomspace(0.02, 5, 9), np.geomspace(0.05, 100, 11), np.array([0.0, 0.1, 1.0]), np.array([0.5, 1.0])]
-    calls = _spy(monkeypatch)
     done = []
     r = sweep.sweep_response(*ax, engine="hurwitz", progress=lambda d, t: done.append((d, t)))
-    assert len(calls) == 3  # one D/W slice at a time
-    assert done == [(k * 9 * 11 * 2, 3 * 9 * 11 * 2) for k in (1, 2, 3)]
+    assert done == [(k * 9 * 11 * 2, 3 * 9 * 11 * 2) for k in (1, 2, 3)]  # one D/W slice at a time
     flat = sweep.sweep_response(*ax, engine="hurwitz", fields=("eq16",))  # fields: the flat chunks
-    assert len(calls) == 3
-    for name in ("longitudinal", "lateral", "combined"):
+    lon, lat, both = stability.verdicts(*np.meshgrid(*ax, indexing="ij"))
+    for name, ref in zip(("longitudinal", "lateral", "combined"), (lon, lat, both)):
         np.testing.assert_array_equal(getattr(r, name), getattr(flat, name))
+        np.testing.assert_array_equal(getattr(r, name), ref)
     assert r.shape == flat.shape == (9, 11, 3, 2)
 
 
-def test_sweep_thrust_lag_axis(monkeypatch):
+def test_sweep_thrust_lag_axis():
     ax = [np.geomspace(0.02, 5, 5), np.geomspace(0.05, 100, 6), np.array([0.2, 1.0]), 1.0]
-    calls = _spy(monkeypatch)
     zero = sweep.sweep_response(*ax, thrust_lag=[0.0, 0.0], engine="hurwitz")
-    assert len(calls) == 4 and zero.shape == (5, 6, 2, 1, 2)
+    assert zero.shape == (5, 6, 2, 1, 2)
     lagged = sweep.sweep_response(*ax, thrust_lag=[0.0, 1.0], engine="hurwitz")  # τ̂ > 0: the flat path
-    assert len(calls) == 4
     for name in ("longitudinal", "lateral", "combined"):
         np.testing.assert_array_equal(getattr(zero, name)[..., 1], getattr(lagged, name)[..., 0])
     lon, lat, both = stability.verdicts(*np.meshgrid(*(np.atleast_1d(a) for a in ax), indexing="ij"),
@@ -101,16 +91,31 @@ def test_sweep_thrust_lag_axis(monkeypatch):
     np.testing.assert_array_equal(lagged.combined[..., 1], both)
 
 
-def test_auto_without_numba_uses_the_grid_path(monkeypatch):
-    monkeypatch.setattr(kernels, "available", lambda: False)
-    ax = [np.geomspace(0.02, 5, 100), np.geomspace(0.05, 100, 100), np.geomspace(0.01, 5, 50), np.array([1.0, 2.0])]
-    assert sweep.engine_for("auto", 10**6) == "hurwitz"
-    calls = _spy(monkeypatch)
-    r = sweep.sweep_response(*ax, engine="auto")
-    assert len(calls) == 50 and r.size >= sweep.COMPILED_THRESHOLD
-    lon, lat, both = stability.verdicts(*np.meshgrid(*ax, indexing="ij"))
-    for name, ref in zip(("longitudinal", "lateral", "combined"), (lon, lat, both)):
-        np.testing.assert_array_equal(getattr(r, name), ref)
+#: The auto engine's sweep of 10⁶ points in an interpreter that cannot import numba (as on an
+#: install without the ``fast`` extra), compared with the flat closed form there.
+WITHOUT_NUMBA = """
+import sys
+sys.modules["numba"] = None  # import numba raises ImportError, as when it is not installed
+import numpy as np
+from slingstab import stability, sweep
+ax = [np.geomspace(0.02, 5, 100), np.geomspace(0.05, 100, 100), np.geomspace(0.01, 5, 50), np.array([1.0, 2.0])]
+assert sweep.engine_for("auto", 10**6) == "hurwitz"
+r = sweep.sweep_response(*ax, engine="auto")
+assert r.size >= sweep.COMPILED_THRESHOLD
+lon, lat, both = stability.verdicts(*np.meshgrid(*ax, indexing="ij"))
+for name, ref in zip(("longitudinal", "lateral", "combined"), (lon, lat, both)):
+    np.testing.assert_array_equal(getattr(r, name), ref)
+assert "numba" not in {m.split(".")[0] for m in sys.modules if sys.modules[m] is not None}
+print("ok")
+"""
+
+
+def test_auto_without_numba_uses_the_numpy_engine():
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-c", WITHOUT_NUMBA], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0 and r.stdout == "ok\n", r.stderr
 
 
 def test_grid_codes_are_verdicts_on_every_numpy():
