@@ -33,12 +33,13 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
+from . import domain
 from .errors import InputError
 from .stems import MAX_NAME_LENGTH, NAME_RE  # noqa: F401  (public names re-exported)
 
 SUPPORTED_VERSION = 1
-PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio")
-MAX_AXIS_POINTS = 4000
+#: The grid parameters every chart gives (τ̂, ``thrust_lag``, is optional).
+PARAMETERS = domain.PARAMETERS[:4]
 MAX_PANELS = 12
 
 
@@ -164,7 +165,7 @@ class Range(Strict):
 
     start: float
     stop: float
-    num: int = Field(101, ge=2, le=MAX_AXIS_POINTS)
+    num: int = Field(101, ge=2, le=domain.MAX_AXIS_POINTS)
     spacing: Literal["linear", "log"] = "linear"
 
     @field_validator("start", "stop")
@@ -482,7 +483,7 @@ class VehicleSpec(Strict):
 class SpeedRange(Strict):
     start: str
     stop: str
-    num: int = Field(200, ge=2, le=MAX_AXIS_POINTS)
+    num: int = Field(200, ge=2, le=domain.MAX_AXIS_POINTS)
 
     @field_validator("start", "stop", mode="before")
     @classmethod

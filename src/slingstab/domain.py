@@ -35,6 +35,11 @@ DOMAINS = {
     "ballistic_ratio": (LOW, HIGH, False, False),
     "thrust_lag": (LOW, HIGH, True, True),
 }
+#: The parameters, in the order of every grid's axes: the paper's four, then τ̂.
+PARAMETERS = tuple(DOMAINS)
+#: Most points on one axis of a grid, from a config or the ``sweep`` flags (an axis, its CSV text and
+#: its index arrays cost about 100 bytes a point; the whole grid is checked against memory separately).
+MAX_AXIS_POINTS = 1_000_000
 SYMBOLS = {"mass_ratio": "m̂", "length": "ℓ̂", "drag_weight": "D/W", "ballistic_ratio": "b", "thrust_lag": "τ̂"}
 
 

@@ -18,9 +18,9 @@ from typing import Callable, Optional
 import numpy as np
 
 from . import analytic, model, stability
+from .domain import MAX_AXIS_POINTS, PARAMETERS
 from .errors import InputError
 
-PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag")
 #: Value of each parameter when a sweep does not give it (τ̂ = 0: the paper's thrust law).
 DEFAULTS = {"ballistic_ratio": 1.0, "thrust_lag": 0.0}
 CHUNK_SIZE = 2_000_000
@@ -203,11 +203,6 @@ def physical_memory() -> int:
 def result_bytes(total: int, n_fields: int = 0) -> int:
     """Memory a sweep result takes: three uint8 verdicts plus float64 fields per point."""
     return int(total) * (3 + 8 * n_fields)
-
-
-#: Most points on one axis of a ``sweep`` given by flags (the axis, its CSV text and its index arrays
-#: cost about 100 bytes a point).
-MAX_AXIS_POINTS = 1_000_000
 
 
 def check_size(total: int, n_fields: int = 0, memory_limit: Optional[int] = None) -> None:
