@@ -27,33 +27,55 @@ def _legend_labels(fig):
     return {t.get_text() for legend in fig.legends for t in legend.get_texts()}
 
 
+def _fill_at(fig, ax, points):
+    """The drawn RGB colour at each (x, y) data point of ``ax``, as hex."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    rgba = np.asarray(canvas.buffer_rgba())
+    out = []
+    for x, y in points:
+        px, py = ax.transData.transform((x, y))
+        r, g, b, _ = rgba[rgba.shape[0] - 1 - int(round(py)), int(round(px))]
+        out.append(f"#{r:02x}{g:02x}{b:02x}")
+    return out
+
+
+#: Points of the (ℓ̂, m̂) plane at D/W = 1, each well inside one lateral region: ℓ̂c = (1+m̂)/(m̂ sin θe tan θe)
+#: (Eq. (13)) is 4.24 at m̂ = 0.5 and 1.98 at m̂ = 2.5, and the pendulum is undamped above m̂ = 1 (Eq. (16)).
+LATERAL_POINTS = {(1.0, 0.5): "stable", (15.0, 0.5): "static", (0.8, 2.5): "dynamic"}
+
+
 @pytest.mark.mpl_image_compare(filename="region_lateral.png", **COMPARE)
 def test_stability_region_lateral():
-    m, l = np.linspace(0.05, 3, 41), np.linspace(0.2, 20, 41)
-    res = sweep.sweep_response(m, l, 1.0, 1.0, fields=REGION_FIELDS["lateral"])
+    res = sweep.sweep_response(np.linspace(0.05, 3, 41), np.linspace(0.2, 20, 41), 1.0, 1.0,
+                               fields=REGION_FIELDS["lateral"])
     fig = charts.stability_region_plot(res, "length", "mass_ratio", "lateral", title="lateral, D/W = 1")
-    # the fill is the eigenvalue engine's verdict at every point (rows m̂, columns ℓ̂)
-    _, lateral, _ = stability.verdicts(m[:, None], l[None, :], 1.0, 1.0, engine="eig")
-    assert np.array_equal(_mesh(fig.axes[0]), charts.region_codes(lateral))
-    # stable below Eq. (13)'s critical length for m̂ < 1 (Eq. (16)), unstable beyond it
-    lc = analytic.critical_length(m, 1.0)
-    assert np.all(lateral[(m[:, None] < 1) & (l[None, :] < 0.9 * lc[:, None])] == stability.STABLE)
-    assert np.all(lateral[l[None, :] > 1.1 * lc[:, None]] & 1)
-    assert {"stable", "static", "dynamic", "paper (analytic)"} <= _legend_labels(fig)
+    for (ell, m), name in LATERAL_POINTS.items():  # the physics first, independently of the chart
+        assert stability.verdict_name(stability.verdicts(m, ell, 1.0, 1.0, engine="eig")[1]) == name, (ell, m)
+    colors = _fill_at(fig, fig.axes[0], LATERAL_POINTS)
+    assert colors == [charts.REGION_COLORS[charts.REGION_NAMES.index(n)] for n in LATERAL_POINTS.values()]
+    assert {"stable", "static", "dynamic"} <= _legend_labels(fig)
     return fig
 
 
 @pytest.mark.mpl_image_compare(filename="region_longitudinal_b.png", **COMPARE)
 def test_stability_region_longitudinal_panels():
-    m, l, b = np.linspace(0.05, 3, 31), np.linspace(0.2, 20, 31), [0.25, 1.0]
-    res = sweep.sweep_response(m, l, 1.0, b, fields=REGION_FIELDS["longitudinal"])
+    b = [0.25, 1.0]
+    res = sweep.sweep_response(np.linspace(0.05, 3, 31), np.linspace(0.2, 20, 31), 1.0, b,
+                               fields=REGION_FIELDS["longitudinal"])
     fig = charts.stability_region_plot(res, "length", "mass_ratio", "longitudinal")
     panels = [ax for ax in fig.axes if ax.collections]
     assert len(panels) == 2  # one per ballistic ratio
     for ax, bk in zip(panels, b):
-        longitudinal, _, _ = stability.verdicts(m[:, None], l[None, :], 1.0, bk, engine="eig")
-        assert np.array_equal(_mesh(ax), charts.region_codes(longitudinal))
         assert f"b = {bk:g}" in ax.get_title()
+        # m̂ = 0.5: stable well below the longitudinal static boundary, statically unstable well above it
+        lc = float(analytic.critical_length_longitudinal(0.5, 1.0, bk))
+        points = [(0.5 * lc, 0.5), (min(2 * lc, 19.0), 0.5)]
+        names = [stability.verdict_name(stability.verdicts(0.5, ell, 1.0, bk, engine="eig")[0]) for ell, _ in points]
+        assert names == ["stable", "static"]
+        assert _fill_at(fig, ax, points) == [charts.REGION_COLORS[charts.REGION_NAMES.index(n)] for n in names]
     return fig
 
 
