@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 
 import pytest
+import yaml
 
 from conftest import SCRIPT, assert_one_line
 from slingstab import config as cfg
@@ -54,26 +55,28 @@ def config_file(tmp_path):
     return path
 
 
+def _config(path, charts):
+    path.write_text(yaml.safe_dump({"version": 1, "charts": charts}))
+    return path
+
+
 @pytest.fixture
 def slow_file(tmp_path):
     """Four charts that keep two workers busy for seconds: time to signal the processes."""
-    path = tmp_path / "slow.yaml"
-    path.write_text("version: 1\ncharts:\n" + "".join(
-        f"  - name: c{k}\n    kind: stability-region\n    subsystem: combined\n    grid:\n"
-        f"      mass_ratio: {{start: 0.05, stop: 3, num: 300}}\n      length: {{start: 0.5, stop: 20, num: 300}}\n"
-        f"      drag_weight: {0.5 + k}\n" for k in range(4)))
-    return path
+    axes = {"mass_ratio": {"start": 0.05, "stop": 3, "num": 300}, "length": {"start": 0.5, "stop": 20, "num": 300}}
+    return _config(tmp_path / "slow.yaml", [
+        {"name": f"c{k}", "kind": "stability-region", "subsystem": "combined",
+         "grid": {**axes, "drag_weight": 0.5 + k}} for k in range(4)])
 
 
 @pytest.fixture
 def endless_file(tmp_path):
     """Two charts that would keep two workers busy for minutes: what ends them is their parent's death."""
-    path = tmp_path / "endless.yaml"
-    path.write_text("version: 1\ncharts:\n" + "".join(
-        f"  - name: lag{k}\n    kind: critical-length-lag\n    grid:\n"
-        f"      mass_ratio: [0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0]\n      drag_weight: {1 + k}\n"
-        f"      thrust_lag: {{start: 0.001, stop: 1000, num: 4000, spacing: log}}\n" for k in range(2)))
-    return path
+    lags = {"start": 0.001, "stop": 1000, "num": 4000, "spacing": "log"}
+    return _config(tmp_path / "endless.yaml", [
+        {"name": f"lag{k}", "kind": "critical-length-lag",
+         "grid": {"mass_ratio": [0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0], "drag_weight": 1 + k, "thrust_lag": lags}}
+        for k in range(2)])
 
 
 def chart(config, out, *extra, **kw):
