@@ -222,7 +222,7 @@ class Grid(Strict):
     length: Optional[ParamSpec] = None
     drag_weight: Optional[ParamSpec] = None
     ballistic_ratio: ParamSpec = 1.0
-    #: τ̂ = τ g/v, the thrust lag (issue 12); absent = 0, the paper; ``.inf`` = thrust fixed in inertial axes
+    #: τ̂ = τ g/v, the thrust lag; absent = 0, the paper; ``.inf`` = thrust fixed in inertial axes
     thrust_lag: Optional[ParamSpec] = None
 
     def parameters(self) -> list[str]:
@@ -545,7 +545,7 @@ class CriticalLengthSpeedChart(ChartBase):
 
 
 class CriticalLengthLagChart(ChartBase):
-    """ℓ̂c against the thrust lag τ̂ (issue 12); one curve per m̂ (critical.py, root-finding)."""
+    """ℓ̂c against the thrust lag τ̂; one curve per m̂ (critical.py, root-finding)."""
 
     kind: Literal["critical-length-lag"]
     grid: Grid

@@ -96,10 +96,12 @@ class SweepResult:
 
     @property
     def shape(self) -> tuple[int, ...]:
+        """Lengths of the axes, in :attr:`parameters` order."""
         return tuple(len(self.axes[p]) for p in self.parameters)
 
     @property
     def size(self) -> int:
+        """Number of grid points."""
         return math.prod(self.shape)  # Python ints: no silent overflow
 
     def verdict(self, subsystem: str) -> np.ndarray:
@@ -319,21 +321,26 @@ def sweep_response(
     if engine == "hurwitz" and not fields and not np.any(axes.get("thrust_lag", 0.0)):
         # verdicts only at τ̂ = 0: the closed form with the ℓ̂-independent work hoisted (same verdicts)
         return _tensor_grid(axes, shape, progress, _numpy_slice)
+    if engine == "compiled":
+        engine = "hurwitz"  # fields need flat chunks anyway: the same verdicts by numpy
+    return _flat_chunks(axes, shape, fields, engine, max(1, int(chunk_size)), progress, thrust_lag is not None)
+
+
+def _flat_chunks(axes, shape, fields, engine, chunk, progress, lagged) -> SweepResult:
+    """The sweep in flat chunks of ``chunk`` points (any engine, any fields): verdicts, then fields."""
+    total = math.prod(shape)
     lon = np.empty(total, dtype=np.uint8)
     lat = np.empty(total, dtype=np.uint8)
     out_fields = {f: np.empty(total) for f in fields}
-    chunk = max(1, int(chunk_size))
-    if engine == "compiled":
-        engine = "hurwitz"  # fields need flat chunks anyway: the same verdicts by numpy
+    plain = tuple(f for f in fields if f not in _LAG_ANALYTIC)
     for start in range(0, total, chunk):
         stop = min(total, start + chunk)
         idx = np.unravel_index(np.arange(start, stop), shape)
         m, l, t, b = (axes[p][i] for p, i in zip(PARAMETERS[:4], idx))
-        tau = axes["thrust_lag"][idx[4]] if thrust_lag is not None else 0.0
+        tau = axes["thrust_lag"][idx[4]] if lagged else 0.0
         lo, la, _ = stability.verdicts(m, l, t, b, engine=engine, thrust_lag=tau)
         lon[start:stop], lat[start:stop] = lo, la
-        plain = tuple(f for f in fields if f not in _LAG_ANALYTIC)
-        values = _fields(plain, m, l, t, b, lo, la, None if thrust_lag is None else tau)
+        values = _fields(plain, m, l, t, b, lo, la, tau if lagged else None)
         values.update(_lag_analytic_fields(fields, m, l, t, b, tau))
         for name, value in values.items():
             out_fields[name][start:stop] = value
