@@ -143,7 +143,7 @@ def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker"):
 
     ctx = multiprocessing.get_context("fork")
     todo = iter(range(n_tasks))
-    procs, conns, done, ready = {}, [], {}, 0
+    procs, conns, busy, done, ready = {}, [], set(), {}, 0
     try:
         for _ in range(n_jobs):
             parent, child = ctx.Pipe()
@@ -156,8 +156,10 @@ def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker"):
                 signal.pthread_sigmask(signal.SIG_SETMASK, held)
             child.close()
             procs[parent] = proc
-            parent.send(next(todo, None))
-        busy = set(conns)
+            task = next(todo, None)
+            parent.send(task)
+            if task is not None:
+                busy.add(parent)
         while ready < n_tasks:
             for conn in wait(list(busy)):
                 try:

@@ -1,0 +1,85 @@
+"""slingstab.workers.in_order: results in task order, failures raised in the parent, no process left behind."""
+import os
+import signal
+import threading
+from pathlib import Path
+
+import pytest
+
+from slingstab import workers
+
+pytestmark = pytest.mark.skipif(not workers.fork_is_safe(), reason="forked workers run on Linux only")
+
+
+def _children() -> list[int]:
+    pid = os.getpid()
+    return [int(c) for c in Path(f"/proc/{pid}/task/{pid}/children").read_text().split()]
+
+
+@pytest.fixture(autouse=True)
+def no_workers_left():
+    before = set(_children())
+    yield
+    assert set(_children()) <= before  # every worker ended and reaped, whatever happened
+
+
+def test_results_come_in_task_order():
+    assert list(workers.in_order(lambda i: i * i, 7, 2)) == [(i, i * i) for i in range(7)]
+
+
+def test_more_workers_than_tasks():
+    assert list(workers.in_order(str, 2, 3)) == [(0, "0"), (1, "1")]
+
+
+class _Unpicklable(Exception):
+    def __init__(self):
+        super().__init__("x/y")
+        self.lock = threading.Lock()  # cannot cross between processes
+
+
+def _fail(exc):
+    def fn(i):
+        if i == 2:
+            raise exc
+        return i
+    return fn
+
+
+def test_an_exception_in_a_worker_is_raised_here():
+    got = []
+    with pytest.raises(ZeroDivisionError, match="^planted$"):
+        for i, value in workers.in_order(_fail(ZeroDivisionError("planted")), 5, 2):
+            got.append(value)
+    assert got in ([0], [0, 1])  # in order, none after the failure (task 1 may still be on its way)
+
+
+def test_an_exception_that_cannot_cross_says_what_it_was():
+    with pytest.raises(RuntimeError, match="^_Unpicklable: x/y$"):
+        list(workers.in_order(_fail(_Unpicklable()), 4, 2))
+
+
+def test_a_worker_killed_by_a_signal_names_it():
+    with pytest.raises(workers.WorkerDied, match="^a test worker was killed by SIGKILL$") as info:
+        list(workers.in_order(lambda i: os.kill(os.getpid(), signal.SIGKILL), 3, 2, what="a test worker"))
+    assert info.value.exit_code == 128 + signal.SIGKILL
+
+
+def test_a_worker_that_exits_by_itself_is_a_bug():
+    with pytest.raises(workers.WorkerDied, match="^a worker exited with status 7$") as info:
+        list(workers.in_order(lambda i: os._exit(7), 3, 2))
+    assert info.value.exit_code == 3
+
+
+def test_leaving_early_ends_the_workers():
+    results = workers.in_order(lambda i: i, 50, 2)
+    assert next(results) == (0, 0)
+    results.close()  # the caller stops reading: the finally clause ends and reaps the workers
+
+
+def test_workers_write_nothing_to_stdout(capfd):
+    def noisy(i):
+        os.write(1, b"from a worker\n")  # fd 1: what the parent's stdout is
+        return i
+
+    assert [v for _, v in workers.in_order(noisy, 3, 2)] == [0, 1, 2]
+    assert "from a worker" not in capfd.readouterr().out
