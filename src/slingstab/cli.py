@@ -651,7 +651,8 @@ def chart(
     jobs: Annotated[Optional[int], typer.Option(
         "--jobs", "-j", min=1, metavar="N",
         help="Processes drawing charts side by side (default: one per CPU this process may use, at most "
-             "one per chart; 1: all in this process). Grids over 250,000 points are drawn in this process.")] = None,
+             "one per chart; 1: all in this process). A config with a large grid (whose sweep uses every "
+             "core already) is drawn in this process.")] = None,
     quiet: QuietOpt = False,
 ):
     """Draw every chart of a config: its figures, a CSV of the plotted data and a copy of its config.
