@@ -63,7 +63,7 @@ def _config(path, charts):
 @pytest.fixture
 def slow_file(tmp_path):
     """Four charts that keep two workers busy for seconds: time to signal the processes."""
-    axes = {"mass_ratio": {"start": 0.05, "stop": 3, "num": 300}, "length": {"start": 0.5, "stop": 20, "num": 300}}
+    axes = {"mass_ratio": {"start": 0.05, "stop": 3, "num": 200}, "length": {"start": 0.5, "stop": 20, "num": 200}}
     return _config(tmp_path / "slow.yaml", [
         {"name": f"c{k}", "kind": "stability-region", "subsystem": "combined",
          "grid": {**axes, "drag_weight": 0.5 + k}} for k in range(4)])
