@@ -140,27 +140,6 @@ def critical_length_longitudinal(mass_ratio, drag_weight, ballistic_ratio=1.0):
     return _divide((1.0 + m) * (b + m), m * s * t * (m + c * c + b * s * s))
 
 
-#: The longitudinal critical length governs only where it is shorter than the lateral one by more than
-#: round-off: for b = 1 both are Eq. (13), computed in different arithmetic, and the lateral one is named.
-GOVERNING_MARGIN = 1 - 1e-12
-
-
-def longitudinal_governs(lateral, longitudinal):
-    """True where the longitudinal static boundary is the shorter, governing, critical length.
-
-    Parameters
-    ----------
-    lateral, longitudinal : float or array_like
-        The two critical lengths (Eq. (13)/(17) and :func:`critical_length_longitudinal`), in one unit.
-
-    Returns
-    -------
-    bool or ndarray of bool
-        ``longitudinal < lateral`` beyond :data:`GOVERNING_MARGIN` (b = 1: False, lateral governs).
-    """
-    return longitudinal < lateral * GOVERNING_MARGIN
-
-
 def case2_frequency(mass_ratio, length):
     """Case II (θe = 0) pendulum frequency √((1+m̂)/ℓ̂), Eq. (14) [g/v].
 

@@ -468,7 +468,7 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
     if tau == 0:  # the paper's thrust law: closed forms
         lat = float(analytic.critical_length(p.mass_ratio, p.drag_weight))
         lon = float(analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio))
-        governing = "longitudinal" if analytic.longitudinal_governs(lat, lon) else "lateral"  # b = 1: lateral
+        governing = "longitudinal" if lon < lat * (1 - 1e-12) else "lateral"  # b = 1: equal; lateral is Eq. (13)
         branches = {"lateral": branch(lat, EQ_LATERAL),
                     "longitudinal": branch(lon, EQ_LON_B1 if p.ballistic_ratio == 1 else EQ_LON)}
         asymptote = (1 + p.mass_ratio) / (p.mass_ratio * p.drag_weight)

@@ -102,9 +102,8 @@ def figure(chart, data):
 
 def governing(lateral, longitudinal) -> np.ndarray:
     """Which boundary is the shorter: "longitudinal" or "lateral" (the latter when equal, b = 1)."""
-    from .analytic import longitudinal_governs
-
-    return np.where(longitudinal_governs(np.asarray(lateral), np.asarray(longitudinal)), "longitudinal", "lateral")
+    lat, lon = np.asarray(lateral), np.asarray(longitudinal)
+    return np.where(lon < lat * (1 - 1e-12), "longitudinal", "lateral")
 
 
 def write_csv(path, chart, data, fileset=None) -> Path:
