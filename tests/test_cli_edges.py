@@ -210,21 +210,21 @@ def test_simulate_into_a_file_path_is_refused_before_the_run(tmp_path):
 
 
 def test_default_duration_is_capped_at_the_duration_limit(monkeypatch):
-    from slingstab import model, simulation
+    from slingstab import simulation
 
-    monkeypatch.setattr(simulation, "MAX_DURATION", 5.0)  # the default here is 16 v/g
-    res = simulation.simulate_response(model.Nondimensional(0.5, 2.0, 1.0, 1.0), {"delta": 1e-3})
+    monkeypatch.setattr(simulation, "MAX_DURATION", 5.0)  # the default here is 10 v/g
+    res = simulation.simulate_response(0.5, 2.0, 1.0, 1.0, perturb={"delta": 1e-3})
     assert res.duration == 5.0
     assert any("capped" in w and "5 v/g" in w for w in res.warnings)
 
 
 def test_integration_work_is_bounded(monkeypatch):
-    from slingstab import model, simulation
+    from slingstab import simulation
     from slingstab.errors import InputError
 
     monkeypatch.setattr(simulation, "MAX_EVALUATIONS", 100)  # this run needs about 650
     with pytest.raises(InputError, match="more than 100 evaluations of the equations of motion"):
-        simulation.simulate_response(model.Nondimensional(0.5, 2.0, 1.0, 1.0), {"delta": 1e-3})
+        simulation.simulate_response(0.5, 2.0, 1.0, 1.0, perturb={"delta": 1e-3})
 
 
 # --------------------------------------------------------------------------

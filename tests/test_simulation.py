@@ -1,4 +1,4 @@
-"""Nonlinear time simulation against the linear predictions (issue 6).
+"""Nonlinear time simulation against the linear predictions.
 
 Every expected value is computed independently: the predicted eigenvalues
 come from the analytic matrices (slingstab.stability), the measurements from
@@ -14,6 +14,7 @@ from slingstab import analytic, simulation, stability, vehicle
 from slingstab.cli import main
 from slingstab.errors import InputError
 from slingstab.vehicle import FOOT
+from conftest import SCRIPT
 
 TOL = 0.02  # relative to |λ|
 
@@ -52,7 +53,7 @@ def check(res, subsystem, params):
     ],
 )
 def test_measured_matches_dominant_eigenvalue(params, perturbation, subsystem, kind):
-    res = simulation.simulate_response(params, perturbation)
+    res = simulation.simulate_response(*params, perturb=perturbation)
     fit = check(res, subsystem, params)
     assert res.dominant == subsystem and not res.slack
     lam = fit.measured
@@ -70,7 +71,7 @@ def test_measured_matches_dominant_eigenvalue(params, perturbation, subsystem, k
 
 def test_rigid_heading_change_stays_a_heading_change():
     params = (0.5, 2.0, 1.0, 0.7)
-    res = simulation.simulate_response(params, {"phi": 0.1, "epsilon": 0.1}, duration=20.0)
+    res = simulation.simulate_response(*params, perturb={"phi": 0.1, "epsilon": 0.1}, duration=20.0)
     s = res.states
     # no pendulum motion: tether rates zero, heading and azimuth stay put
     assert np.max(np.abs(s[5])) < 1e-9 and np.max(np.abs(s[6])) < 1e-9
@@ -82,16 +83,25 @@ def test_rigid_heading_change_stays_a_heading_change():
     assert math.atan2(y, x) == pytest.approx(0.1, abs=1e-9)
 
 
-def ch54(ft, area=None):
+def ch54_vehicle(ft, area=None):
     kw = {} if area is None else {"helicopter_drag_area": area * FOOT**2}
-    return vehicle.ch54(tether_length=ft * FOOT, **kw).nondimensional()
+    return vehicle.ch54(tether_length=ft * FOOT, **kw)
+
+
+def ch54(ft, area=None):
+    return ch54_vehicle(ft, area).nondimensional()
+
+
+def ch54_run(ft, perturb, area=None):
+    veh = ch54_vehicle(ft, area)
+    return simulation.simulate_response(*veh.nondimensional().params, perturb=perturb, vehicle=veh)
 
 
 @pytest.mark.parametrize("area", [None, 50.0])
 def test_ch54_200ft_is_stable_in_simulation(area):
     p = ch54(200.0, area)
     for pert, sub in (({"delta": 1e-3}, "longitudinal"), ({"epsilon": 1e-3}, "lateral")):
-        res = simulation.simulate_response(p, pert, dimensional=True)
+        res = ch54_run(200.0, pert, area)
         check(res, sub, p.params)
         assert res.measured_rate < 0
         # dimensional: 1/s, via v/g = 5.25 s at 100 kt
@@ -104,7 +114,7 @@ def test_ch54_beyond_critical_length_diverges_b1():
     assert lc_ft == pytest.approx(9806, abs=2)
     p = ch54(15000.0)  # 1.5 lc
     for pert, sub in (({"epsilon": 1e-3}, "lateral"), ({"delta": 1e-3}, "longitudinal")):
-        res = simulation.simulate_response(p, pert, dimensional=True)
+        res = ch54_run(15000.0, pert)
         check(res, sub, p.params)
         assert res.measured_rate > 0 and res.measured_frequency == 0.0
 
@@ -113,12 +123,12 @@ def test_just_beyond_critical_length_the_slow_divergence_is_measured():
     # 11000 ft ≈ 1.12 lc: the divergence is slow (λ ≈ 0.002 1/s) and its linear range tiny
     # (~1e-4 rad); the default perturbation starts inside it
     p = ch54(11000.0)
-    res = simulation.simulate_response(p, {}, dimensional=True)
+    res = ch54_run(11000.0, {})
     assert res.perturbation["delta"] < 1e-4
     check(res, "longitudinal", p.params)
     assert not res.warnings
     # a perturbation far outside that range is measured badly, and says so
-    res = simulation.simulate_response(p, {"delta": 1e-2}, dimensional=True)
+    res = ch54_run(11000.0, {"delta": 1e-2})
     assert any("linear range" in w for w in res.warnings)
 
 
@@ -126,16 +136,16 @@ def test_ch54_with_drag_area_longitudinal_diverges_first():
     p = ch54(4000.0, 50.0)  # b = 0.055: longitudinal lc = 3112 ft < 4000 ft < lateral lc = 9806 ft
     lc_lon = analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio)
     assert lc_lon * p.unit_length / FOOT == pytest.approx(3112, abs=2)
-    lon = simulation.simulate_response(p, {"delta": 1e-3}, dimensional=True)
+    lon = ch54_run(4000.0, {"delta": 1e-3}, 50.0)
     check(lon, "longitudinal", p.params)
     assert lon.measured_rate > 0
-    lat = simulation.simulate_response(p, {"epsilon": 1e-3}, dimensional=True)
+    lat = ch54_run(4000.0, {"epsilon": 1e-3}, 50.0)
     check(lat, "lateral", p.params)
     assert lat.measured_rate < 0
 
 
 def test_large_perturbation_goes_slack_and_stops():
-    res = simulation.simulate_response((0.5, 2.0, 0.3, 1.0), {"delta": 1.5}, duration=10.0)
+    res = simulation.simulate_response(0.5, 2.0, 0.3, perturb={"delta": 1.5}, duration=10.0)
     assert res.slack and 0 < res.slack_time < 10.0
     assert res.time[-1] <= res.slack_time + 1e-12
     assert res.tension_min < 0.05 * res.trim_tension / res.load_weight
@@ -143,7 +153,7 @@ def test_large_perturbation_goes_slack_and_stops():
 
 
 def test_small_perturbation_keeps_tension_near_trim():
-    res = simulation.simulate_response((0.5, 2.0, 1.0, 0.7), {"delta": 1e-3})
+    res = simulation.simulate_response(0.5, 2.0, 1.0, 0.7, perturb={"delta": 1e-3})
     trim = res.trim_tension / res.load_weight
     assert trim == pytest.approx(1 / math.cos(math.atan(1.0)), rel=1e-12)  # T = W / cos θe at trim
     assert not res.slack and abs(res.tension_min - trim) < 1e-2
@@ -151,7 +161,7 @@ def test_small_perturbation_keeps_tension_near_trim():
 
 def test_dw_zero_is_refused():
     with pytest.raises(InputError, match="D/W = 0"):
-        simulation.simulate_response((0.5, 2.0, 0.0, 1.0), {"delta": 1e-3})
+        simulation.simulate_response(0.5, 2.0, 0.0, perturb={"delta": 1e-3})
 
 
 @pytest.mark.parametrize(
@@ -198,7 +208,7 @@ def test_cli_json_files_and_slack_warning(capsys, tmp_path):
     assert code == 0
     data = json.loads(out)
     assert data["slack"] is True and data["tension_min"] < 0.05
-    assert "slingstab: warning: tension reached zero" in err
+    assert "slingstab: warning: the tether went slack at t = " in err
     assert sorted(p.split("/")[-1] for p in data["files"]) == ["slack.csv", "slack.png"]
     assert (tmp_path / "slack.png").stat().st_size > 10_000
     header = (tmp_path / "slack.csv").read_text().splitlines()[0]
@@ -221,20 +231,16 @@ def test_cli_dimensional_units(capsys, tmp_path):
 
 
 # --------------------------------------------------------------------------
-# Honest verdicts (issue 12): a fit outside the linear range is not an eigenvalue
+# Honest verdicts: a fit outside the linear range is not an eigenvalue
 # --------------------------------------------------------------------------
 ISSUE12 = ["--mass-ratio", "0.3", "--length", "1.5", "--drag-weight", "0.8", "-b", "0.6", "--perturb",
            "u=0.05,gamma=0.03,phi=-0.02,delta=0.15,epsilon=0.2,q=0.1,r=-0.1", "--duration", "12"]
 
 
 def test_nonlinear_climb_at_a_stable_point_is_not_reported_as_growth(tmp_path):
-    import shutil
     import subprocess
-    import sys
-    from pathlib import Path
 
-    exe = Path(sys.executable).with_name("slingstab")
-    exe = str(exe) if exe.exists() else shutil.which("slingstab")
+    exe = SCRIPT
     lon, lat = stability.modes(0.3, 1.5, 0.8, 0.6)
     assert lon.stable and lat.stable  # the linear model: nothing grows here
     proc = subprocess.run([exe, "simulate", *ISSUE12, "--out-dir", str(tmp_path), "--json"], capture_output=True,
@@ -245,12 +251,12 @@ def test_nonlinear_climb_at_a_stable_point_is_not_reported_as_growth(tmp_path):
     assert v["kind"] == "nonlinear" and v["linear_model_stable"] is True
     assert v["departure"]["state"] == "gamma" and v["departure"]["value"] > 1.0  # γ pulls up towards 90°
     assert "nonlinear climb" in v["text"] and "not an instability of the linear model" in v["text"]
-    # no fitted rate passed off as an eigenvalue
-    assert d["measured"] is None and d["relative_error"] is None
+    # no fitted rate passed off as an eigenvalue: the climbing longitudinal set's fit is withdrawn;
+    # the lateral one, still within 10 % of its linear eigenvalue, is kept
     assert d["stable_in_simulation"] is None
-    for sub in ("longitudinal", "lateral"):
-        assert d["subsystems"][sub]["measured"] is None and d["subsystems"][sub]["identified"] == []
-        assert "not an eigenvalue" in d["subsystems"][sub]["fit_discarded"]
+    lon, lat = d["subsystems"]["longitudinal"], d["subsystems"]["lateral"]
+    assert lon["measured"] is None and lon["identified"] == [] and "not an eigenvalue" in lon["fit_discarded"]
+    assert lat["fit_discarded"] is None and lat["relative_error"] < 0.1
     text = subprocess.run([exe, "simulate", *ISSUE12, "--out-dir", str(tmp_path)], capture_output=True, text=True)
     assert text.returncode == 0, text.stderr
     last = [line for line in text.stderr.splitlines() if line.startswith("simulation:")]  # stdout: the paths
@@ -259,17 +265,17 @@ def test_nonlinear_climb_at_a_stable_point_is_not_reported_as_growth(tmp_path):
 
 def test_large_perturbation_at_an_unstable_point_names_the_growing_mode():
     params = (0.5, 6.0, 1.0, 1.0)  # lateral static divergence (ℓ̂ > ℓ̂c = 4.24)
-    res = simulation.simulate_response(params, {"epsilon": 0.3})
+    res = simulation.simulate_response(*params, perturb={"epsilon": 0.3})
     assert res.verdict.kind == "nonlinear" and not res.verdict.linear_model_stable
     assert res.verdict.departure.state == "swing"
     assert res.fit.measured is None and res.fit.fitted is not None
     assert "grows here" in res.verdict.text and "not an eigenvalue" in res.verdict.text
-    small = simulation.simulate_response(params, {"epsilon": 1e-3})  # inside the linear range: measured
+    small = simulation.simulate_response(*params, perturb={"epsilon": 1e-3})  # inside the linear range: measured
     assert small.verdict.kind == "grows" and small.verdict.departure is None
     check(small, "lateral", params)
 
 
 def test_linear_response_keeps_its_measurement():
-    res = simulation.simulate_response((0.5, 2.0, 1.0, 0.7), {"delta": 1e-3})
+    res = simulation.simulate_response(0.5, 2.0, 1.0, 0.7, perturb={"delta": 1e-3})
     assert res.verdict.kind == "decays" and res.verdict.stable is True and res.fit.discarded is None
     assert res.verdict.departure is None

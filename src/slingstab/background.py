@@ -1,17 +1,10 @@
-"""A computation in a forked process while this one imports what it needs next.
+"""Process helpers of the forked chart workers (:mod:`slingstab.pipeline`).
 
-``simulate`` spends ~0.6 s importing matplotlib for its figure and ~0.2 s
-integrating before it can draw.  With an idle core the two overlap: the
-integration runs in a forked child (numpy is already imported, and single
-threaded, see :mod:`slingstab.cli`), this process imports matplotlib
-meanwhile, then takes the result.  The result, or the exception, crosses as a
-pickle.  Without an idle core, or without ``fork``, the function runs here
-when the result is asked for, so the outcome is the same either way (tested
-byte for byte).
-
-The child ignores SIGINT and SIGHUP (they reach the whole process group; the
-parent handles them and ends the child), never runs the parent's exit
-handlers or temp-file clean-up, and is ended and reaped by :meth:`Deferred.close`.
+The idle-core gate (:func:`busy_cores`, :func:`idle_cores`, ``SLINGSTAB_JOBS``),
+whether ``fork`` is safe here, a forked child's signal set-up and exceptions
+that survive the trip to the parent.  ``simulate`` no longer forks: its
+integration and matplotlib's import run one after the other within the
+command's time target.
 """
 from __future__ import annotations
 
@@ -65,57 +58,6 @@ def jobs_setting() -> int | None:
     return int(env) if env.isdigit() else None
 
 
-class Deferred:
-    """The pending result of :func:`start`: :meth:`result` waits for it, :meth:`close` ends the child."""
-
-    def __init__(self, fn, args, kwargs, pid=None, fd=None):
-        self._call = (fn, args, kwargs)
-        self._pid, self._fd = pid, fd
-
-    @property
-    def forked(self) -> bool:
-        """True when the computation runs in a child process."""
-        return self._pid is not None
-
-    def result(self):
-        """The function's return value; its exception is raised here."""
-        if self._pid is None:
-            fn, args, kwargs = self._call
-            return fn(*args, **kwargs)
-        chunks = []
-        with os.fdopen(self._fd, "rb") as fh:
-            self._fd = None
-            while chunk := fh.read(1 << 16):
-                chunks.append(chunk)
-        self.close()
-        if not chunks:
-            raise RuntimeError("the background computation process died")
-        ok, value = pickle.loads(b"".join(chunks))
-        if ok:
-            return value
-        raise value
-
-    def close(self) -> None:
-        """End the child if it still runs, and reap it."""
-        if self._fd is not None:
-            os.close(self._fd)
-            self._fd = None
-        if self._pid is not None:
-            pid, self._pid = self._pid, None
-            try:
-                os.kill(pid, signal.SIGTERM)
-            except ProcessLookupError:
-                pass
-            os.waitpid(pid, 0)
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-        return False
-
-
 def child_signals() -> None:
     """Signals in a forked child: SIGINT and SIGHUP reach the whole process group, and the parent
     handles them and ends its children (SIGTERM, left at its default)."""
@@ -123,35 +65,6 @@ def child_signals() -> None:
         if hasattr(signal, name):
             signal.signal(getattr(signal, name), signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-
-
-def start(fn, *args, **kwargs) -> Deferred:
-    """Run ``fn(*args, **kwargs)`` in a forked child where a second core is idle, else later here.
-
-    ``SLINGSTAB_JOBS=1`` always runs it here; any larger value forks regardless of the load.
-    """
-    jobs = jobs_setting()
-    if not fork_is_safe() or (jobs if jobs is not None else idle_cores()) < 2:
-        return Deferred(fn, args, kwargs)
-    read, write = os.pipe()
-    pid = os.fork()
-    if pid == 0:  # the child: compute, send, leave without the parent's exit handlers
-        code = 0
-        try:
-            os.close(read)
-            child_signals()
-            try:
-                data = pickle.dumps((True, fn(*args, **kwargs)), protocol=pickle.HIGHEST_PROTOCOL)
-            except Exception as exc:  # noqa: BLE001 -- every failure goes to the parent, to be reported there
-                data = pickle.dumps((False, portable(exc)), protocol=pickle.HIGHEST_PROTOCOL)
-            with os.fdopen(write, "wb") as fh:
-                fh.write(data)
-        except BaseException:  # noqa: BLE001 -- e.g. the parent is gone (EPIPE); it reports, not us
-            code = 1
-        finally:
-            os._exit(code)
-    os.close(write)
-    return Deferred(fn, args, kwargs, pid=pid, fd=read)
 
 
 def portable(exc):

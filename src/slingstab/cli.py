@@ -859,8 +859,7 @@ def simulate(
         "--duration", metavar="TIME",
         help="Length of the run [v/g, or s with dimensional inputs]; default from the modes.")] = None,
     method: Annotated[Method, typer.Option("--method", help=(
-        "Integration method: DOP853 by slingstab.ode (SciPy's steps, without importing scipy.integrate), "
-        "the others by scipy.integrate.solve_ivp."))] = Method.DOP853,
+        "Integration method of scipy.integrate.solve_ivp."))] = Method.DOP853,
     rtol: Annotated[float, typer.Option("--rtol", metavar="NUMBER", help="Relative tolerance of the integrator.")
                     ] = 1e-10,
     atol: Annotated[float, typer.Option("--atol", metavar="NUMBER", help="Absolute tolerance of the integrator.")
@@ -871,7 +870,8 @@ def simulate(
     dpi: DpiOpt = None,
     as_json: JsonOpt = False,
     fail_if_unstable: Annotated[bool, typer.Option(
-        "--fail-if-unstable", help="Exit with code 1 when the simulated motion grows.")] = False,
+        "--fail-if-unstable", help="Exit with code 1 when the measured motion grows (also when it grew until "
+                                   "the run had to stop).")] = False,
     quiet: QuietOpt = False,
     thrust_lag: ThrustLagOpt = None,
 ):
@@ -882,7 +882,7 @@ def simulate(
     """
     p, veh = resolve_point(**point)
     tau = thrust_lag_value(thrust_lag, p, veh)
-    from . import background, outputs, simulation
+    from . import outputs, simulation
 
     pert = simulation.parse_perturbations(perturb)
     fmts = _formats(formats) or ("png",)
@@ -890,116 +890,27 @@ def simulate(
     simulation.check_options(duration=duration, method=method.value, rtol=rtol, atol=atol,
                              time_scale=p.unit_time if veh is not None else 1.0)
     outputs.check_directory(out_dir)  # refused before the run, but created only after it succeeded
-    # integrate in a forked child (where a core is idle) while matplotlib loads here for the figure
-    with background.start(simulation.simulate_response, p, pert, duration=duration, method=method.value,
-                          rtol=rtol, atol=atol, dimensional=veh is not None, thrust_lag=tau) as run:
-        from . import charts, timeplot
+    res = simulation.simulate_response(*p.params, tau, perturb=pert, duration=duration, method=method.value,
+                                       rtol=rtol, atol=atol, vehicle=veh)
+    from . import charts
 
-        _freeze_imports()
-        res = run.result()
+    _freeze_imports()
     directory = outputs.ensure_directory(out_dir)
-    fig = timeplot.response_figure(res)
     paths = [directory / f"{name}.{fmt}" for fmt in fmts] + [directory / f"{name}.csv"]
+    fig = res.plot()
     with charts.closing(fig), outputs.FileSet() as fileset:  # figures and CSV are one set: all new or all old
         for path in paths[:-1]:
             charts.save(fig, path, fileset=fileset, dpi=dpi)
         fileset.write_text(paths[-1], simulation.history_csv(res))
-    files = [str(path) for path in paths]
     for w in res.warnings:
         print(f"slingstab: warning: {w}", file=sys.stderr)
-    doc = _simulate_document(p, veh, res, files)
     if as_json:
-        print(doc.dump())
+        print(res.document(paths).dump())
     else:
-        for f in files:
-            print(f)
-        if not quiet:
-            _simulate_text(doc, p, veh, res)
-    if fail_if_unstable and (doc.verdict.kind == "grows"
-                             or (doc.verdict.kind == "nonlinear" and not doc.verdict.linear_model_stable)):
+        print("\n".join(str(path) for path in paths))
+        _status(quiet, res.text())
+    if fail_if_unstable and res.verdict.unstable:
         raise typer.Exit(EXIT_UNSTABLE)
-
-
-def _simulate_document(p, veh, res, files):
-    from . import report, schemas, simverdict
-    from .schemas import num
-
-    ts = res.time_scale
-
-    def lam(z):
-        return None if z is None else schemas.Complex(real=z.real / ts, imag=abs(z.imag) / ts)
-
-    fits = {
-        sub: schemas.SubsystemFit(
-            measured=lam(f.measured), predicted=lam(f.predicted), predicted_mode=f.predicted_mode,
-            relative_error=num(f.relative_error), rate_error=num(f.rate_error),
-            frequency_error=num(f.frequency_error),
-            identified=[lam(z) for z in f.identified], predicted_all=[lam(z) for z in f.predicted_all],
-            fit_residual=num(f.residual), excitation_share=num(f.participation), fit_discarded=f.discarded,
-        )
-        for sub, f in res.fits.items()
-    }
-    head = fits[res.dominant]
-    return schemas.SimulateDocument(
-        parameters=report.parameters_dict(p), time_unit=res.time_unit,
-        v_over_g_s=p.unit_time if veh is not None else None, inputs=report.inputs_dict(veh, p),
-        thrust_lag=_lag_json(res.thrust_lag), subsystem=res.dominant, measured=head.measured, predicted=head.predicted,
-        predicted_mode=head.predicted_mode, relative_error=head.relative_error,
-        stable_in_simulation=simverdict.stable_in_simulation(res),
-        verdict=_simulation_verdict(res.verdict.as_dict()),
-        subsystems=fits, perturbation=res.perturbation,
-        duration=res.time[-1] * ts, duration_requested=res.duration * ts,
-        method=res.method, rtol=res.rtol, atol=res.atol,
-        tension_min=res.tension_min, tension_max=res.tension_max,
-        tension_trim=res.trim_tension / res.load_weight, tension_unit="load weight m g",
-        slack=res.slack, slack_time=None if res.slack_time is None else res.slack_time * ts,
-        stop_reason=res.stop_reason, warnings=res.warnings, files=files,
-    )
-
-
-def _simulation_verdict(d: dict):
-    """:meth:`slingstab.simverdict.Verdict.as_dict` as :class:`slingstab.schemas.SimulationVerdict`."""
-    from . import schemas
-
-    departure = None if d["departure"] is None else schemas.Departure(**d["departure"])
-    return schemas.SimulationVerdict(**{**d, "departure": departure})
-
-
-def _simulate_text(doc, p, veh, res):
-    """The measured-vs-predicted comparison, on stderr (stdout carries the paths written)."""
-    from . import report
-
-    unit = doc.time_unit
-    lines = [report.parameters_text(p)]
-    if veh is not None:
-        lines.append(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
-    if res.thrust_lag != 0:
-        tau = res.thrust_lag
-        lines.append(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
-                     + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
-    lines.append(f"perturbation: {', '.join(f'{k}={v:g}' for k, v in doc.perturbation.items())}; "
-                 f"{doc.method}, rtol={doc.rtol:g}, atol={doc.atol:g}; ran {doc.duration:.4g} {unit}")
-    for sub, f in doc.subsystems.items():
-        pr = f.predicted
-        lines += [f"{sub}:", f"  predicted  ({f.predicted_mode}): rate {pr.real:+.6g} 1/{unit}, "
-                             f"frequency {pr.imag:.6g} rad/{unit}"]
-        if f.fit_discarded:
-            lines.append(f"  measured   : none ({f.fit_discarded})")
-        elif f.measured is None:
-            lines.append("  measured   : none (no non-structural motion)")
-        else:
-            me = f.measured
-            lines.append(f"  measured   (nonlinear sim.) : rate {me.real:+.6g} 1/{unit}, "
-                         f"frequency {me.imag:.6g} rad/{unit}")
-            lines.append(f"  relative error |Δλ|/|λ| = {f.relative_error:.2g} "
-                         f"(rate {f.rate_error:+.2g}, frequency {f.frequency_error:+.2g}); "
-                         f"fit residual {f.fit_residual:.2g}")
-    lines.append(f"tension T/(m g): min {doc.tension_min:.4g}, max {doc.tension_max:.4g}, trim {doc.tension_trim:.4g}"
-                 + ("  SLACK: the rigid-link model is invalid from there" if doc.slack else ""))
-    from . import simverdict
-
-    lines.append(f"simulation: {simverdict.verdict_text(res)}")
-    _status(False, *lines)
 
 
 # --------------------------------------------------------------------------

@@ -21,13 +21,15 @@ exponents are identified jointly from all the signals, sampled uniformly,
 by the matrix-pencil method (Hua & Sarkar 1990), with a few more exponents
 than the subsystem has modes to absorb the nonlinear remainder; amplitudes
 then follow by linear least squares with an added constant and linear
-trend.  The measured dominant eigenvalue is the identified exponent with
-the largest real part among those that still contribute at least 10 % of
-the response at the end of the window (and 1 % somewhere in it): the mode
-that dominates the late response, which is what "dominant" means.  The
-relative RMS residual of the fit is reported as a quality figure.  The
-linear model is used only to choose a default window, to name the
-predicted mode and to warn when the perturbation hardly excites it.
+trend.  Each identified exponent carries its share of the fitted signal and the
+linear mode it matches (if any); the measured dominant eigenvalue is the
+largest real part among those carrying at least 5 % of the signal (1 % for
+one that matches a linear mode), so that slow nonlinear content (the
+flight-path drift, a thousandth of the signal) is listed but never taken for
+a mode.  The relative RMS residual of the fit
+is reported as a quality figure.  The linear model chooses the window (see
+:func:`default_duration`), names the matched modes and warns when the
+perturbation hardly excites the dominant one.
 
 Everything here is in the paper's units (time unit v/g).
 """
@@ -50,11 +52,11 @@ _LAG_SIGNAL = {"longitudinal": 7, "lateral": 8}
 # the slow drift along the longitudinal family of rigid motions, which is an
 # equilibrium only to first order).
 _EXTRA_ORDER = 3
-_DOMINANT_SHARE = 0.1
 _LINEAR_LIMIT = 0.02  # rad or fraction of speed
 _LINEAR_SHARE = 0.05  # of |λ| (paper's units): see linear_range
-_WINDOW_LIMIT = 0.01  # largest deviation a measurement window reaches
-_SIGNAL_NAMES = {"longitudinal": ("v̇", "γ̇", "θ̇", "θ̈"), "lateral": ("φ̇", "λ̇", "λ̈")}
+#: Largest deviation a measurement window reaches [rad, or fraction of speed], unless the
+#: perturbation itself is larger (then twice the perturbation).
+WINDOW_LIMIT = 0.01
 
 
 
@@ -73,8 +75,9 @@ class ModeFit:
         Dominant non-structural eigenvalue of the linear subsystem (Im ≥ 0).
     predicted_mode : str
         Its name, e.g. ``"pendulum oscillation"``.
-    identified : list of complex
-        All identified exponents (Im ≥ 0 of each pair), largest real part first.
+    identified : list of Root
+        Every identified exponent (Im ≥ 0 of each pair) with its share of the
+        signal and the linear mode it matches, largest share first.
     predicted_all : list of complex
         All non-structural linear eigenvalues (Im ≥ 0 of each pair).
     residual : float
@@ -92,6 +95,8 @@ class ModeFit:
         Why the fit is not a measurement of an eigenvalue (the response left
         the linear range for another reason than a growing linear mode);
         ``measured`` is None then.
+    window : float
+        End of the fitted part of the run [v/g] (0 when nothing was fitted).
     """
 
     subsystem: str
@@ -105,6 +110,7 @@ class ModeFit:
     signal_rms: float = 0.0
     fitted: complex | None = None
     discarded: str | None = None
+    window: float = 0.0
 
     def discard(self, reason: str) -> None:
         """Withdraw the measurement: the fitted exponent is not an eigenvalue (``reason`` says why)."""
@@ -194,10 +200,18 @@ def linear_range(eigenvalue) -> float:
 
 
 def measurement_window(limit, perturbation_size):
-    """Deviation up to which a run is measured (and a growing run lasts): the linear range,
-    but with room for about 2.3 e-folds above the perturbation (a perturbation beyond the
-    range is warned about), and never beyond 0.01."""
-    return min(_WINDOW_LIMIT, max(limit, 10.0 * perturbation_size))
+    """Deviation up to which a run is measured [rad, or fraction of speed].
+
+    The linear range ``limit``, but with room for about 2.3 e-folds above the perturbation
+    (a perturbation beyond the range is warned about), and not beyond :data:`WINDOW_LIMIT`
+    unless the perturbation is larger: then up to twice its size.
+
+    Examples
+    --------
+    >>> measurement_window(0.02, 1e-3), measurement_window(0.02, 0.05)
+    (0.01, 0.1)
+    """
+    return max(min(WINDOW_LIMIT, max(limit, 10.0 * perturbation_size)), 2.0 * perturbation_size)
 
 
 def state_derivatives(states, sys):
@@ -205,84 +219,163 @@ def state_derivatives(states, sys):
     return np.array([nonlinear.rhs(0.0, states[:, i], sys) for i in range(states.shape[1])]).T
 
 
-def measure(time, states, sys, subsystem, mirror=None, linear_limit=None, derivatives=None):
+@dataclass
+class Root:
+    """One exponent identified from the time history (paper's time unit).
+
+    Attributes
+    ----------
+    eigenvalue : complex
+        The exponent; of a complex pair the member with Im > 0 [1/(v/g)].
+    share : float
+        Its share of the fitted signal over the window, Σ over the signals of
+        the RMS of its term, over the same sum for every exponent [-].
+    mode : str or None
+        The linear mode it matches (within :data:`MATCH` of that eigenvalue,
+        relative to its modulus), or None: nonlinear content such as the
+        flight-path drift.
+    """
+
+    eigenvalue: complex
+    share: float
+    mode: str | None = None
+
+
+#: An identified exponent matches a linear eigenvalue λ within this |Δλ|/|λ| [-].
+MATCH = 0.1
+#: Smallest share of the signal an exponent needs to be taken as the measured dominant mode [-];
+#: an exponent that matches a linear mode needs only :data:`MIN_MATCHED_SHARE` (a weakly excited
+#: slow mode is still the one that dominates the late response).
+MIN_SHARE = 0.05
+MIN_MATCHED_SHARE = 0.01
+
+
+def measure(time, states, sys, subsystem, mirror=None, linear_limit=None, derivatives=None, modes=(), min_time=0.0):
     """Identify the non-structural exponents of one subsystem from the history.
 
-    ``mirror``: the states of the run started from trim minus the
-    perturbation, on the same time grid.  Half the difference of the two
-    runs' derivatives cancels every even-order nonlinear term exactly
-    (in particular the quadratic forcing of the rigid family), leaving the
-    linear response plus third-order terms.  ``derivatives``: optional
-    ``(ẏ, ẏ_mirror)`` already evaluated at every sample (see
-    :func:`state_derivatives`), shared between the subsystems.
+    Parameters
+    ----------
+    time : ndarray (N,)
+        Uniform samples [v/g].
+    states : ndarray (7 or 9, N)
+        The run from trim plus the perturbation.
+    sys : slingstab.nonlinear.SlungLoad
+    subsystem : str
+        ``"longitudinal"`` or ``"lateral"``.
+    mirror : ndarray (7 or 9, N), optional
+        The run from trim minus the perturbation, on the same samples: half
+        the difference of the two runs' derivatives cancels every even-order
+        nonlinear term exactly (the quadratic forcing of the rigid family in
+        particular), leaving the linear response plus third-order terms.
+    linear_limit : float, optional
+        The fit stops where a deviation first exceeds it [rad or fraction], but not before
+        ``min_time`` [v/g] (one e-fold of the dominant linear mode: a shorter window cannot
+        tell it from the constant and trend that absorb the drift).
+    derivatives : tuple, optional
+        ``(ẏ, ẏ_mirror)`` already evaluated at every sample
+        (:func:`state_derivatives`), shared between the subsystems.
+    modes : sequence of (complex, str)
+        The linear modes (eigenvalue [1/(v/g)], name) that identified
+        exponents are matched against.
+
+    Returns
+    -------
+    measured : complex or None
+        The largest real part among the exponents carrying at least
+        :data:`MIN_SHARE` of the signal (:data:`MIN_MATCHED_SHARE` if they match a
+        linear mode); None without motion.
+    roots : list of Root
+        Every identified exponent, largest share first.
+    residual : float
+        Relative RMS residual of the fit [-].
+    rms : float
+        RMS of the largest derivative signal [1/(v/g)]; 0 for a rigid motion.
+    used : int
+        Samples fitted (from the start of ``time``).
     """
-    rows = list(_SIGNALS[subsystem])
-    order = _ORDER[subsystem]
-    if states.shape[0] > 7:
-        # the lag state's derivative (γ − γ_T)/τ is a linear combination of the
-        # subsystem's modes like any other: one more signal, one more mode
-        # (at τ̂ = inf it is identically 0 and is dropped below with the
-        # signals that carry nothing)
-        rows.append(_LAG_SIGNAL[subsystem])
-        order += 1
-    # measure only while the response is small: stop where any angle or the
-    # fractional speed of the (odd part of the) response exceeds _LINEAR_LIMIT
-    trim = states[:, 0] if mirror is None else 0.5 * (states[:, 0] + mirror[:, 0])
-    dev = states - (trim[:, None] if mirror is None else mirror)
-    dev = dev if mirror is None else 0.5 * dev
-    limit = _LINEAR_LIMIT if linear_limit is None else linear_limit
-    big = np.nonzero(np.max(np.abs(dev[:5]), axis=0) > limit)[0]
-    if big.size and big[0] >= 40:
-        n = int(big[0])
-        time, states = time[:n], states[:, :n]
-        mirror = None if mirror is None else mirror[:, :n]
-    n = states.shape[1]
-    if derivatives is None:
-        derivatives = (state_derivatives(states, sys), None if mirror is None else state_derivatives(mirror, sys))
-    deriv = derivatives[0][rows, :n]
-    if mirror is not None:
-        sig = 0.5 * (deriv - derivatives[1][rows, :n])
-    else:
-        sig = deriv
-    # normalise each signal so that none dominates the fit by its unit
+    first = int(np.searchsorted(time, min_time))
+    sig, used = _signals(time, states, sys, subsystem, mirror, linear_limit, derivatives, first)
+    none = None, [], math.nan
     rms = np.sqrt(np.mean(sig**2, axis=1))
     scale = rms.max()
     if not np.isfinite(scale) or scale < 1e-11:
-        return None, [], math.nan, 0.0
+        return (*none, 0.0, used)
     keep = rms > 1e-6 * scale
     sig = sig[keep] / rms[keep, None]
-    dt = time[1] - time[0]
-    t = time - time[0]
-    eigs = matrix_pencil(sig, dt, order + _EXTRA_ORDER)
-    # An exponent that changes its term by less than e^0.5 over the whole
-    # window cannot be told from the drift: it is not a mode.
-    eigs = eigs[np.abs(eigs) * t[-1] >= 0.5]
+    t = time[:used] - time[0]
+    order = _ORDER[subsystem] + (states.shape[0] > 7)
+    eigs = matrix_pencil(sig, t[1] - t[0], order + _EXTRA_ORDER)
+    # an exponent that changes its term by less than e^0.5 over the whole window cannot be told
+    # from the slow drift (the constant and trend of the fit); every window spans at least one
+    # e-fold of the dominant linear mode (default_duration, min_time); none may overflow
+    eigs = eigs[(np.abs(eigs) * t[-1] >= 0.5) & (eigs.real * t[-1] < 700.0)]
     if eigs.size == 0:
-        return None, [], math.nan, float(scale)
-    eigs = eigs[eigs.real * t[-1] < 700.0]  # no overflow from a wild exponent
-    if eigs.size == 0:
-        return None, [], math.nan, float(scale)
-    # amplitudes by least squares, with the drift as a constant and a trend;
-    # growing terms referred to the end of the window so the basis is ≤ 1
+        return (*none, float(scale), used)
+    shares, residual = _shares(t, sig, eigs)
+    roots = _roots(eigs, shares, modes)
+    strong = [r.eigenvalue for r in roots if r.share >= (MIN_SHARE if r.mode is None else MIN_MATCHED_SHARE)]
+    measured = _dominant(strong) if strong else None
+    return measured, roots, residual, float(scale), used
+
+
+def _signals(time, states, sys, subsystem, mirror, linear_limit, derivatives, first=0):
+    """The (odd part of the) derivative signals of ``subsystem`` while the response stays linear.
+
+    Returns (signals (k, n), n): n samples from the start, ending where a deviation first
+    exceeds ``linear_limit``, but not before sample ``first`` nor the 40th.
+    """
+    rows = list(_SIGNALS[subsystem])
+    if states.shape[0] > 7:
+        # the lag state's derivative (γ − γ_T)/τ is a linear combination of the subsystem's
+        # modes like any other (identically 0 at τ̂ = inf: dropped as a signal carrying nothing)
+        rows.append(_LAG_SIGNAL[subsystem])
+    ref = states[:, :1] if mirror is None else mirror
+    dev = (states - ref) if mirror is None else 0.5 * (states - ref)
+    dev = np.array([dev[0], dev[1], dev[3], dev[4] - dev[2]])  # u, γ, δ and the swing λ − φ (φ is rigid)
+    limit = _LINEAR_LIMIT if linear_limit is None else linear_limit
+    big = np.nonzero(np.max(np.abs(dev), axis=0) > limit)[0]
+    n = states.shape[1] if not big.size else min(states.shape[1], max(int(big[0]), first, 40))
+    if derivatives is None:
+        derivatives = (state_derivatives(states[:, :n], sys),
+                       None if mirror is None else state_derivatives(mirror[:, :n], sys))
+    sig = derivatives[0][rows, :n]
+    if mirror is not None:
+        sig = 0.5 * (sig - derivatives[1][rows, :n])
+    return sig, n
+
+
+def _shares(t, sig, eigs):
+    """Least-squares amplitudes of ``eigs`` (with a constant and a trend for the drift).
+
+    Returns (share of each exponent, relative RMS residual).  Growing terms are
+    referred to the end of the window so that the basis stays ≤ 1.
+    """
     t_ref = np.where(eigs.real > 0, t[-1], 0.0)
-    basis = np.column_stack([np.exp(np.outer(t, eigs) - eigs * t_ref), np.ones_like(t), t / t[-1]])
+    terms = np.exp(np.outer(t, eigs) - eigs * t_ref)
+    basis = np.column_stack([terms, np.ones_like(t), t / t[-1]])
     coef = np.linalg.lstsq(basis, sig.T.astype(complex), rcond=None)[0]
-    fit = (basis @ coef).real.T
-    residual = float(np.linalg.norm(fit - sig) / np.linalg.norm(sig))
-    amps = coef[: eigs.size].T  # (signals, exponents)
-    # The dominant mode is the one that dominates the end of the window.
-    # Exponents contributing there less than _DOMINANT_SHARE of the largest
-    # are faster-decaying modes and nonlinear harmonics; among the rest the
-    # largest real part is the measurement.
-    # (and contributing at least 1 % somewhere in the window, so that a
-    # small remainder growing out of a decayed response is not taken)
-    growth = np.abs(np.exp(np.outer(t, eigs) - eigs * t_ref))
-    contrib = np.max(np.abs(amps), axis=0) * growth
-    end, peak = contrib[-1], contrib.max(axis=0)
-    seen = peak >= 0.01 * peak.max()
-    visible = seen & (end >= _DOMINANT_SHARE * end[seen].max())
-    measured = _dominant(eigs[visible])
-    return measured, upper_members(eigs), residual, float(scale)
+    residual = float(np.linalg.norm((basis @ coef).real.T - sig) / np.linalg.norm(sig))
+    size = np.sqrt(np.mean(np.abs(terms) ** 2, axis=0)) * np.abs(coef[: eigs.size]).sum(axis=1)
+    return size / size.sum(), residual
+
+
+def _roots(eigs, shares, modes):
+    """One :class:`Root` per exponent (a pair's shares summed), matched to ``modes``, largest share first."""
+    roots = []
+    for z, share in zip(eigs, shares):
+        z = complex(z.real, abs(z.imag))
+        for r in roots:
+            if abs(r.eigenvalue - z) <= 1e-9 * max(abs(z), 1e-300):
+                r.share += float(share)
+                break
+        else:
+            roots.append(Root(z, float(share)))
+    for r in roots:
+        near = [(abs(r.eigenvalue - complex(lam.real, abs(lam.imag))) / abs(lam), name)
+                for lam, name in modes if lam != 0]
+        err, name = min(near, default=(math.inf, None))
+        r.mode = name if err <= MATCH else None
+    return sorted(roots, key=lambda r: -r.share)
 
 
 def default_duration(eigenvalue, amplitude, target=0.01):
@@ -298,10 +391,18 @@ def default_duration(eigenvalue, amplitude, target=0.01):
     target : float
         Amplitude at which a growing run stops.
 
-    Growing: until the dominant mode has grown to ``target``, between 1 and
-    8 e-foldings.  Decaying: 5 time constants or 3 periods, whichever is
-    longer, but at most 8 time constants (later the mode is buried in the
-    integration error and the nonlinear remainder).  Neutral: 5 periods.
+    Returns
+    -------
+    float
+        [v/g].  Growing: until the dominant mode has grown to ``target``, between
+        1 and 8 e-foldings.  Decaying: 5 time constants (e^-5 ≈ 0.7 % left; later
+        the mode sinks into the nonlinear remainder and the flight-path drift).
+        Neutral: 5 periods.
+
+    Examples
+    --------
+    >>> default_duration(complex(-0.5, 0.557), 0.01)
+    10.0
     """
     sigma, omega = eigenvalue.real, abs(eigenvalue.imag)
     period = 2 * math.pi / omega if omega > 0 else math.inf
@@ -309,5 +410,5 @@ def default_duration(eigenvalue, amplitude, target=0.01):
         efolds = math.log(target / amplitude) if amplitude > 0 else 8.0
         return min(max(efolds, 1.0), 8.0) / sigma
     if sigma < -1e-9 * abs(eigenvalue):
-        return min(max(5.0, 3 * period * -sigma if omega > 0 else 0.0), 8.0) / -sigma
+        return 5.0 / -sigma
     return 5 * period if omega > 0 else 20.0

@@ -255,6 +255,15 @@ class CriticalLengthDocument(Document):
 
 # -- simulate ---------------------------------------------------------------
 @record
+class IdentifiedRoot(Complex):
+    """An exponent identified from the time history [1/time_unit]."""
+
+    share: float = described("its share of the fitted signal over the window [-]")
+    matched_mode: Optional[str] = described("the linear mode it matches within 10 % of |λ|; null: not a linear "
+                                            "mode (nonlinear content such as the flight-path drift)")
+
+
+@record
 class SubsystemFit:
     """Measured (nonlinear simulation) against predicted (linear) eigenvalues of one subsystem."""
 
@@ -264,11 +273,12 @@ class SubsystemFit:
     relative_error: Optional[float]
     rate_error: Optional[float]
     frequency_error: Optional[float]
-    identified: list[Complex]
+    identified: list[IdentifiedRoot] = described("every identified exponent, largest share first")
     predicted_all: list[Complex]
     fit_residual: Optional[float]
     excitation_share: Optional[float]
     fit_discarded: Optional[str] = described("why a fit was withdrawn (it measured no eigenvalue)")
+    window: float = described("end of the fitted part of the run [time_unit]")
 
 
 @record
@@ -288,6 +298,20 @@ class SimulationVerdict:
     text: str
     departure: Optional[Departure]
     linear_model_stable: bool
+    unstable: bool = described("the measured motion grows, or grew beyond a fit where the linear model grows "
+                               "(--fail-if-unstable exits 1)")
+
+
+@record
+class Drift:
+    """The flight-path drift along the neutral rigid motion (γ̇ ∝ 1 − cos γ with the thrust along the path):
+    not a mode and not a growth rate."""
+
+    state: Literal["gamma"]
+    after_window: float = described("γ − γe where the measurement window ended [rad]")
+    end: float = described("γ − γe at the end of the run [rad]")
+    rate: Optional[float] = described("dγ/dt at the end of the run [rad/time_unit]")
+    time: float = described("end of the run [time_unit]")
 
 
 @record
@@ -317,8 +341,11 @@ class SimulateDocument(Document):
     tension_max: float
     tension_trim: float
     tension_unit: Literal["load weight m g"]
+    drift: Optional[Drift] = described("null when the longitudinal set is not excited or τ̂ = inf")
     slack: bool
     slack_time: Optional[float]
+    stop: Optional[Literal["slack", "pole", "stall", "failed", "work"]] = described("why the run ended early")
+    stop_time: Optional[float]
     stop_reason: Optional[str]
     warnings: list[str]
     files: list[str]

@@ -2,20 +2,17 @@
 
 The first-principles model :func:`slingstab.nonlinear.rhs` (two point masses,
 rigid tether, square-law drag, no linearization) is integrated with
-:func:`slingstab.ode.solve_ivp` (DOP853; other methods by
-:func:`scipy.integrate.solve_ivp`) from the trim state plus a small
-perturbation.  The growth/decay rate and the frequency of the response are
-then *measured* from the time history and set beside the dominant
-eigenvalue of the linear subsystem the perturbation excites.
-
-The measurement (matrix pencil on the odd part of a ± pair of runs) is in
-:mod:`slingstab.rates`.
+:func:`scipy.integrate.solve_ivp` from the trim state plus a small
+perturbation.  The modes of each excited subsystem are *measured* from the
+time history over a window chosen from its linear modes (:mod:`slingstab.rates`)
+and set beside the linear eigenvalues; :mod:`slingstab.simverdict` says what
+the run showed, :mod:`slingstab.simreport` prints it, :mod:`slingstab.timeplot`
+draws it.
 
 Units: everything is computed in the paper's units (helicopter mass M,
-gravity g and trim speed v all 1; time unit v/g, length unit v²/g).  With
-``dimensional=True`` durations, q and r are taken and rates, times and
-lengths are reported in seconds, rad/s and metres via the scales of
-:class:`slingstab.model.Nondimensional`.
+gravity g and trim speed v all 1; time unit v/g, length unit v²/g).  With a
+``vehicle`` durations, q and r are taken and rates, times and lengths are
+reported in seconds, rad/s and metres.
 """
 from __future__ import annotations
 
@@ -90,34 +87,41 @@ def parse_perturbations(items) -> dict[str, float]:
 class SimulationResult:
     """Time histories (paper's units) and the measured-vs-predicted comparison.
 
-    Arrays are sampled uniformly in time.  Angles in radians.  Use
-    :attr:`time_scale` and :attr:`length_scale` (1 unless ``dimensional``) to
-    convert: t [s] = ``time * time_scale``, lengths [m] = ``x * length_scale``,
-    rates [1/s] = ``rate / time_scale``.
+    Use :attr:`time_scale` and :attr:`length_scale` (1 without a ``vehicle``)
+    to convert: t [s] = ``time * time_scale``, lengths [m] = ``x * length_scale``,
+    rates [1/s] = ``rate / time_scale``.  :meth:`to_dict` is the document of
+    ``slingstab simulate --json``, :meth:`text` its report, :meth:`plot` its figure.
 
     Attributes
     ----------
+    params : tuple
+        (m̂, ℓ̂, D/W, b).
+    perturbation : dict
+        The initial deviations used (q, r per time unit).
     time : ndarray (N,)
-        t in units of v/g.
+        t [v/g]: uniform over the measurement window, coarser after it.
     states : ndarray (7, N) or (9, N)
-        ``[v, γ, φ, θ, λ, θ̇, λ̇]`` (v in units of the trim speed), then
-        the thrust axes ``[γ_T, ψ_T]`` with a thrust lag.
+        ``[v, γ, φ, θ, λ, θ̇, λ̇]`` (v in trim speeds, angles [rad], rates per v/g), then the
+        thrust axes ``[γ_T, ψ_T]`` with a thrust lag.
     helicopter_position : ndarray (3, N)
-        Helicopter position (x forward, y right, z down) in units of v²/g.
+        Helicopter position (x forward, y right, z down) [v²/g].
     load_position : ndarray (3, N)
-        Load relative to the helicopter, same axes and units.
+        Load relative to the helicopter, same axes [v²/g].
     tension : ndarray (N,)
-        Tether tension in units of the helicopter weight M g.
+        Tether tension [M g].
     fits : dict[str, ModeFit]
         One entry per excited subsystem.
     dominant : str
-        The subsystem whose fit is headlined (largest predicted real part
-        among the excited ones).
-    slack : bool
-        The tension reached zero; the integration stopped there.
-    stop_reason : str or None
-        Why the integration ended before ``duration`` (slack or a limit of the
-        model's coordinates), else None.
+        The subsystem headlined (largest predicted real part among the excited ones).
+    duration : float
+        Requested length of the run [v/g].
+    stop, stop_time :
+        Why the run ended early (``"slack"``, ``"pole"``, ``"stall"``, ``"failed"``, ``"work"``) and when
+        [v/g]; None when it ran its full length.
+    drift : simverdict.Drift or None
+        The flight-path drift along the neutral rigid motion.
+    verdict : simverdict.Verdict
+        What the run showed.
     """
 
     params: tuple
@@ -136,25 +140,54 @@ class SimulationResult:
     method: str
     rtol: float
     atol: float
-    slack: bool = False
-    slack_time: float | None = None
-    stop_reason: str | None = None
-    dimensional: bool = False
-    time_scale: float = 1.0
-    length_scale: float = 1.0
+    stop: str | None = None
+    stop_time: float | None = None
+    vehicle: object = None  # slingstab.vehicle.Vehicle of dimensional inputs
+    scales: object = None  # its slingstab.scaling.Nondimensional (v/g [s], v²/g [m])
     nfev: int = 0
     warnings: list = field(default_factory=list)
-    verdict: object = None  # simverdict.Verdict: what the run showed
     thrust_lag: float = 0.0  # τ̂ [-]; > 0: states has the rows [γ_T, ψ_T] too
+    drift: object = None
+    verdict: object = None
 
-    # headline numbers, in the user's units ------------------------------
     @property
-    def fit(self) -> ModeFit:
-        return self.fits[self.dominant]
+    def dimensional(self) -> bool:
+        """Times in seconds and lengths in metres (dimensional inputs)."""
+        return self.vehicle is not None
+
+    @property
+    def time_scale(self) -> float:
+        """Seconds per v/g with dimensional inputs, else 1 [s]."""
+        return self.scales.unit_time if self.scales is not None else 1.0
+
+    @property
+    def length_scale(self) -> float:
+        """Metres per v²/g with dimensional inputs, else 1 [m]."""
+        return self.scales.unit_length if self.scales is not None else 1.0
 
     @property
     def time_unit(self) -> str:
         return "s" if self.dimensional else "v/g"
+
+    @property
+    def slack(self) -> bool:
+        """The tension reached zero; the run stopped there."""
+        return self.stop == "slack"
+
+    @property
+    def slack_time(self) -> float | None:
+        """When the tether went slack [v/g], or None."""
+        return self.stop_time if self.slack else None
+
+    @property
+    def stop_reason(self) -> str | None:
+        """Why the run ended before ``duration``, in words (user's time unit), or None."""
+        return None if self.stop is None else stop_text(self.stop, self.stop_time * self.time_scale, self.time_unit)
+
+    @property
+    def fit(self) -> ModeFit:
+        """The headlined subsystem's fit."""
+        return self.fits[self.dominant]
 
     @property
     def measured_rate(self) -> float:
@@ -170,54 +203,106 @@ class SimulationResult:
 
     @property
     def predicted_eigenvalue(self) -> complex:
-        """Dominant linear eigenvalue of the excited subsystem [1/time unit]."""
+        """Dominant linear eigenvalue of the headlined subsystem [1/time unit]."""
         return self.fit.predicted / self.time_scale
 
     @property
     def tension_min(self) -> float:
-        """Smallest tension over the run, in units of the load weight m g."""
+        """Smallest tension over the run [m g]."""
         return float(self.tension.min() / self.load_weight)
 
     @property
     def tension_max(self) -> float:
+        """Largest tension over the run [m g]."""
         return float(self.tension.max() / self.load_weight)
 
+    def to_dict(self, files=()) -> dict:
+        """The document of ``slingstab simulate --json`` (``files``: the paths it wrote)."""
+        import json
 
-def _predicted(params, subsystem, thrust_lag=0.0):
+        return json.loads(self.document(files).dump())
+
+    def document(self, files=()):
+        """:meth:`to_dict` as its :class:`slingstab.schemas.SimulateDocument`."""
+        from . import simreport
+
+        return simreport.document(self, files)
+
+    def text(self) -> str:
+        """The report ``slingstab simulate`` prints on stderr."""
+        from . import simreport
+
+        return simreport.text(self)
+
+    def plot(self, title=None):
+        """The time histories as a :class:`matplotlib.figure.Figure` (see :func:`slingstab.timeplot.response_figure`)."""
+        from . import timeplot
+
+        return timeplot.response_figure(self, title)
+
+
+@dataclass
+class Prediction:
+    """What the linear model expects of one excited subsystem (paper's time unit v/g).
+
+    Attributes
+    ----------
+    modes : list of stability.Mode
+        The non-structural modes.
+    dominant : stability.Mode
+        The one with the largest real part.
+    share : float
+        Share of the linear initial condition in the dominant mode (both members of a pair),
+        Σ|c| over it / Σ|c| over the non-structural modes [-].
+    amplitude : float
+        Largest |angle| [rad] or |u| the dominant mode alone puts into the response at t = 0.
+    """
+
+    modes: list
+    dominant: object
+    share: float
+    amplitude: float
+
+    @property
+    def eigenvalues(self) -> list:
+        """Every non-structural eigenvalue [1/(v/g)]."""
+        return [m.eigenvalue for m in self.modes]
+
+    @property
+    def named(self) -> list:
+        """(eigenvalue, name) of every non-structural mode, for matching identified exponents."""
+        return [(m.eigenvalue, m.name) for m in self.modes]
+
+
+def predict(params, subsystem, perturbation, thrust_lag=0.0, time_scale=1.0) -> Prediction:
+    """The linear modes of ``subsystem`` and how much of the dominant one ``perturbation`` excites.
+
+    Parameters
+    ----------
+    params : tuple
+        (m̂, ℓ̂, D/W, b).
+    subsystem : str
+        ``"longitudinal"`` or ``"lateral"``.
+    perturbation : dict
+        Initial deviations by name (:data:`PERTURBATIONS`; q, r per time unit).
+    thrust_lag : float
+        τ̂ [-].
+    time_scale : float
+        Seconds per v/g when q and r are per second, else 1 [s].
+    """
     lon, lat = stability.modes(*params, thrust_lag=thrust_lag)
     sub = lon if subsystem == "longitudinal" else lat
     modes = [m for m in sub.modes if not m.structural]
-    return sub, modes
-
-
-def _modal_coordinates(sub, x0):
-    """Coefficients c of x0 = Σ c_k v_k over all modes (structural first)."""
-    V = np.column_stack([m.shape for m in sub.modes])
-    try:
-        return np.linalg.solve(V, x0.astype(complex))
-    except np.linalg.LinAlgError:
-        return np.linalg.lstsq(V, x0.astype(complex), rcond=None)[0]
-
-
-def _dominant_excitation(sub, x0):
-    """Index (in the non-structural list), share and amplitude of the dominant mode in x0.
-
-    The share is Σ|c| over the dominant mode (both members of a pair) over
-    Σ|c| of all non-structural modes; the amplitude is the largest |angle|
-    or |u| the dominant mode alone puts into the linear response at t = 0.
-    """
-    modes = [m for m in sub.modes if not m.structural]
+    x0 = np.array([perturbation.get(s, 0.0) * (time_scale if s in ("q", "r") else 1.0) for s in sub.states])
+    V = np.column_stack([m.shape for m in sub.modes])  # structural mode first
+    c = np.abs(np.linalg.lstsq(V, x0.astype(complex), rcond=None)[0][1:])
     lam = np.array([m.eigenvalue for m in modes])
     k = max(range(len(lam)), key=lambda i: (lam[i].real, lam[i].imag))
-    c = np.abs(_modal_coordinates(sub, x0)[1:])
-    pair = [i for i in range(len(lam)) if np.isclose(lam[i], np.conj(lam[k])) or i == k]
-    total = c.sum()
-    share = float(c[pair].sum() / total) if total > 0 else 0.0
+    pair = [i for i in range(len(lam)) if i == k or np.isclose(lam[i], np.conj(lam[k]))]
+    share = float(c[pair].sum() / c.sum()) if c.sum() > 0 else 0.0
     angles = [i for i, s in enumerate(sub.states) if s not in ("q", "r")]
-    amp = float(sum(c[i] * np.max(np.abs(modes[i].shape[angles])) for i in pair))
-    return k, share, amp
-
-
+    amplitude = float(sum(c[i] * np.max(np.abs(modes[i].shape[angles])) for i in pair))
+    return Prediction(modes, modes[k], share, amplitude)
 
 #: Accepted integrator tolerances (scipy raises rtol below 100 ulps itself; tighter atol only stalls).
 RTOL_RANGE = (1e-13, 1e-2)
@@ -269,32 +354,40 @@ def _check_params(params):
     return m, ell, dw, b
 
 
-def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, unit_name):
-    """solve_ivp of the extended state [minimal coordinates, helicopter position].
+@dataclass
+class Run:
+    """One integration: samples, work and why it ended (paper's units).
 
-    DOP853 (the default) is :func:`slingstab.ode.solve_ivp`, a port of SciPy's
-    that spares the import of :mod:`scipy.integrate`; the other methods are
-    :func:`scipy.integrate.solve_ivp`'s.  Stops at tether slack (tension = 0),
-    at the poles of the tether angles and at a near-zero speed.  Returns
-    (t, Y, nfev, stop_reason, slack_time).
+    Attributes
+    ----------
+    time : ndarray (N,)
+        [v/g].
+    y : ndarray (n + 3, N)
+        Minimal coordinates (+ lag states), then the helicopter position [v²/g].
+    nfev : int
+        Evaluations of the equations of motion.
+    stop : str or None
+        ``"slack"``, ``"pole"``, ``"stall"``, ``"failed"`` (the integrator gave up) or ``"work"``
+        (:data:`MAX_EVALUATIONS` used up after the measurement window) when the run ended early.
+    stop_time : float or None
+        When [v/g].
+    message : str
+        The integrator's message when it failed.
     """
-    if method == "DOP853":
-        from .ode import solve_ivp
-    else:
-        from scipy.integrate import solve_ivp
 
-    calls = [0]
-    n = y0.size  # 7 minimal coordinates, + [γ_T, ψ_T] with a thrust lag
+    time: np.ndarray
+    y: np.ndarray
+    nfev: int
+    stop: str | None = None
+    stop_time: float | None = None
+    message: str = ""
 
-    def f(t, y):
-        calls[0] += 1
-        if calls[0] > MAX_EVALUATIONS:
-            raise InputError(f"the integration needed more than {MAX_EVALUATIONS:,} evaluations of the equations "
-                             f"of motion; shorten --duration, loosen --rtol/--atol or use a smaller --perturb")
-        return nonlinear.rhs(t, y[:n], sys, position=True)  # ... and the helicopter's velocity v e_t
+
+def _events(sys):
+    """The terminal events of a run: tether slack (tension 0), a pole of the tether angles, a stall."""
 
     def slack(t, y):
-        return nonlinear.tension(sys, y[:n])
+        return nonlinear.tension(sys, y[:-3])
 
     def pole(t, y):  # the tether angles' chart is singular with the load straight below/above
         return min(y[3] - _THETA_MARGIN, math.pi - _THETA_MARGIN - y[3])
@@ -304,220 +397,321 @@ def _integrate(sys, y0, T, samples, *, method, rtol, atol, max_step, time_unit, 
 
     for ev in (slack, pole, stall):
         ev.terminal, ev.direction = True, -1
-
-    Y0 = np.concatenate([y0, np.zeros(3)])
-    if slack(0.0, Y0) <= 0:
-        return np.array([0.0]), Y0[:, None], 0, "tether slack at t = 0", 0.0
-    t_eval = np.linspace(0.0, T, samples)
-    kw = {"max_step": max_step} if max_step else {}
-    if method != "DOP853":
-        kw["method"] = method
-    sol = solve_ivp(f, (0.0, T), Y0, t_eval=t_eval, rtol=rtol, atol=atol, events=(slack, pole, stall), **kw)
-    stop, slack_time = None, None
-    sol.t = np.asarray(sol.t, dtype=float)  # scipy returns a plain list when it fails before the first t_eval
-    sol.y = np.asarray(sol.y, dtype=float).reshape(Y0.size, sol.t.size)
-    if sol.status < 0:  # typically λ̇ blowing up with the load swinging over a pole of the tether angles
-        stop = f"the integrator failed at t = {sol.t[-1] * time_unit:.4g} {unit_name} ({sol.message})" \
-            if sol.t.size else f"the integrator failed ({sol.message})"
-        if not sol.t.size:
-            return np.array([0.0]), Y0[:, None], sol.nfev, stop, None
-    elif sol.status == 1:
-        if sol.t_events[0].size:
-            slack_time = float(sol.t_events[0][0])
-            stop = f"tether slack at t = {slack_time * time_unit:.4g} {unit_name}"
-        elif sol.t_events[1].size:
-            stop = "tether angle reached the pole of its coordinates (load straight below/above)"
-        else:
-            stop = "speed fell below 5 % of trim"
-    return sol.t, sol.y, sol.nfev, stop, slack_time
+    return slack, pole, stall
 
 
-def simulate_response(
-    params,
-    perturbation: dict,
-    duration: float | None = None,
-    method: str = "DOP853",
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
-    *,
-    dimensional: bool = False,
-    samples: int | None = None,
-    max_step: float | None = None,
-    measure_odd: bool = True,
-    thrust_lag: float = 0.0,
-) -> SimulationResult:
-    """Integrate the nonlinear model from trim plus ``perturbation``.
+class _OutOfWork(Exception):
+    """The integration used up :data:`MAX_EVALUATIONS`."""
+
+
+def integrate(sys, y0, t_eval, *, needed=None, method="DOP853", rtol=1e-10, atol=1e-12, max_step=None) -> Run:
+    """:func:`scipy.integrate.solve_ivp` of [minimal coordinates, helicopter position] from ``y0``.
 
     Parameters
     ----------
-    params : model.Nondimensional or tuple
-        (m̂, ℓ̂, D/W, b) and, for a ``Nondimensional``, the scales v/g [s]
-        and v²/g [m].
-    perturbation : dict
-        Initial deviations from trim by name (see :data:`PERTURBATIONS`):
-        u (fraction), gamma, phi, delta, epsilon (rad), q, r (rad per time
-        unit: v/g, or seconds when ``dimensional``).  Empty: delta = 0.001.
-    duration : float, optional
-        Length of the run (time unit as above); default
-        :func:`default_duration`.
-    method, rtol, atol :
-        Integration method and tolerances of ``solve_ivp``: DOP853 by
-        :func:`slingstab.ode.solve_ivp`, the others by
-        :func:`scipy.integrate.solve_ivp`.
-    dimensional : bool
-        Interpret ``duration``, q and r in seconds and report in SI.
-    measure_odd : bool
-        Also integrate from trim minus the perturbation and measure from
-        half the difference of the two runs (cancels even-order nonlinear
-        terms; the time histories returned are those of the + run).
-    thrust_lag : float
-        τ̂ = τ g / v [-] (paper's time unit v/g): the thrust axes lag the
-        flight path, adding the states [γ_T, ψ_T] (issue 12; 0 = the
-        paper, inf = thrust fixed in inertial axes).  They start aligned.
-    samples : int, optional
-        Number of uniform output samples (default: |λ| dt ≈ 0.2 for the
-        fastest linear mode, 400 to 4000).
+    sys : slingstab.nonlinear.SlungLoad
+    y0 : ndarray (7 or 9,)
+        Initial minimal coordinates (+ lag states); the helicopter starts at the origin.
+    t_eval : ndarray
+        Output times [v/g], increasing from 0; the run ends at the last.
+    needed : int, optional
+        The first ``needed`` samples (the measurement window; default all) must be reached
+        within :data:`MAX_EVALUATIONS`, else the run is refused; after them a run that uses up
+        the evaluations ends there (stop ``"work"``).
 
-    Returns
-    -------
-    SimulationResult
+    Stops at tether slack, at the poles of the tether angles and at a near-zero speed
+    (terminal events of :func:`_events`).
     """
-    m, ell, dw, b = _check_params(params[:4] if isinstance(params, tuple) else params.params)
-    time_scale = float(getattr(params, "unit_time", 1.0)) if dimensional else 1.0
-    length_scale = float(getattr(params, "unit_length", 1.0)) if dimensional else 1.0
-    check_options(duration=duration, method=method, rtol=rtol, atol=atol, time_scale=time_scale)
-    default_perturbation = not perturbation
-    perturbation = dict(perturbation or {"delta": 1e-3})
+    calls = [0]
+    n = y0.size
+
+    def f(t, y):
+        calls[0] += 1
+        if calls[0] > MAX_EVALUATIONS:
+            raise _OutOfWork
+        return nonlinear.rhs(t, y[:n], sys, position=True)  # ... and the helicopter's velocity v e_t
+
+    Y0 = np.concatenate([y0, np.zeros(3)])
+    if _events(sys)[0](0.0, Y0) <= 0:
+        return Run(np.array([0.0]), Y0[:, None], 0, "slack", 0.0)
+    needed = t_eval.size if needed is None else needed
+    kw = dict(method=method, rtol=rtol, atol=atol, events=_events(sys), **({"max_step": max_step} if max_step else {}))
+    try:
+        run = _solve(f, t_eval[:needed], Y0, kw)
+    except _OutOfWork:
+        raise InputError(f"the integration needed more than {MAX_EVALUATIONS:,} evaluations of the equations "
+                         f"of motion; shorten --duration, loosen --rtol/--atol or use a smaller --perturb") from None
+    if needed < t_eval.size and run.stop is None:
+        run = _run_on(f, t_eval[needed - 1:], run, kw)
+    run.nfev = min(calls[0], MAX_EVALUATIONS)
+    return run
+
+
+def _run_on(f, t_eval, run, kw) -> Run:
+    """``run`` continued through ``t_eval`` (its first time is the run's last) in tenths, until it
+    stops or the evaluations run out (stop ``"work"`` where the last tenth completed)."""
+    for piece in np.array_split(t_eval, 10):
+        if piece.size < 2:
+            continue
+        try:
+            more = _solve(f, np.concatenate([run.time[-1:], piece]) if piece[0] > run.time[-1] else piece,
+                          run.y[:, -1], kw)
+        except _OutOfWork:
+            return Run(run.time, run.y, 0, "work", float(run.time[-1]))
+        run = Run(np.concatenate([run.time, more.time[1:]]), np.hstack([run.y, more.y[:, 1:]]), 0,
+                  more.stop, more.stop_time, more.message)
+        if run.stop is not None:
+            break
+    return run
+
+
+def _solve(f, t_eval, Y0, kw) -> Run:
+    """One solve_ivp call from ``Y0`` at ``t_eval[0]`` through ``t_eval``."""
+    from scipy.integrate import solve_ivp
+
+    sol = solve_ivp(f, (float(t_eval[0]), float(t_eval[-1])), Y0, t_eval=t_eval, **kw)
+    t = np.asarray(sol.t, dtype=float)  # a plain list when it fails before the first t_eval
+    y = np.asarray(sol.y, dtype=float).reshape(Y0.size, t.size)
+    if not t.size:
+        t, y = np.array([t_eval[0]]), Y0[:, None]
+    if sol.status < 0:  # typically λ̇ blowing up with the load swinging over a pole of the tether angles
+        return Run(t, y, sol.nfev, "failed", float(t[-1]), sol.message)
+    if sol.status == 1:
+        kind = next(k for k, te in zip(STOPS, sol.t_events) if te.size)
+        return Run(t, y, sol.nfev, kind, float(sol.t_events[STOPS.index(kind)][0]))
+    return Run(t, y, sol.nfev)
+
+
+#: The reasons a run ends early, in the order of :func:`_events` ("failed": the integrator gave up).
+STOPS = ("slack", "pole", "stall")
+
+
+def stop_text(kind, time, unit) -> str:
+    """Why a run ended early, as the end of "... until ..." (``time`` in ``unit``)."""
+    at = f"at t = {time:.4g} {unit}"
+    return {
+        "slack": f"the tether went slack {at}",
+        "pole": f"the tether reached the pole of its angles (load straight below or above) {at}",
+        "stall": f"the speed fell below {100 * _MIN_SPEED:g} % of trim {at}",
+        "work": f"the integration used up its {MAX_EVALUATIONS:,} evaluations {at}",
+    }.get(kind, f"the integrator failed {at}")
+
+
+def initial_state(sys, perturbation, time_scale=1.0):
+    """Trim plus ``perturbation`` (u a fraction of speed, angles [rad], q, r [rad per time unit]).
+
+    Raises
+    ------
+    InputError
+        The perturbed state is outside the model's range.
+    """
+    trim = sys.trim_state()
+    y0 = trim.copy()
+    for name, x in perturbation.items():
+        if name == "u":
+            y0[0] = trim[0] * (1.0 + x)
+        else:
+            y0[_INDEX[name]] += x * (time_scale if name in ("q", "r") else 1.0)  # rad/s -> rad per v/g
+    if not (y0[0] > _MIN_SPEED and abs(y0[1]) < math.pi / 2 - 1e-3 and _THETA_MARGIN < y0[3] < math.pi - _THETA_MARGIN):
+        raise InputError("the perturbed state is outside the model's range (need v > 0, |γ| < 90°, 0 < θ < 180°)")
+    return y0
+
+
+def excited(perturbation) -> list:
+    """The subsystems the perturbation excites (longitudinal when nothing is perturbed)."""
+    return sorted({PERTURBATIONS[n][1] for n, x in perturbation.items() if x != 0.0}) or ["longitudinal"]
+
+
+def _start(params, tau, perturb, time_scale):
+    """(perturbation, initial state, predictions, warnings); the default perturbation is kept inside the
+    linear range, which is small near a static boundary."""
+    sys = nonlinear.SlungLoad.from_parameters(*params, tau)
+    perturbation = dict(perturb or {"delta": DEFAULT_PERTURBATION})
     for name, x in perturbation.items():
         if name not in PERTURBATIONS:
             raise InputError(f"unknown perturbation {name!r}; use one of {', '.join(PERTURBATIONS)}")
         if not math.isfinite(float(x)):
             raise InputError(f"perturbation {name} must be finite (got {x})")
+    perturbation = {k: float(x) for k, x in perturbation.items()}
+    y0 = initial_state(sys, perturbation, time_scale)
 
+    def predictions():
+        return {sub: predict(params, sub, perturbation, tau, time_scale) for sub in excited(perturbation)}
+
+    predicted = predictions()
+    limit = linear_range(_headline(predicted).dominant.eigenvalue)
+    warnings = []
+    if not perturb and DEFAULT_PERTURBATION > 0.1 * limit:
+        perturbation = {"delta": 0.1 * limit}
+        y0, predicted = initial_state(sys, perturbation), predictions()
+    size = max(abs(x) for x in perturbation.values())
+    if perturb and size > limit:
+        warnings.append(f"the perturbation exceeds the linear range here (about {limit:.2g}, 5 % of the dominant "
+                        f"|λ|); the measured rate may show nonlinear effects: try a perturbation below {0.1 * limit:.2g}")
+    return sys, perturbation, y0, predicted, warnings
+
+
+#: Perturbation when none is given: delta [rad] (less near a static boundary, see :func:`simulate_response`).
+DEFAULT_PERTURBATION = 1e-3
+
+
+def _headline(predicted):
+    """The excited subsystem's prediction whose dominant mode grows fastest."""
+    return max(predicted.values(), key=lambda p: p.dominant.eigenvalue.real)
+
+
+def _windows(predicted, perturbation, duration, time_scale, warnings):
+    """Measurement window of each excited subsystem and the run's length [v/g].
+
+    Each window follows that subsystem's dominant linear mode (:func:`default_duration`); a
+    ``duration`` [time unit] longer than the windows runs on after them, a shorter one cuts them.
+    """
+    size = max(abs(x) for x in perturbation.values())
+    windows = {}
+    for sub, p in predicted.items():
+        lam = p.dominant.eigenvalue
+        windows[sub] = default_duration(lam, p.amplitude, target=measurement_window(linear_range(lam), size))
+    T = max(windows.values())
+    if duration is None and T > MAX_DURATION:  # the same bound as --duration: capped, and said so
+        unit = "v/g" if time_scale == 1.0 else "s"
+        warnings.append(f"the default duration ({T * time_scale:.4g} {unit}) exceeds the limit of "
+                        f"{MAX_DURATION:g} v/g; capped at it")
+    T = min(T, MAX_DURATION) if duration is None else float(duration) / time_scale
+    return {sub: min(w, T) for sub, w in windows.items()}, T
+
+
+def time_grid(duration, window, fastest, samples=None):
+    """Output times [v/g]: uniform over the measurement ``window``, growing apart after it.
+
+    ``samples`` in the window (default |λ| dt ≈ 0.2 for the ``fastest`` linear mode, 400 to 4000);
+    after it up to as many again (at most 4000), spaced geometrically so that what follows the
+    window is seen as finely as the window and a long run's end more coarsely.
+    Returns (times, samples in the window).
+    """
+    n = samples or int(np.clip(math.ceil(5 * fastest * window), 400, 4000))
+    t = np.linspace(0.0, window, n)
+    rest = duration - window
+    if rest > 1e-12 * duration:
+        m = int(np.clip(math.ceil(5 * fastest * rest), 2, 4000))
+        t = np.concatenate([t, np.geomspace(window, duration, m + 1)[1:]])
+    return t, n
+
+
+def simulate_response(
+    mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0, *, perturb=None, duration=None,
+    method="DOP853", rtol=1e-10, atol=1e-12, vehicle=None, samples=None, max_step=None, measure_odd=True,
+) -> SimulationResult:
+    """Integrate the nonlinear model from trim plus a perturbation; measure its modes against the linear ones.
+
+    Parameters
+    ----------
+    mass_ratio, length, drag_weight, ballistic_ratio : float
+        m̂, ℓ̂ [v²/g], D/W, b [-].
+    thrust_lag : float
+        τ̂ = τ g/v [-]: 0 the paper's thrust law, inf thrust fixed in inertial axes; the thrust
+        axes [γ_T, ψ_T] start aligned with the flight path.
+    perturb : dict, optional
+        Initial deviations from trim by name (:data:`PERTURBATIONS`): u [fraction of speed], gamma,
+        phi, delta, epsilon [rad], q, r [rad per time unit].  Default delta = 0.001 (less near a
+        static boundary, where the linear range is small).
+    duration : float, optional
+        Length of the run [time unit]; default: the measurement windows, chosen from the linear
+        modes (:func:`default_duration`).  A longer run is measured over the same windows.
+    method, rtol, atol :
+        :func:`scipy.integrate.solve_ivp`'s method and tolerances.
+    vehicle : slingstab.vehicle.Vehicle, optional
+        Dimensional inputs: times, q and r in seconds, lengths in metres (its v/g and v²/g).
+    samples : int, optional
+        Output samples over the measurement window (default: see :func:`time_grid`).
+    max_step : float, optional
+        Largest integration step [v/g].
+    measure_odd : bool
+        Also integrate from trim minus the perturbation over the window and measure half the
+        difference (cancels even-order nonlinear terms); the history is that of the + run.
+
+    Returns
+    -------
+    SimulationResult
+        Its ``verdict`` says what the run showed, its ``drift`` the flight-path drift.
+
+    Examples
+    --------
+    >>> res = simulate_response(0.5, 2.0, 1.0, perturb={"delta": 0.01})
+    >>> res.verdict.kind, round(res.fit.measured.real, 2)
+    ('decays', -0.5)
+    """
+    params = _check_params((mass_ratio, length, drag_weight, ballistic_ratio))
+    scales = vehicle.nondimensional() if vehicle is not None else None
+    time_scale, length_scale = (scales.unit_time, scales.unit_length) if scales else (1.0, 1.0)
+    check_options(duration=duration, method=method, rtol=rtol, atol=atol, time_scale=time_scale)
     tau = float(thrust_lag)
     if math.isnan(tau) or tau < 0:
         raise InputError(f"thrust lag must be >= 0 or inf (got {tau:g})")
-    sys = nonlinear.SlungLoad.from_parameters(m, ell, dw, b, tau)
-    trim = sys.trim_state()
-    y0 = trim.copy()
-    for name, x in perturbation.items():
-        x = float(x)
-        if name == "u":
-            y0[0] = trim[0] * (1.0 + x)
-        elif name in ("q", "r"):
-            y0[_INDEX[name]] += x * time_scale  # rad/s -> rad per v/g
-        else:
-            y0[_INDEX[name]] += x
-    if not (y0[0] > _MIN_SPEED and abs(y0[1]) < math.pi / 2 - 1e-3 and _THETA_MARGIN < y0[3] < math.pi - _THETA_MARGIN):
-        raise InputError("the perturbed state is outside the model's range (need v > 0, |γ| < 90°, 0 < θ < 180°)")
-
-    excited = sorted({PERTURBATIONS[n][1] for n, x in perturbation.items() if x != 0.0}) or ["longitudinal"]
-    predicted = {}
-    for sub_name in excited:
-        sub, modes = _predicted((m, ell, dw, b), sub_name, tau)
-        lin = np.array([perturbation.get(s, 0.0) * (time_scale if s in ("q", "r") else 1.0) for s in sub.states])
-        k, share, amp = _dominant_excitation(sub, lin)
-        predicted[sub_name] = ([md.eigenvalue for md in modes], modes[k], share, amp)
-
-    all_lam = [z for lam, *_ in predicted.values() for z in lam]
-    # the excited subsystem whose dominant mode grows fastest sets the window
-    sub_mode = max(predicted.values(), key=lambda e: e[1].eigenvalue.real)
-    limit = linear_range(sub_mode[1].eigenvalue)
-    warnings = []
-    if default_perturbation and 1e-3 > 0.1 * limit:
-        # near a boundary: start well inside the (small) linear range
-        scale = 0.1 * limit / 1e-3
-        perturbation = {"delta": 0.1 * limit}
-        y0 = trim.copy()
-        y0[_INDEX["delta"]] += perturbation["delta"]
-        predicted = {k: (lam, mode, share, amp * scale) for k, (lam, mode, share, amp) in predicted.items()}
-        sub_mode = max(predicted.values(), key=lambda e: e[1].eigenvalue.real)
-    size = max(abs(float(x)) for x in perturbation.values())
-    if not default_perturbation and size > limit:
-        warnings.append(f"the perturbation exceeds the linear range here (about {limit:.2g}, 5 % of the dominant "
-                        f"|λ|); the measured rate may show nonlinear effects: try a perturbation below {0.1 * limit:.2g}")
-    if duration is None:
-        T = default_duration(sub_mode[1].eigenvalue, sub_mode[3], target=measurement_window(limit, size))
-        if T > MAX_DURATION:  # the same bound as --duration: capped, and said so
-            warnings.append(f"the default duration ({T * time_scale:.4g} {'s' if dimensional else 'v/g'}) "
-                            f"exceeds the limit of {MAX_DURATION:g} v/g; capped at it")
-            T = MAX_DURATION
-    else:
-        if not (math.isfinite(duration) and duration > 0):
-            raise InputError(f"--duration must be a finite number > 0 (got {duration:g})")
-        T = float(duration) / time_scale
-    fastest = max(abs(z) for z in all_lam)
-    if samples is None:
-        samples = int(np.clip(math.ceil(5 * fastest * T), 400, 4000))  # |λ| dt ≈ 0.2
-
-    kw = dict(method=method, rtol=rtol, atol=atol, max_step=max_step, time_unit=time_scale,
-              unit_name="s" if dimensional else "v/g")
-    t_eval, Y, nfev, stop, slack_time = _integrate(sys, y0, T, samples, **kw)
-    nstate = y0.size
-    is_slack = slack_time is not None
-    if is_slack:
-        warnings.append(f"tension reached zero ({stop}): the rigid-link model is not valid beyond this point; "
-                        "integration stopped")
-    elif stop:
-        warnings.append(f"integration stopped early: {stop}")
-    # the mirrored run (trim minus the perturbation) for the measurement
-    mirror = None
-    if measure_odd and t_eval.size >= 20:
-        t_m, Y_m, nfev_m, _, _ = _integrate(sys, 2 * trim - y0, T, samples, **kw)
-        nfev += nfev_m
-        n = min(t_m.size, t_eval.size)
-        if n >= 20:
-            mirror = Y_m[:nstate, :n]
-        else:
-            warnings.append("the mirrored run stopped early; the measurement includes even-order nonlinear terms")
-
-    states = Y[:nstate]
-    heli = Y[nstate:]
-    # load relative to the helicopter: ℓ e_r
+    sys, perturbation, y0, predicted, warnings = _start(params, tau, perturb, time_scale)
+    windows, T = _windows(predicted, perturbation, duration, time_scale, warnings)
+    fastest = max(abs(z) for p in predicted.values() for z in p.eigenvalues)
+    t_eval, n_fit = time_grid(T, max(windows.values()), fastest, samples)
+    kw = dict(method=method, rtol=rtol, atol=atol, max_step=max_step)
+    run = integrate(sys, y0, t_eval, needed=n_fit, **kw)
+    mirror = integrate(sys, 2 * sys.trim_state() - y0, t_eval[:n_fit], **kw) if measure_odd else None
+    fits = _fits(sys, run, mirror, predicted, windows, perturbation, warnings)
+    states = run.y[:y0.size]
     th, la = states[3], states[4]
-    rel = ell * np.array([np.sin(th) * np.cos(la), np.sin(th) * np.sin(la), np.cos(th)])
-    tension = np.array([nonlinear.tension(sys, states[:, i]) for i in range(states.shape[1])])
-
-    fits = {}
-    n = t_eval.size if mirror is None else mirror.shape[1]
-    derivs = None
-    if t_eval.size >= 20:  # ẏ at every sample, once for all subsystems
-        derivs = (state_derivatives(states[:, :n], sys), None if mirror is None else state_derivatives(mirror, sys))
-    for sub_name, (lam, mode, part, _) in predicted.items():
-        if t_eval.size >= 20:
-            measured, ident, resid, rms = measure(t_eval[:n], states[:, :n], sys, sub_name, mirror,
-                                                  linear_limit=measurement_window(linear_range(mode.eigenvalue), size),
-                                                  derivatives=derivs)
-        else:
-            measured, ident, resid, rms = None, [], math.nan, 0.0
-        fits[sub_name] = ModeFit(
-            subsystem=sub_name,
-            measured=measured,
-            predicted=complex(mode.eigenvalue.real, abs(mode.eigenvalue.imag)),
-            predicted_mode=mode.name,
-            identified=ident,
-            predicted_all=upper_members(np.array(lam)),
-            residual=resid,
-            participation=part,
-            signal_rms=rms,
-        )
-        if measured is None and t_eval.size >= 20:
-            warnings.append(f"{sub_name}: no non-structural motion in the response (a rigid motion); "
-                            "nothing to measure")
-        elif part < 0.02:
-            warnings.append(f"{sub_name}: the perturbation hardly excites the dominant mode ({mode.name}, "
-                            f"share {part:.2g}); the measurement is of another mode")
-        elif t_eval.size < 20:
-            warnings.append(f"{sub_name}: too few samples before the run stopped to measure the response")
-    dominant = max(fits, key=lambda k: fits[k].predicted.real)
-
     res = SimulationResult(
-        params=(m, ell, dw, b), perturbation=perturbation, thrust_lag=tau, time=t_eval, states=states,
-        helicopter_position=heli, load_position=rel, tension=tension, trim=trim,
-        trim_tension=nonlinear.tension(sys, trim), load_weight=m * sys.gravity,
-        fits=fits, dominant=dominant, duration=T, method=method, rtol=rtol, atol=atol,
-        slack=is_slack, slack_time=slack_time, stop_reason=stop, dimensional=dimensional,
-        time_scale=time_scale, length_scale=length_scale, nfev=nfev, warnings=warnings,
+        params=params, perturbation=perturbation, thrust_lag=tau, time=run.time, states=states,
+        helicopter_position=run.y[y0.size:], tension=np.array([nonlinear.tension(sys, y) for y in states.T]),
+        load_position=params[1] * np.array([np.sin(th) * np.cos(la), np.sin(th) * np.sin(la), np.cos(th)]),
+        trim=sys.trim_state(), trim_tension=nonlinear.tension(sys, sys.trim_state()), load_weight=params[0],
+        fits=fits, dominant=max(fits, key=lambda k: fits[k].predicted.real), duration=T, method=method,
+        rtol=rtol, atol=atol, stop=run.stop, stop_time=run.stop_time, vehicle=vehicle, scales=scales,
+        nfev=run.nfev + (mirror.nfev if mirror else 0), warnings=warnings,
     )
+    if run.stop:
+        warnings.append(_stop_warning(res, run))
+    res.drift = simverdict.flight_path_drift(res)
     res.verdict = simverdict.judge(res)  # withdraws fits that are no eigenvalue measurements
     return res
+
+
+def _stop_warning(res, run):
+    where = stop_text(run.stop, run.stop_time * res.time_scale, res.time_unit)
+    if run.stop == "slack":
+        return f"{where}: the rigid-link model is not valid beyond this point; integration stopped"
+    return f"integration stopped early: {where}" + (f" ({run.message})" if run.message else "")
+
+
+def _fits(sys, run, mirror, predicted, windows, perturbation, warnings):
+    """A :class:`ModeFit` per excited subsystem, each measured over its own window (and before any stop)."""
+    n = int(np.searchsorted(run.time, max(windows.values()) * (1 + 1e-12), side="right"))
+    if mirror is not None and mirror.time.size >= 20:
+        n = min(n, mirror.time.size)
+    states = run.y[: run.y.shape[0] - 3, :n]
+    mirrored = None if mirror is None or mirror.time.size < 20 else mirror.y[: states.shape[0], :n]
+    derivs = (state_derivatives(states, sys), None if mirrored is None else state_derivatives(mirrored, sys))
+    size = max(abs(x) for x in perturbation.values())
+    fits = {}
+    for sub, p in predicted.items():
+        lam = p.dominant.eigenvalue
+        k = min(n, int(np.searchsorted(run.time, windows[sub] * (1 + 1e-12), side="right")))
+        measured, roots, resid, rms, used = (None, [], math.nan, 0.0, 0)
+        if k >= 20:
+            measured, roots, resid, rms, used = measure(
+                run.time[:k], states[:, :k], sys, sub, None if mirrored is None else mirrored[:, :k],
+                linear_limit=measurement_window(linear_range(lam), size),
+                derivatives=(derivs[0][:, :k], None if mirrored is None else derivs[1][:, :k]), modes=p.named,
+                min_time=1.0 / abs(lam.real) if lam.real else 0.0)
+        fits[sub] = ModeFit(
+            subsystem=sub, measured=measured, predicted=complex(lam.real, abs(lam.imag)),
+            predicted_mode=p.dominant.name, identified=roots, predicted_all=upper_members(np.array(p.eigenvalues)),
+            residual=resid, participation=p.share, signal_rms=rms, window=float(run.time[used - 1]) if used else 0.0,
+        )
+        if k < 20:
+            warnings.append(f"{sub}: too few samples before the run stopped to measure the response")
+        elif measured is None:
+            warnings.append(f"{sub}: no non-structural motion in the response (a rigid motion); nothing to measure")
+        elif p.share < 0.02:
+            warnings.append(f"{sub}: the perturbation hardly excites the dominant mode ({p.dominant.name}, "
+                            f"share {p.share:.2g}); the measurement is of another mode")
+    if mirror is not None and mirrored is None:
+        warnings.append("the mirrored run stopped early; the measurement includes even-order nonlinear terms")
+    return fits

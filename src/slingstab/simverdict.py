@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 #: Deviation [rad, or fraction of speed] beyond which the response has left the
-#: linear range for good: five times the largest measurement window (0.02).
+#: linear range for good.
 DEPARTURE_LIMIT = 0.1
 #: A fit within this relative error |Δλ|/|λ| of the linear prediction is kept
 #: whatever the amplitude (it still measures the mode).
@@ -74,6 +74,12 @@ class Verdict:
         """True (decays), False (grows) or None (no eigenvalue measured)."""
         return {DECAYS: True, GROWS: False}.get(self.kind)
 
+    @property
+    def unstable(self) -> bool:
+        """The measured motion grows, or grew beyond what a fit measures where the linear model grows
+        (what ``--fail-if-unstable`` exits 1 on)."""
+        return self.kind == GROWS or (self.kind == NONLINEAR and not self.linear_model_stable)
+
     def as_dict(self) -> dict:
         d = None if self.departure is None else {"state": self.departure.state, "value": self.departure.value,
                                                    "time": self.departure.time}
@@ -120,12 +126,38 @@ def _what(dep: Departure, unit: str) -> str:
     return f"the load swings sideways beyond the linear range (λ − π − φ reaches {deg:+.0f}° {at})"
 
 
+def _in_window(res) -> int:
+    """Samples of the run up to the end of the longest fitted window."""
+    end = max((f.window for f in res.fits.values()), default=0.0)
+    return int(np.searchsorted(res.time, end, side="right"))
+
+
+def _left_linear_range(res) -> bool:
+    """A coordinate went beyond :data:`DEPARTURE_LIMIT` inside the fitted window."""
+    n = _in_window(res)
+    return any(np.max(np.abs(dev[:n])) > DEPARTURE_LIMIT for dev in deviations(res).values() if n)
+
+
+def per(unit) -> str:
+    """A time unit as a divisor: ``(v/g)`` (never 1/v/g) or ``s``."""
+    return f"({unit})" if "/" in unit else unit
+
+
+def fmt_rate(z, unit) -> str:
+    """An eigenvalue as ``+0.233 1/(v/g)`` or ``-0.5 ± 0.557i 1/(v/g)``; "—" for None."""
+    if z is None:
+        return "—"
+    pair = f" ± {abs(z.imag):.4g}i" if z.imag else ""
+    return f"{z.real:+.4g}{pair} 1/{per(unit)}"
+
+
 def judge(res) -> Verdict:
     """Withdraw the fits that are not eigenvalue measurements and say what the run showed.
 
-    A subsystem's fit is withdrawn (:meth:`slingstab.rates.ModeFit.discard`)
-    when the response left the linear range (:func:`departure`) and the fit
-    disagrees with the linear prediction by more than :data:`AGREEMENT`.
+    A subsystem's fit is withdrawn (:meth:`slingstab.rates.ModeFit.discard`) when the response
+    left the linear range inside the fitted window and the fit disagrees with the linear
+    prediction by more than :data:`AGREEMENT`.  A run that ended early (slack, a pole of the
+    tether angles) is judged by what was measured before.
 
     Parameters
     ----------
@@ -135,48 +167,88 @@ def judge(res) -> Verdict:
     dep = departure(res)
     unit = res.time_unit
     stable_model = all(f.predicted.real < 0 for f in res.fits.values())
-    if dep is not None:
-        why = _what(dep, unit)
+    if _left_linear_range(res):
+        why = _what(dep, unit) if dep else "the response starts beyond the linear range"
         for f in res.fits.values():
-            err = f.relative_error
-            if f.measured is not None and not (err <= AGREEMENT):
+            if f.measured is not None and not (f.relative_error <= AGREEMENT):
                 f.discard(f"{why}; the fitted rate is not an eigenvalue")
+    until = "" if res.stop is None else f" until {res.stop_reason}"
+    growing = [f for f in res.fits.values() if f.measured is not None and f.measured.real > 0]
+    if growing:
+        z = max((f.measured for f in growing), key=lambda z: z.real) / res.time_scale
+        return Verdict(GROWS, f"grows (unstable): measured {fmt_rate(z, unit)}{until}", dep, stable_model)
     head = res.fits[res.dominant]
-    if head.discarded is not None:
-        if stable_model:
-            text = f"{why}, not an instability of the linear model (which is stable here)"
-        else:
-            grow = max((f for f in res.fits.values()), key=lambda f: f.predicted.real)
-            lam = grow.predicted / res.time_scale
-            text = (f"{why}; the linear model's {grow.predicted_mode} grows here (Re λ = {lam.real:+.4g} 1/{unit}), "
-                    "but the fitted rate is not an eigenvalue: a smaller perturbation measures it")
-        if res.slack:
-            text += f"; the tether then went slack (t = {res.slack_time * res.time_scale:.3g} {unit}), where the " \
-                    "rigid-link model ends"
+    withdrawn = [f for f in res.fits.values() if f.discarded is not None]
+    if withdrawn:  # the headline's own, else the other subsystem's
+        f = head if head.discarded is not None else withdrawn[0]
+        return Verdict(NONLINEAR, _nonlinear_text(res, f, stable_model) + until, dep, stable_model)
+    if head.measured is not None:
+        z = head.measured / res.time_scale
+        then = "" if res.stop is None else f"; then {res.stop_reason}"
+        return Verdict(DECAYS, f"decays (stable): measured {fmt_rate(z, unit)}{then}", dep, stable_model)
+    if res.stop is not None and head.window == 0.0:
+        text = f"no eigenvalue measured: the run stopped before its window, {until[1:]}"
         return Verdict(NONLINEAR, text, dep, stable_model)
-    if head.measured is None:
-        return Verdict(NO_MOTION, "no measurable motion", dep, stable_model)
-    if head.measured.real < 0:
-        return Verdict(DECAYS, "decays (stable)", dep, stable_model)
-    return Verdict(GROWS, "grows (unstable)", dep, stable_model)
+    return Verdict(NO_MOTION, "no measurable motion", dep, stable_model)
 
 
-def stable_in_simulation(res):
-    """True if the measured dominant exponent decays, False if it grows, None without a measurement.
+def _nonlinear_text(res, head, stable_model) -> str:
+    why = head.discarded.rsplit("; the fitted rate", 1)[0]
+    if stable_model:
+        return f"{why}, not an instability of the linear model (which is stable here)"
+    grow = max(res.fits.values(), key=lambda f: f.predicted.real)
+    lam = grow.predicted / res.time_scale
+    return (f"{why}; the linear model's {grow.predicted_mode} grows here (Re λ = {fmt_rate(complex(lam.real), res.time_unit)}), "
+            "but the fitted rate is not an eigenvalue: a smaller perturbation measures it")
 
-    Parameters
+
+@dataclass
+class Drift:
+    """The flight-path drift: level flight is one member of a family of motions.
+
+    The thrust keeps its magnitude and follows the flight path, so a flight-path angle left over
+    once the modes have decayed (the neutral rigid motion) is not restored: γ̇ ∝ 1 − cos γ ≥ 0
+    turns it into a slow nonlinear climb.  Not a mode and not a growth rate.
+
+    Attributes
     ----------
-    res : slingstab.simulation.SimulationResult
+    after_window : float
+        γ − γe where the measurement window ended [rad].
+    end : float
+        γ − γe at the end of the run [rad].
+    rate : float
+        dγ/dt at the end of the run [rad per time unit].
+    time : float
+        End of the run [time unit].
     """
-    return res.verdict.stable if getattr(res, "verdict", None) is not None else (
-        None if res.fit.measured is None else bool(res.fit.measured.real < 0))
+
+    after_window: float
+    end: float
+    rate: float
+    time: float
+
+    def as_dict(self) -> dict:
+        return {"state": "gamma", "after_window": self.after_window, "end": self.end, "rate": self.rate,
+                "time": self.time}
+
+    def text(self, unit) -> str:
+        return (f"flight-path drift (the neutral rigid motion, not a mode): γ − γe = "
+                f"{math.degrees(self.after_window):+.3g}° after the window, {math.degrees(self.end):+.3g}° at "
+                f"t = {self.time:.4g} {unit} (dγ/dt = {self.rate:+.3g} rad/{per(unit)})")
 
 
-def verdict_text(res) -> str:
-    """One line saying what the run showed."""
-    if getattr(res, "verdict", None) is not None:
-        return res.verdict.text
-    stable = stable_in_simulation(res)
-    if stable is None:
-        return "no measurable motion"
-    return "decays (stable)" if stable else "grows (unstable)"
+def flight_path_drift(res) -> Drift | None:
+    """The flight-path drift of a run that excites the longitudinal set with the thrust along the path.
+
+    None when the longitudinal set is not excited, when its linear model is unstable (its growing
+    mode, not the drift, carries γ away) or when the thrust is fixed in inertial axes (τ̂ = ∞,
+    where a leftover γ decays instead).
+    """
+    fit = res.fits.get("longitudinal")
+    if fit is None or fit.predicted.real >= 0 or math.isinf(res.thrust_lag) or res.time.size < 2:
+        return None
+    gamma = res.states[1] - res.trim[1]
+    k = max(0, int(np.searchsorted(res.time, fit.window, side="right")) - 1)
+    ts = res.time_scale
+    rate = float(np.gradient(gamma[-3:], res.time[-3:])[-1]) / ts if res.time.size >= 3 else math.nan
+    return Drift(float(gamma[k]), float(gamma[-1]), rate, float(res.time[-1] * ts))
