@@ -279,3 +279,39 @@ def test_linear_response_keeps_its_measurement():
     res = simulation.simulate_response(0.5, 2.0, 1.0, 0.7, perturb={"delta": 1e-3})
     assert res.verdict.kind == "decays" and res.verdict.stable is True and res.fit.discarded is None
     assert res.verdict.departure is None
+
+
+# --------------------------------------------------------------------------
+# The library result is what the command prints
+# --------------------------------------------------------------------------
+def test_to_dict_is_the_json_document_and_text_the_report(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    args = ["--perturb", "delta=0.01,epsilon=0.01", "--thrust-lag", "0.5", "-o", str(tmp_path)]
+    proc = subprocess.run([SCRIPT, "simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", *args,
+                           "--json"], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    doc = json.loads(proc.stdout)
+    # the library in a process of its own, with the single-threaded BLAS the command sets (same last bits)
+    library = ("import json, sys\nfrom slingstab import simulation\n"
+               "res = simulation.simulate_response(0.5, 2.0, 1.0, thrust_lag=0.5, perturb={'delta': 0.01, 'epsilon': 0.01})\n"
+               "print(json.dumps([res.to_dict(files=sys.argv[1:]), res.text()]))\n")
+    lib = subprocess.run([sys.executable, "-c", library, *doc["files"]], capture_output=True, text=True,
+                         env={**os.environ, "OPENBLAS_NUM_THREADS": "1"})
+    to_dict, text = json.loads(lib.stdout)
+    assert to_dict == doc
+    printed = subprocess.run([SCRIPT, "simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", *args],
+                             capture_output=True, text=True)
+    assert printed.stderr == text + "\n"
+    assert "thrust lag τ̂ = 0.5" in text and "1/v/g" not in text
+
+
+def test_docstring_examples():
+    import doctest
+
+    from slingstab import rates
+
+    for module in (simulation, rates):
+        assert doctest.testmod(module).failed == 0

@@ -1,37 +1,38 @@
-"""The time-history figure: dropping the ticks beyond the view limits leaves every pixel as it was."""
-import io
+"""The time-history figure: what its title says and how unexcited panels are scaled."""
+import math
 
-import numpy as np
 import pytest
-from matplotlib.ticker import AutoLocator
+from matplotlib.figure import Figure
 
-from slingstab import charts, simulation, timeplot, vehicle
-
-
-def pixels(fig):
-    buf = io.BytesIO()
-    with charts.style():
-        fig.savefig(buf, format="raw", dpi=charts.DPI)
-    return np.frombuffer(buf.getvalue(), np.uint8)
+from slingstab import simulation, stability, timeplot
 
 
-def ch54_example():
-    p = vehicle.ch54(tether_length=200 * vehicle.FOOT).nondimensional()
-    return simulation.simulate_response(p, {"delta": 0.01, "epsilon": 0.01}, dimensional=True)
+@pytest.fixture(scope="module")
+def lagged():
+    # longitudinal only, with a thrust lag: the heading and the tether azimuth stay at trim
+    return simulation.simulate_response(0.5, 2.0, 1.0, 0.7, 0.5, perturb={"delta": 1e-3})
 
 
-@pytest.mark.parametrize("run", [
-    ch54_example,  # the README example: dimensional, both subsystems
-    lambda: simulation.simulate_response((0.5, 2.0, 0.3, 1.0), {"delta": 1.5}, duration=10.0),  # slack line
-    lambda: simulation.simulate_response((0.5, 2.0, 1.0, 0.7), {"delta": 1e-3, "phi": 0.01}, thrust_lag=0.5),
-], ids=["ch54", "slack", "thrust-lag"])
-def test_in_view_ticks_draw_the_same_picture(run, monkeypatch):
-    res = run()
-    fig = timeplot.response_figure(res)
-    trimmed = pixels(fig)
-    drawn = sum(len(a.xaxis.majorTicks) + len(a.yaxis.majorTicks) for a in fig.axes)
-    monkeypatch.setattr(timeplot, "_in_view_locator", lambda: AutoLocator)
-    fig = timeplot.response_figure(res)
-    full = pixels(fig)
-    assert sum(len(a.xaxis.majorTicks) + len(a.yaxis.majorTicks) for a in fig.axes) > drawn  # fewer tick objects
-    assert trimmed.shape == full.shape and np.array_equal(trimmed, full)
+def test_plot_returns_the_figure_and_its_title_carries_every_parameter(lagged):
+    fig = lagged.plot()
+    assert isinstance(fig, Figure)
+    title = "\n".join(t.get_text() for t in fig.texts)
+    assert title == "\n".join(timeplot.title_lines(lagged))
+    assert "m̂=0.5, ℓ̂=2, D/W=1, b=0.7, τ̂=0.5; perturbation delta=0.001; DOP853, rtol=1e-10" in title
+    lon, _ = stability.modes(0.5, 2.0, 1.0, 0.7, thrust_lag=0.5)
+    lam = max((m.eigenvalue for m in lon.modes if not m.structural), key=lambda z: z.real)
+    assert f"predicted (pendulum oscillation) λ = {lam.real:+.4g} ± {abs(lam.imag):.4g}i 1/(v/g)" in title
+    assert "simulation: decays (stable)" in title
+    inertial = simulation.simulate_response(0.5, 10.0, 1.0, thrust_lag=math.inf, perturb={"delta": 1e-3})
+    assert "τ̂=∞" in timeplot.title_lines(inertial)[1]
+
+
+def test_unexcited_panels_keep_a_minimum_span(lagged):
+    fig = lagged.plot()
+    panels = {a.get_ylabel(): a for a in fig.axes}
+    heading = panels["heading φ [deg]"]
+    assert abs(heading.dataLim.intervaly[1] - heading.dataLim.intervaly[0]) < 1e-9  # round-off only
+    lo, hi = heading.get_ylim()
+    assert hi - lo == pytest.approx(timeplot.MIN_SPAN)
+    theta = panels["tether polar angle θ [deg]"]  # the excited coordinate keeps its autoscale
+    assert theta.get_ylim()[1] - theta.get_ylim()[0] > 0.05
