@@ -113,3 +113,46 @@ def test_exit_code_follows_the_linear_modes_whatever_the_size_and_duration(tmp_p
     if fit["measured"] is not None:  # a measurement is of the linear mode
         assert abs(measured(fit) - lam) / abs(lam) < TOL
         assert (measured(fit).real > 0) == (lam.real > 0)
+
+
+def readme_section():
+    from conftest import ROOT
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    return text.split("\n## Time simulation\n", 1)[1].split("\n## ", 1)[0]
+
+
+def readme_commands():
+    """(argv, expected stderr fragments, exit code) of each ``slingstab simulate`` block of the section.
+
+    A block's ``# …`` comments, or the plain block after it, are fragments of what the command prints
+    ("…" ends a fragment); "(exit N)" is its exit code.
+    """
+    import re
+    import shlex
+
+    blocks = re.findall(r"```(\w*)\n(.*?)```", readme_section(), flags=re.S)
+    out = []
+    for i, (lang, body) in enumerate(blocks):
+        if lang != "bash":
+            continue
+        command, *comments = body.replace("\\\n", " ").strip().split("\n# ")
+        if not comments and i + 1 < len(blocks) and blocks[i + 1][0] == "":
+            comments = blocks[i + 1][1].strip().splitlines()
+        code = re.search(r"\(exit (\d)\)", " ".join(comments))
+        fragments = [re.sub(r"\s+\(exit \d\)$", "", c.split("…")[0].strip()).strip() for c in comments]
+        out.append((shlex.split(command), [f for f in fragments if f], int(code.group(1)) if code else 0))
+    return out
+
+
+README = readme_commands()
+
+
+@pytest.mark.parametrize("argv, fragments, code", README, ids=[f"command{i}" for i in range(len(README))])
+def test_readme_time_simulation_commands_print_what_it_shows(tmp_path, argv, fragments, code):
+    assert argv[:2] == ["slingstab", "simulate"]
+    proc = subprocess.run([SCRIPT, *argv[1:], "-o", tmp_path], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == code, proc.stderr
+    printed = " ".join(proc.stderr.split())
+    for fragment in fragments:
+        assert " ".join(fragment.split()) in printed, fragment

@@ -173,6 +173,7 @@ def judge(res) -> Verdict:
             if f.measured is not None and not (f.relative_error <= AGREEMENT):
                 f.discard(f"{why}; the fitted rate is not an eigenvalue")
     until = "" if res.stop is None else f" until {res.stop_reason}"
+    then = "" if res.stop is None else f"; then {res.stop_reason}"
     growing = [f for f in res.fits.values() if f.measured is not None and f.measured.real > 0]
     if growing:
         z = max((f.measured for f in growing), key=lambda z: z.real) / res.time_scale
@@ -181,13 +182,12 @@ def judge(res) -> Verdict:
     withdrawn = [f for f in res.fits.values() if f.discarded is not None]
     if withdrawn:  # the headline's own, else the other subsystem's
         f = head if head.discarded is not None else withdrawn[0]
-        return Verdict(NONLINEAR, _nonlinear_text(res, f, stable_model) + until, dep, stable_model)
+        return Verdict(NONLINEAR, _nonlinear_text(res, f, stable_model) + then, dep, stable_model)
     if head.measured is not None:
         z = head.measured / res.time_scale
-        then = "" if res.stop is None else f"; then {res.stop_reason}"
         return Verdict(DECAYS, f"decays (stable): measured {fmt_rate(z, unit)}{then}", dep, stable_model)
     if res.stop is not None and head.window == 0.0:
-        text = f"no eigenvalue measured: the run stopped before its window, {until[1:]}"
+        text = f"no eigenvalue measured: {res.stop_reason}, before the measurement window"
         return Verdict(NONLINEAR, text, dep, stable_model)
     return Verdict(NO_MOTION, "no measurable motion", dep, stable_model)
 
