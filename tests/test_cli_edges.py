@@ -320,7 +320,7 @@ def test_the_small_drag_weight_the_case_ii_refusal_suggests_does_simulate(tmp_pa
 
 
 def test_integration_budget_message_counts_evaluations(tmp_path):
-    r = run("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "--rtol", "1e-13",
-            "--atol", "1e-20", "--out-dir", tmp_path)
+    r = run("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "--method", "RK23",
+            "--rtol", "1e-13", "--atol", "1e-20", "--out-dir", tmp_path)
     assert r.returncode == 2 and len(r.stderr.splitlines()) == 1
     assert "more than 100,000 evaluations of the equations of motion" in r.stderr

@@ -44,11 +44,12 @@ def test_dump_writes_null_for_undefined_numbers_and_plain_numbers_for_numpy_scal
     np = pytest.importorskip("numpy")
     loss = schemas.LengthLoss(length=np.float64(np.inf), kind="static")
     fit = schemas.Departure(state="u", value=np.float64(np.nan), time=np.float64(2.5))
-    verdict = schemas.SimulationVerdict(kind="grows", text="t", departure=fit, linear_model_stable=np.bool_(True))
+    verdict = schemas.SimulationVerdict(kind="grows", text="t", departure=fit, linear_model_stable=np.bool_(True),
+                                        unstable=np.bool_(True))
     assert json.loads(schemas.dump(loss)) == {"length": None, "kind": "static"}
     assert json.loads(schemas.dump(verdict)) == {
         "kind": "grows", "text": "t", "departure": {"state": "u", "value": None, "time": 2.5},
-        "linear_model_stable": True}
+        "linear_model_stable": True, "unstable": True}
 
 
 def test_documents_start_with_the_version_fields_in_field_order():
