@@ -317,9 +317,9 @@ def test_simulate_interrupted_leaves_old_or_new_set(tmp_path, signum, moment):
     old = {"simulate.png": b"old png", "simulate.csv": b"old csv"}
     for name, data in old.items():
         (out / name).write_bytes(data)
-    # the integrator's module is imported as the integration starts (DOP853: slingstab.ode, not scipy.integrate)
+    # the integrator's module is imported as the integration starts
     _interrupt(argv("simulate", *POINT, "--duration", "8", out_dir_option(), out), out, signum, moment,
-               "slingstab.ode")
+               "scipy.integrate")
     after = snapshot(out)
     assert set(after) == set(old)
     if after != old:  # the complete new set
