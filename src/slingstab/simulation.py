@@ -167,6 +167,7 @@ class SimulationResult:
 
     @property
     def time_unit(self) -> str:
+        """The unit of every time and rate reported: ``"s"`` or ``"v/g"``."""
         return "s" if self.dimensional else "v/g"
 
     @property

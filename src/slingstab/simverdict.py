@@ -6,7 +6,10 @@ can carry the nonlinear model away for a reason the linear model does not
 have: with the thrust fixed in flight-path axes a flight-path angle γ ≠ 0
 drifts (γ̇ ∝ 1 − cos γ), the speed runs down, the load swings wide.  Then the
 fit finds some "growth rate" that is no eigenvalue.  :func:`judge` withdraws
-such fits and says what happened instead.
+such fits and says what happened instead; a run that ended early (slack, a
+pole of the tether angles) is judged by what it showed before.  The drift
+itself, which follows even a small perturbation, is reported beside the modes
+(:func:`flight_path_drift`), never as their growth rate.
 """
 from __future__ import annotations
 
@@ -81,10 +84,11 @@ class Verdict:
         return self.kind == GROWS or (self.kind == NONLINEAR and not self.linear_model_stable)
 
     def as_dict(self) -> dict:
+        """The verdict as plain data (the JSON document's ``verdict``)."""
         d = None if self.departure is None else {"state": self.departure.state, "value": self.departure.value,
                                                    "time": self.departure.time}
         return {"kind": self.kind, "text": self.text, "departure": d,
-                "linear_model_stable": self.linear_model_stable}
+                "linear_model_stable": self.linear_model_stable, "unstable": self.unstable}
 
 
 def deviations(res) -> dict:
@@ -228,10 +232,12 @@ class Drift:
     time: float
 
     def as_dict(self) -> dict:
+        """The drift as plain data (the JSON document's ``drift``)."""
         return {"state": "gamma", "after_window": self.after_window, "end": self.end, "rate": self.rate,
                 "time": self.time}
 
     def text(self, unit) -> str:
+        """One line for the report (``unit`` the time unit, "v/g" or "s")."""
         return (f"flight-path drift (the neutral rigid motion, not a mode): γ − γe = "
                 f"{math.degrees(self.after_window):+.3g}° after the window, {math.degrees(self.end):+.3g}° at "
                 f"t = {self.time:.4g} {unit} (dγ/dt = {self.rate:+.3g} rad/{per(unit)})")
