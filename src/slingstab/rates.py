@@ -14,7 +14,8 @@ difference of the two runs is used: it cancels every even-order nonlinear
 term exactly (in particular the quadratic forcing of the longitudinal rigid
 family, which is an equilibrium only to first order), leaving the linear
 response plus third-order terms.  Only the part of the window where the
-response stays below 0.02 (rad, or fraction of speed) is used.
+response stays within :func:`measurement_window` is used, but at least one
+e-fold of the dominant linear mode.
 
 What is left is a sum of exponentials, one per non-structural mode.  Their
 exponents are identified jointly from all the signals, sampled uniformly,
@@ -26,8 +27,8 @@ linear mode it matches (if any); the measured dominant eigenvalue is the
 largest real part among those carrying at least 5 % of the signal (1 % for
 one that matches a linear mode), so that slow nonlinear content (the
 flight-path drift, a thousandth of the signal) is listed but never taken for
-a mode.  The relative RMS residual of the fit
-is reported as a quality figure.  The linear model chooses the window (see
+a mode.  The relative RMS residual of the fit is reported as a quality
+figure.  The linear model chooses the window (see
 :func:`default_duration`), names the matched modes and warns when the
 perturbation hardly excites the dominant one.
 
