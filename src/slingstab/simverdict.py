@@ -246,7 +246,8 @@ class Drift:
 def flight_path_drift(res) -> Drift | None:
     """The flight-path drift of a run that excites the longitudinal set with the thrust along the path.
 
-    None when the longitudinal set is not excited, when its linear model is unstable (its growing
+    None when the longitudinal set is not excited, when γ stays within :data:`DRIFT_FLOOR` of
+    trim, when its linear model is unstable (its growing
     mode, not the drift, carries γ away) or when the thrust is fixed in inertial axes (τ̂ = ∞,
     where a leftover γ decays instead).
     """
@@ -255,6 +256,12 @@ def flight_path_drift(res) -> Drift | None:
         return None
     gamma = res.states[1] - res.trim[1]
     k = max(0, int(np.searchsorted(res.time, fit.window, side="right")) - 1)
+    if max(abs(gamma[k]), abs(gamma[-1])) < DRIFT_FLOOR:
+        return None
     ts = res.time_scale
     rate = float(np.gradient(gamma[-3:], res.time[-3:])[-1]) / ts if res.time.size >= 3 else math.nan
     return Drift(float(gamma[k]), float(gamma[-1]), rate, float(res.time[-1] * ts))
+
+
+#: A flight-path angle below this is round-off, no drift [rad] (a perturbation of 1e-4 leaves ~1e-4).
+DRIFT_FLOOR = 1e-9
