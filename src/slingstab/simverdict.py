@@ -189,7 +189,12 @@ def judge(res) -> Verdict:
         return Verdict(NONLINEAR, _nonlinear_text(res, f, stable_model) + then, dep, stable_model)
     if head.measured is not None:
         z = head.measured / res.time_scale
-        return Verdict(DECAYS, f"decays (stable): measured {fmt_rate(z, unit)}{then}", dep, stable_model)
+        text = f"decays (stable): measured {fmt_rate(z, unit)}"
+        if not stable_model:  # the growing linear mode is not in this response (see the excitation warning)
+            lam = complex(head.predicted.real) / res.time_scale
+            text = (f"decays: measured {fmt_rate(z, unit)}; the linear model's {head.predicted_mode} grows here "
+                    f"({fmt_rate(lam, unit)}) but this perturbation hardly excites it")
+        return Verdict(DECAYS, text + then, dep, stable_model)
     if res.stop is not None and head.window == 0.0:
         text = f"no eigenvalue measured: {res.stop_reason}, before the measurement window"
         return Verdict(NONLINEAR, text, dep, stable_model)
