@@ -315,3 +315,13 @@ def test_docstring_examples():
 
     for module in (simulation, rates):
         assert doctest.testmod(module).failed == 0
+
+
+def test_a_decaying_response_that_misses_the_growing_mode_is_not_called_stable():
+    # b = 1: a pure speed change excites only the speed mode; the pendulum divergence (+0.235) is not in it
+    params = (1.443, 10.852, 0.491, 1.0)
+    res = simulation.simulate_response(*params, perturb={"u": 0.05})
+    assert dominant(params, "longitudinal").real == pytest.approx(0.2351, abs=1e-4)
+    assert res.fit.participation < 1e-12 and any("hardly excites" in w for w in res.warnings)
+    assert res.verdict.kind == "decays" and not res.verdict.unstable
+    assert "(stable)" not in res.verdict.text and "pendulum divergence grows here" in res.verdict.text
