@@ -1043,6 +1043,38 @@ def example(
     _status(quiet, f"next: slingstab validate {path} && slingstab chart {path}")
 
 
+# --------------------------------------------------------------------------
+# explore
+# --------------------------------------------------------------------------
+@app.command(short_help="The stability map in the browser, under your fingers (extra: explore).")
+def explore(
+    port: Annotated[int, typer.Option("--port", min=0, max=65535, help="Port to serve on; 0 (default): a free one.")] = 0,
+    host: Annotated[str, typer.Option("--host", metavar="ADDRESS", help="Address to bind (default 127.0.0.1, this "
+                                      "machine only); another one serves the explorer to the network.")] = "127.0.0.1",
+    no_browser: Annotated[bool, typer.Option("--no-browser", help="Print the URL only; do not open a browser.")] = False,
+    view: Annotated[Optional[str], typer.Option("--view", metavar="QUERY", help="Start view as a link's query, e.g. "
+                                                "'x=length&y=mass_ratio&drag_weight=1'.")] = None,
+):
+    """Serve an interactive stability map (Bokeh) and open it in the browser; Ctrl-C stops it.
+
+    Needs the optional extra: pip install 'slingstab[explore]'. Prints the page's URL on stdout.
+    """
+    from . import explore_server
+
+    why = explore_server.missing_extra()
+    if why is not None:
+        raise InputError(why)
+    if view is not None:
+        from urllib.parse import parse_qsl
+
+        from . import explore as ex
+
+        ex.parse_query(dict(parse_qsl(view.lstrip("?"), keep_blank_values=True)))
+    if host != explore_server.LOOPBACK:
+        _say(f"warning: serving on {host}: anyone who can reach this address can use the explorer")
+    explore_server.serve(host, port, open_browser=not no_browser, query=(view or "").lstrip("?"))
+
+
 def _names(exc) -> set:
     """Class names along the MRO: click's exceptions are matched by name, whichever click typer vendors."""
     return {c.__name__ for c in type(exc).__mro__}

@@ -1,0 +1,322 @@
+"""`slingstab explore`: the view (links, config export, numbers) and the served page in a real browser.
+
+The view tests need no Bokeh.  The server and browser tests run when the ``explore`` extra is
+installed (Bokeh) and then need selenium (the test extra) and Debian's chromium and chromium-driver:
+with the extra present a missing browser fails the test instead of skipping it (the pinned CI run
+installs them).
+"""
+import csv
+import importlib.util
+import io
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import time
+from pathlib import Path
+from urllib.parse import parse_qsl
+
+import numpy as np
+import pytest
+
+from conftest import SCRIPT, assert_one_line, assert_refused
+from slingstab import analytic, explore, sweep
+from slingstab.charts import REGION_COLORS, REGION_NAMES
+from slingstab.errors import InputError
+from slingstab.vehicle import SLUG
+
+HAVE_EXTRA = importlib.util.find_spec("bokeh") is not None
+needs_extra = pytest.mark.skipif(not HAVE_EXTRA, reason="the explore extra (bokeh) is not installed")
+ISSUE_QUERY = ("x=length&y=mass_ratio&length=0.3:20&mass_ratio=0.05:3&drag_weight=1&ballistic_ratio=1"
+               "&thrust_lag=0.3&subsystem=longitudinal")
+
+
+def query(text):
+    return dict(parse_qsl(text, keep_blank_values=True))
+
+
+# ---------------------------------------------------------------------------------------- the view
+def test_issue_link_reads_and_writes_back():
+    view = explore.parse_query(query(ISSUE_QUERY))
+    assert (view.x.name, view.y.name, view.subsystem) == ("length", "mass_ratio", "longitudinal")
+    assert (view.x.start, view.x.stop, view.x.num) == (0.3, 20.0, 400)
+    assert view.fixed == {"drag_weight": 1.0, "ballistic_ratio": 1.0, "thrust_lag": 0.3}
+    assert explore.to_query(view) == ISSUE_QUERY
+    assert explore.parse_query(query(explore.to_query(view))) == view
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("drag_weight=abc", "drag_weight='abc': not a number"),
+    ("length=5:1", "START must be below STOP"),
+    ("mass_ratio=0.1:3:1", "NUM must be an integer from 2"),
+    ("x=mass_ratio", "x and y are both 'mass_ratio'"),
+    ("subsystem=vertical", "subsystem='vertical'"),
+    ("drag_wieght=1", "unknown key 'drag_wieght'"),
+    ("ballistic_ratio=-1", "ballistic_ratio must be > 0"),
+    ("mode=dimensional&helicopter_mass=620slug", "missing"),
+])
+def test_bad_links_are_one_line(text, fragment):
+    with pytest.raises(InputError) as exc:
+        explore.parse_query(query(text))
+    assert fragment in str(exc.value) and "\n" not in str(exc.value)
+
+
+def test_map_is_the_sweep_verdicts():
+    """The page's fill is the sweep's verdicts (here against the flat eig engine, another code path)."""
+    view = explore.parse_query(query(ISSUE_QUERY.replace("0.3:20", "0.3:20:60").replace("0.05:3", "0.05:3:50")))
+    data = explore.region_map(view)
+    L, M = np.meshgrid(data.x, data.y)
+    lon, _, _ = sweep.stability.verdicts(M, L, 1.0, 1.0, engine="eig", thrust_lag=0.3)
+    assert data.codes.shape == (50, 60)
+    assert np.array_equal(data.codes, np.where(lon & 4, 4, lon & 3))
+    assert {"static", "dynamic"} <= {k for k, (xs, _) in data.lines.items() if xs}
+
+
+def test_critical_curve_is_eq13_at_zero_lag():
+    """Along ℓ̂ the curve is ℓ̂c; at τ̂ = 0 and b = 1 the lateral one is Eq. (13) below m̂ = 1 and 0 above,
+    where every length is dynamically unstable (Eq. (16))."""
+    view = explore.parse_query(query("x=length&y=mass_ratio&length=0.3:50&mass_ratio=0.1:2.9&drag_weight=1"
+                                     "&subsystem=lateral"))
+    m, lc = explore.critical_curve(view, num=8)
+    below = m < 1
+    np.testing.assert_allclose(lc[below], analytic.critical_length(m[below], 1.0), rtol=1e-9)
+    assert below.sum() == 3 and np.all(lc[~below] == 0)
+
+
+def test_dimensional_point_is_the_papers_ch54():
+    view = explore.parse_query({"mode": "dimensional"})
+    m, ell, dw, b, tau = explore.point_parameters(view, 100.0, 1000.0)
+    assert m == pytest.approx(46.6 / 620) and dw == pytest.approx(1.54) and (b, tau) == (1.0, 0.0)
+    assert ell == pytest.approx(1000 * 0.3048 * 9.80665 / (100 * 1852 / 3600) ** 2)
+    assert m * SLUG == pytest.approx(46.6 / 620 * SLUG)
+
+
+def test_dimensional_map_boundary_is_the_critical_length_at_speed():
+    """Column 100 kt turns unstable at ℓc = 9806 ft (outputs/ch54-speed.csv, Eq. (18)), within a grid step."""
+    view = explore.parse_query({"mode": "dimensional", "speed": "50:150", "tether_length": "100:15000"})
+    view = explore.View(view.x, view.y, {}, "combined", explore.Vehicle(view.vehicle.spec, (50.0, 150.0),
+                                                                        (100.0, 15000.0), "ft", 201))
+    data = explore.region_map(view)
+    col = int(np.argmin(abs(data.x - 100.0)))
+    assert data.x[col] == pytest.approx(100.0)
+    first = data.y[np.argmax(data.codes[:, col] != 0)]
+    assert abs(first - 9806.1) <= data.y[1] - data.y[0]
+
+
+def test_exported_config_charts_the_same_verdicts(tmp_path):
+    """The YAML export, charted by `slingstab chart`, gives the page's verdict grid."""
+    view = explore.parse_query(query(ISSUE_QUERY.replace("0.3:20", "0.3:20:30").replace("0.05:3", "0.05:3:20")))
+    (tmp_path / "view.yaml").write_text(explore.to_config(view))
+    r = subprocess.run([SCRIPT, "chart", "view.yaml", "-o", "out", "-q"], cwd=tmp_path, capture_output=True,
+                       text=True)
+    assert r.returncode == 0, r.stderr
+    rows = sorted(csv.DictReader(open(tmp_path / "out" / "explore.csv")),
+                  key=lambda r: (float(r["mass_ratio"]), float(r["length"])))
+    charted = np.array([r["longitudinal"] for r in rows], dtype=object).reshape(20, 30)  # [m̂, ℓ̂] = [y, x]
+    page = np.array(REGION_NAMES, dtype=object)[explore.region_map(view).codes]
+    assert {"stable", "static", "dynamic"} <= set(charted.ravel())
+    assert np.array_equal(charted, page)
+
+
+def test_png_export_is_the_chart_png():
+    png = explore.render_png(explore.parse_query(query("length=0.3:20:40&mass_ratio=0.05:3:40")))
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000
+
+
+def test_refused_without_the_extra(tmp_path):
+    """With Bokeh unimportable (a shadowing package that raises ImportError), one line naming the extra."""
+    shadow = tmp_path / "bokeh"
+    shadow.mkdir()
+    (shadow / "__init__.py").write_text("raise ImportError('bokeh is not installed here')\n")
+    env = {**os.environ, "PYTHONPATH": str(tmp_path)}
+    r = subprocess.run([SCRIPT, "explore", "--no-browser"], capture_output=True, text=True, env=env, timeout=60)
+    assert_refused(r, "pip install 'slingstab[explore]'")
+
+
+# ---------------------------------------------------------------------------------------- the server
+class Server:
+    """``slingstab explore --no-browser`` in a subprocess; ``url`` is the line it printed."""
+
+    def __init__(self, *args):
+        self.proc = subprocess.Popen([SCRIPT, "explore", "--no-browser", *args], stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE, text=True)
+        self.url = self.proc.stdout.readline().strip()
+        self.port = int(self.url.rsplit(":", 1)[1].split("/")[0]) if self.url else None
+
+    def interrupt(self):
+        self.proc.send_signal(signal.SIGINT)
+        out, err = self.proc.communicate(timeout=30)
+        return self.proc.returncode, err
+
+    def stop(self):
+        if self.proc.poll() is None:
+            self.interrupt()
+
+
+def listening(port):
+    """Local addresses listening on ``port`` (from /proc/net/tcp and tcp6)."""
+    found = []
+    for name in ("tcp", "tcp6"):
+        path = Path("/proc/net") / name
+        if not path.exists():
+            continue
+        for line in path.read_text().splitlines()[1:]:
+            local, state = line.split()[1], line.split()[3]
+            addr, p = local.split(":")
+            if int(p, 16) == port and state == "0A":
+                found.append(addr)
+    return found
+
+
+@needs_extra
+def test_serves_on_loopback_and_ctrl_c_stops_it():
+    srv = Server()
+    try:
+        assert srv.url.startswith("http://127.0.0.1:") and srv.url.endswith("/"), srv.url
+        assert listening(srv.port) == ["0100007F"]  # 127.0.0.1 only, no other address
+    finally:
+        code, err = srv.interrupt()
+    assert code == 130
+    assert_one_line(err, "slingstab: interrupted")
+    with pytest.raises(OSError):
+        socket.create_connection(("127.0.0.1", srv.port), timeout=2)
+
+
+@needs_extra
+def test_another_host_warns_and_a_busy_port_is_refused():
+    srv = Server("--host", "localhost")
+    try:
+        assert "warning: serving on localhost" in srv.proc.stderr.readline()
+        busy = subprocess.run([SCRIPT, "explore", "--no-browser", "--port", str(srv.port)], capture_output=True,
+                              text=True, timeout=60)
+        assert_refused(busy, f"cannot serve on 127.0.0.1:{srv.port}")
+    finally:
+        srv.stop()
+
+
+# ---------------------------------------------------------------------------------------- the browser
+CHROMIUM, DRIVER = shutil.which("chromium"), shutil.which("chromedriver")
+RGB = {tuple(int(c[i:i + 2], 16) for i in (1, 3, 5)): name for c, name in zip(REGION_COLORS, REGION_NAMES)}
+N = 40  # points per axis in the browser tests: 10 px cells on the 400 px frame
+PAGE = ISSUE_QUERY.replace("0.3:20", f"0.3:20:{N}").replace("0.05:3", f"0.05:3:{N}")
+
+
+@pytest.fixture(scope="module")
+def server():
+    if not HAVE_EXTRA:
+        pytest.skip("the explore extra (bokeh) is not installed")
+    srv = Server()
+    yield srv
+    srv.stop()
+
+
+@pytest.fixture(scope="module")
+def browser():
+    if not HAVE_EXTRA:
+        pytest.skip("the explore extra (bokeh) is not installed")
+    assert CHROMIUM and DRIVER, "chromium and chromium-driver are needed with the explore extra (apt-get install)"
+    from selenium import webdriver
+    from selenium.webdriver.chrome.options import Options
+    from selenium.webdriver.chrome.service import Service
+
+    opts = Options()
+    for arg in ("--headless=new", "--no-sandbox", "--window-size=1700,1100", "--force-device-scale-factor=1"):
+        opts.add_argument(arg)
+    opts.binary_location = CHROMIUM
+    opts.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=Service(DRIVER), options=opts)
+    yield driver
+    driver.quit()
+
+
+def model(browser, name, attr):
+    return browser.execute_script(
+        f"const d = window.Bokeh && Bokeh.documents[0]; const m = d && d.get_model_by_name({name!r});"
+        f" return m ? m.{attr} : null;")
+
+
+def wait_for(predicate, timeout=20.0):
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.2)
+    raise AssertionError("the page did not get there in time")
+
+
+def page_verdicts(browser):
+    """Verdict names sampled at the centre of each of the N × N cells of the map ([y, x]; None on a line)."""
+    from PIL import Image
+
+    img = np.asarray(Image.open(io.BytesIO(browser.get_screenshot_as_png())).convert("RGB")).astype(int)
+    region = np.zeros(img.shape[:2], bool)
+    for rgb in RGB:
+        region |= np.all(img == rgb, axis=-1)
+    cols = np.nonzero(region.sum(axis=0) > 100)[0]
+    left = cols[0]
+    right = left + np.argmax(np.diff(np.append(cols, cols[-1] + 2)) > 1)  # the frame's first run of columns
+    rows = np.nonzero(region[:, left:right + 1].sum(axis=1) > 100)[0]
+    top, bottom = rows[0], rows[-1]
+    w, h = (right - left + 1) / N, (bottom - top + 1) / N
+    out = np.full((N, N), None, dtype=object)
+    for i in range(N):
+        for j in range(N):
+            px = img[int(bottom - (i + 0.5) * h), int(left + (j + 0.5) * w)]
+            out[i, j] = RGB.get(tuple(px))
+    return out
+
+
+def sweep_verdicts(tmp_path, drag_weight, subsystem="longitudinal"):
+    r = subprocess.run([SCRIPT, "sweep", "--length", f"0.3:20:{N}", "--mass-ratio", f"0.05:3:{N}", "--drag-weight",
+                        str(drag_weight), "-b", "1", "--thrust-lag", "0.3", "--output", "-"],
+                       capture_output=True, text=True, cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    rows = list(csv.DictReader(io.StringIO(r.stdout)))
+    return np.array([row[subsystem] for row in rows], dtype=object).reshape(N, N)  # m̂ outer: [y, x]
+
+
+def matches(page, want):
+    known = page != None  # noqa: E711  (cells under a boundary line are not compared)
+    return known.mean() > 0.9 and np.array_equal(page[known], want[known])
+
+
+@needs_extra
+def test_browser_map_slider_export_and_errors(server, browser, tmp_path):
+    """One page session: the map is the sweep; a slider redraws it; the export charts the same; no errors."""
+    browser.get(f"{server.url}?{PAGE}")
+    wait_for(lambda: model(browser, "yaml", "text"))
+    want = sweep_verdicts(tmp_path, 1)
+    assert {"stable", "static", "dynamic"} <= set(want.ravel())
+    wait_for(lambda: matches(page_verdicts(browser), want))
+
+    # the slider: D/W to 0.5 (position log10 0.5 on its log scale), as a drag would set it
+    browser.execute_script("Bokeh.documents[0].get_model_by_name('drag_weight').value = Math.log10(0.5);")
+    wait_for(lambda: "drag_weight: 0.5" in (model(browser, "yaml", "text") or ""))
+    moved = sweep_verdicts(tmp_path, 10 ** np.log10(0.5))
+    assert not np.array_equal(moved, want)
+    wait_for(lambda: matches(page_verdicts(browser), moved))
+    assert "drag_weight=0.5" in browser.current_url  # the address bar is the shareable link
+
+    # the export: the page's YAML, charted, is the page's verdict grid
+    (tmp_path / "view.yaml").write_text(model(browser, "yaml", "text"))
+    r = subprocess.run([SCRIPT, "chart", "view.yaml", "-o", "out", "-q"], cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    rows = list(csv.DictReader(open(tmp_path / "out" / "explore.csv")))
+    charted = np.array([row["longitudinal"] for row in rows], dtype=object).reshape(N, N)
+    assert matches(page_verdicts(browser), charted)
+
+    severe = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+    assert severe == []
+
+
+@needs_extra
+def test_browser_bad_link_shows_a_message_and_the_server_keeps_serving(server, browser):
+    browser.get(f"{server.url}?drag_weight=-3")
+    text = wait_for(lambda: model(browser, "message", "text"))
+    assert "drag_weight must be >= 0" in text and "Traceback" not in text
+    browser.get(f"{server.url}?{PAGE}")
+    wait_for(lambda: model(browser, "yaml", "text"))
+    assert model(browser, "message", "text") == ""
+    assert [e for e in browser.get_log("browser") if e["level"] == "SEVERE"] == []
