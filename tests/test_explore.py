@@ -15,7 +15,7 @@ import socket
 import subprocess
 import time
 from pathlib import Path
-from urllib.parse import parse_qsl
+from urllib.parse import parse_qsl, urlsplit
 
 import numpy as np
 import pytest
@@ -142,7 +142,7 @@ class Server:
         self.proc = subprocess.Popen([SCRIPT, "explore", "--no-browser", *args], stdout=subprocess.PIPE,
                                      stderr=subprocess.PIPE, text=True)
         self.url = self.proc.stdout.readline().strip()
-        self.port = int(self.url.rsplit(":", 1)[1].split("/")[0]) if self.url else None
+        self.port = urlsplit(self.url).port if self.url else None
 
     def interrupt(self):
         self.proc.send_signal(signal.SIGINT)
@@ -171,9 +171,10 @@ def listening(port):
 
 @needs_extra
 def test_serves_on_loopback_and_ctrl_c_stops_it():
-    srv = Server()
+    """The README's `slingstab explore --view QUERY --no-browser`: the link printed, loopback only."""
+    srv = Server("--view", ISSUE_QUERY)
     try:
-        assert srv.url.startswith("http://127.0.0.1:") and srv.url.endswith("/"), srv.url
+        assert srv.url == f"http://127.0.0.1:{srv.port}/?{ISSUE_QUERY}", srv.url
         assert listening(srv.port) == ["0100007F"]  # 127.0.0.1 only, no other address
     finally:
         code, err = srv.interrupt()

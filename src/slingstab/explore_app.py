@@ -136,7 +136,7 @@ class Explorer:
         self.share = Div(text="", name="share")
         self.share.js_on_change("text", CustomJS(code="const a = this.text.match(/href=\"([^\"]*)\"/); "
                                                        "if (a) window.history.replaceState(null, '', a[1]);"))
-        self.modes = PreText(text="click the map for the modes there", name="modes", width=720, height=330)
+        self.modes = PreText(text="click the map for the modes there", name="modes", width=900)
         self.simulate = Button(label="Simulate the nonlinear model here", name="simulate", disabled=True)
         self.simulate.on_click(self.run_simulation)
         self.history_plot = figure(width=720, height=260, x_axis_label="t [v/g]", y_axis_label="deviation [deg]",
@@ -244,8 +244,9 @@ class Explorer:
         p.add_tools(HoverTool(renderers=[img], tooltips=[(xlabel, "$x{0.000g}"), (ylabel, "$y{0.000g}"),
                                                          ("verdict", "@image{custom}")],
                               formatters={"@image": names}))
-        items = [LegendItem(label=name, renderers=[p.quad(left=[], right=[], top=[], bottom=[], fill_color=color,
-                                                          line_color="#666666")])
+        # a legend draws a glyph only when its renderer has data: one zero-area quad in the corner each
+        items = [LegendItem(label=name, renderers=[p.quad(left=[x0], right=[x0], top=[y0], bottom=[y0],
+                                                          fill_color=color, line_color="#666666")])
                  for name, color in zip(REGION_NAMES[:4], REGION_COLORS[:4])]
         for kind, (color, width, label) in LINE_STYLE.items():
             items.append(LegendItem(label=label, renderers=[p.multi_line("xs", "ys", source=self.lines[kind],
