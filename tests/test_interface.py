@@ -190,7 +190,8 @@ def test_no_arguments_prints_the_usual_help_and_command_list():
     assert r.stderr == ""
     commands = r.stdout.split("Commands:")[1].split("\n\n")[0].strip().splitlines()
     names = [line.split()[0] for line in commands]
-    assert names == ["modes", "critical-length", "validate", "chart", "sweep", "simulate", "schema", "example"]
+    assert names == ["modes", "critical-length", "validate", "chart", "sweep", "simulate", "schema", "example",
+                     "explore"]
     assert all(not line.rstrip().endswith(("...", "Eqs.")) for line in commands)  # one full line each
     assert "Exit codes: 0" in r.stdout
 

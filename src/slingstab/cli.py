@@ -1046,7 +1046,7 @@ def example(
 # --------------------------------------------------------------------------
 # explore
 # --------------------------------------------------------------------------
-@app.command(short_help="The stability map in the browser, under your fingers (extra: explore).")
+@app.command(short_help="The stability map in the browser (extra: explore).")
 def explore(
     port: Annotated[int, typer.Option("--port", min=0, max=65535, help="Port to serve on; 0 (default): a free one.")] = 0,
     host: Annotated[str, typer.Option("--host", metavar="ADDRESS", help="Address to bind (default 127.0.0.1, this "
