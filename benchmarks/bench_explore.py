@@ -6,9 +6,11 @@
 
 A page session (:class:`slingstab.explore_app.Explorer` on a Bokeh document, in this process) is
 built from the issue's link (τ̂ = 0.3, the lagged engine) and its D/W slider is moved back and
-forth.  ``update_ms`` is the median server time of one move: the widgets read, the map recomputed
-(verdicts on 400 × 400 points, boundary fields on 100 × 100, zero contours) and the models
-updated, which is what Bokeh then sends.  The critical-length curve, solved after the map
+forth.  ``update_ms`` is the median server time (wall clock) of one move: the widgets read, the
+map recomputed (verdicts on 400 × 400 points, boundary fields on 80 × 80, zero contours) and the
+models updated, which is what Bokeh then sends; ``update_cpu_ms`` is its CPU time, the figure to
+read on a busy machine (``load_average`` says how busy it was: the wall clock is that much longer
+when other processes share the cores).  The critical-length curve, solved after the map
 (``curve_ms``), does not delay it.  ``rss_growth_mb`` is the resident memory after the last move
 minus after the first tenth of them (flat: a few MB at most).  Needs the explore extra.
 """
@@ -48,15 +50,16 @@ def run(updates: int) -> dict:
     page = Explorer(Document(), dict(ISSUE_QUERY), schedule=deferred.append)
     slider = page.sliders["drag_weight"]
     positions = [slider.start + (slider.end - slider.start) * (0.2 + 0.6 * (i % 50) / 49) for i in range(updates)]
-    times, curve_times, early = [], [], None
+    times, cpu, curve_times, early = [], [], [], None
     for i, pos in enumerate(positions):
         deferred.clear()
         slider.value = pos  # as the browser sets it: the on_change callback asks for a redraw
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         for job in list(deferred):  # the redraw (it asks for the curve, run next)
             if job.__self__ is page.redraw_later:
                 job()
         times.append(time.perf_counter() - t0)
+        cpu.append(time.process_time() - c0)
         if i % 50 == 0:
             t1 = time.perf_counter()
             page.draw_curve()
@@ -70,6 +73,9 @@ def run(updates: int) -> dict:
         "updates": updates,
         "update_ms": round(1e3 * statistics.median(times[1:] or times), 2),
         "update_ms_p90": round(1e3 * sorted(times)[int(0.9 * (len(times) - 1))], 2),
+        "update_cpu_ms": round(1e3 * statistics.median(cpu[1:] or cpu), 2),
+        "load_average": round(os.getloadavg()[0], 2),
+        "cpu_count": os.cpu_count(),
         "curve_ms": round(1e3 * statistics.median(curve_times), 1),
         "rss_mb": round(rss_mb(), 1),
         "rss_growth_mb": round(rss_mb() - early, 1),

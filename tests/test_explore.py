@@ -134,6 +134,79 @@ def test_refused_without_the_extra(tmp_path):
     assert_refused(r, "pip install 'slingstab[explore]'")
 
 
+# ---------------------------------------------------------------------------------------- the page, in process
+def page(args=None):
+    """An :class:`Explorer` on a fresh document whose deferred work runs at once."""
+    from bokeh.document import Document
+
+    from slingstab.explore_app import Explorer
+
+    return Explorer(Document(), dict(args or {}), schedule=lambda job: job())
+
+
+@needs_extra
+def test_latest_request_wins():
+    from slingstab.explore_app import Latest
+
+    queued, runs = [], []
+    latest = Latest(queued.append, lambda: runs.append(len(runs)))
+    for _ in range(5):
+        latest.request()  # a drag's five moves before the server gets to them
+    assert len(queued) == 1
+    queued.pop()()
+    assert runs == [0]
+    latest.request()
+    assert len(queued) == 1
+
+
+@needs_extra
+def test_click_shows_the_modes_table_of_slingstab_modes_and_simulates():
+    from bokeh.events import ButtonClick, MouseMove, Tap
+
+    p = page()
+    p.doc.callbacks.trigger_event(Tap(p.plot, x=5.0, y=0.8))
+    r = subprocess.run([SCRIPT, "modes", "--mass-ratio", "0.8", "--length", "5", "--drag-weight", "1", "-b", "1"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    tables = p.modes.text.split("\n\n")[1:3]
+    assert tables[0].startswith("Longitudinal (") and tables[1].startswith("Lateral (")
+    assert all(t in r.stdout for t in tables)
+    assert "vehicle: static" in p.modes.text and "UNSTABLE (static)" in r.stdout
+    p.doc.callbacks.trigger_event(MouseMove(p.plot, x=5.0, y=0.8))
+    assert "<b>static</b>" in p.readout.text and "dominant eigenvalue λ = +0.4485 + 0i" in p.readout.text
+    assert not p.simulate.disabled
+    p.doc.callbacks.trigger_event(ButtonClick(p.simulate))
+    assert len(p.history.data["t"]) > 100 and len(p.history.data["theta"]) == len(p.history.data["t"])
+    title = p.history_plot.title.text  # δθ excites the longitudinal divergence: measured at its linear rate
+    lon, _ = sweep.stability.modes(0.8, 5.0, 1.0, 1.0)
+    linear = max(md.eigenvalue.real for md in lon.modes if not md.structural)
+    measured = float(title.split("measured rate ")[1].split(",")[0])
+    assert f"linear {linear:+.4g} [g/v] (longitudinal)" in title and measured == pytest.approx(linear, rel=0.02)
+
+
+@needs_extra
+def test_page_switches_axes_scales_and_mode_and_reports_typing_errors():
+    p = page({"x": "length", "y": "mass_ratio"})
+    p.x_range.value = "0.3:20:log"
+    assert type(p.plot.x_scale).__name__ == "LogScale" and "spacing: log" in p.yaml.text
+    kept = p.yaml.text
+    p.y_range.value = "3:0.05"
+    assert p.message.text == "error: mass_ratio='3:0.05': START must be below STOP (both finite)"
+    assert p.yaml.text == kept  # the last good view stays
+    p.y_range.value = "0.05:3"
+    assert p.message.text == ""
+    p.x.value = "drag_weight"
+    p.x_range.value = "0.01:10:log"
+    assert p.sliders["length"].visible and not p.sliders["drag_weight"].visible
+    assert "x: drag_weight" in p.yaml.text and p.curve.data["x"] == []  # no ℓ̂ axis, no ℓ̂c curve
+    p.mode.value = "dimensional"
+    assert "kind: critical-length-speed" in p.yaml.text and p.plot.xaxis[0].axis_label == "airspeed [kt]"
+    assert p.source.data["image"][0].shape == (400, 400)
+    p.vehicle_inputs["preset"].value = ""
+    p.vehicle_inputs["helicopter_mass"].value = "9000kg"
+    assert p.message.text.startswith("error: load_mass: missing")
+
+
 # ---------------------------------------------------------------------------------------- the server
 class Server:
     """``slingstab explore --no-browser`` in a subprocess; ``url`` is the line it printed."""
@@ -237,6 +310,25 @@ def model(browser, name, attr):
         f" return m ? m.{attr} : null;")
 
 
+FIND_HANDLE = """
+const m = Bokeh.documents[0].get_model_by_name(arguments[0]);
+function find(v) { if (v.model === m) return v; for (const c of (v.child_views ?? [])) { const f = find(c); if (f) return f; }
+                   return null; }
+for (const root of Object.values(Bokeh.index)) { const f = find(root); if (f) return f.shadow_el.querySelector('.noUi-handle'); }
+return null;
+"""
+
+
+def drag_slider(browser, name, dx):
+    """Drag the handle of slider ``name`` by ``dx`` pixels, as a hand would; returns its new position."""
+    from selenium.webdriver.common.action_chains import ActionChains
+
+    before = model(browser, name, "value")
+    handle = browser.execute_script(FIND_HANDLE, name)
+    ActionChains(browser).drag_and_drop_by_offset(handle, dx, 0).perform()
+    return wait_for(lambda: (v := model(browser, name, "value")) != before and v)
+
+
 def wait_for(predicate, timeout=20.0):
     end = time.monotonic() + timeout
     while time.monotonic() < end:
@@ -292,13 +384,15 @@ def test_browser_map_slider_export_and_errors(server, browser, tmp_path):
     assert {"stable", "static", "dynamic"} <= set(want.ravel())
     wait_for(lambda: matches(page_verdicts(browser), want))
 
-    # the slider: D/W to 0.5 (position log10 0.5 on its log scale), as a drag would set it
-    browser.execute_script("Bokeh.documents[0].get_model_by_name('drag_weight').value = Math.log10(0.5);")
-    wait_for(lambda: "drag_weight: 0.5" in (model(browser, "yaml", "text") or ""))
-    moved = sweep_verdicts(tmp_path, 10 ** np.log10(0.5))
+    # the slider: dragged left, to a smaller D/W (its position is log10 D/W)
+    drag_weight = 10.0 ** drag_slider(browser, "drag_weight", -60)
+    assert 0.05 < drag_weight < 0.9
+    wait_for(lambda: f"drag_weight: {drag_weight!r}" in (model(browser, "yaml", "text") or ""))
+    moved = sweep_verdicts(tmp_path, repr(drag_weight))
     assert not np.array_equal(moved, want)
     wait_for(lambda: matches(page_verdicts(browser), moved))
-    assert "drag_weight=0.5" in browser.current_url  # the address bar is the shareable link
+    shared = query(urlsplit(browser.current_url).query)  # the address bar is the shareable link
+    assert float(shared["drag_weight"]) == drag_weight and shared["x"] == "length"
 
     # the export: the page's YAML, charted, is the page's verdict grid
     (tmp_path / "view.yaml").write_text(model(browser, "yaml", "text"))

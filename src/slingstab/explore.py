@@ -28,7 +28,7 @@ SUBSYSTEMS = ("combined", "longitudinal", "lateral")
 DEFAULT_POINTS = 400
 #: Points per axis of the coarser grid whose continuous fields give the boundary lines (interpolated
 #: zero contours: smooth at a fraction of the cost of the fields on the full map).
-BOUNDARY_POINTS = 100
+BOUNDARY_POINTS = 80
 #: Values of the other axis at which the critical-length curve is solved (root-finding each).
 CURVE_POINTS = 24
 MAX_POINTS = 1000
@@ -50,6 +50,12 @@ DEFAULT_TETHER = {"ft": (100.0, 15000.0), "m": (30.0, 4500.0)}
 VEHICLE_KEYS = ("preset", "helicopter_mass", "load_mass", "load_drag_area", "helicopter_drag_area")
 
 
+def number_text(x: float) -> str:
+    """The shortest text that reads back as exactly ``x`` (``1`` for 1.0, ``0.3`` for 0.3)."""
+    short = f"{x:g}"
+    return short if float(short) == x else repr(float(x))
+
+
 @dataclass(frozen=True)
 class Axis:
     """One map axis: ``num`` points from ``start`` to ``stop`` [-], linear or log."""
@@ -68,7 +74,8 @@ class Axis:
 
     def text(self) -> str:
         """``START:STOP[:NUM][:log]``, the query's spelling."""
-        out = f"{self.start:g}:{self.stop:g}" + ("" if self.num == DEFAULT_POINTS else f":{self.num}")
+        out = f"{number_text(self.start)}:{number_text(self.stop)}" + (
+            "" if self.num == DEFAULT_POINTS else f":{self.num}")
         return out + (":log" if self.spacing == "log" else "")
 
 
@@ -227,7 +234,8 @@ def build_vehicle(vehicle: Vehicle):
         return config.VehicleSpec(**vehicle.spec).build()
     except ValidationError as exc:
         err = exc.errors()[0]
-        where = ".".join(str(p) for p in err["loc"]) or "vehicle"
+        loc = tuple(err["loc"]) + tuple((err.get("ctx") or {}).get("loc", ()))  # a located error names its field
+        where = ".".join(str(p) for p in loc) or "vehicle"
         raise InputError(f"{where}: {err['msg']}") from None
 
 
@@ -237,12 +245,12 @@ def to_query(view: View) -> str:
 
     if view.vehicle is not None:
         v = view.vehicle
-        items = {"mode": "dimensional", **v.spec, "speed": f"{v.speed[0]:g}:{v.speed[1]:g}",
-                 "tether_length": f"{v.tether[0]:g}:{v.tether[1]:g}", "tether_unit": v.length_unit,
+        items = {"mode": "dimensional", **v.spec, "speed": ":".join(map(number_text, v.speed)),
+                 "tether_length": ":".join(map(number_text, v.tether)), "tether_unit": v.length_unit,
                  "subsystem": view.subsystem}
         return urlencode(items, safe=":^")
     items = {"x": view.x.name, "y": view.y.name, view.x.name: view.x.text(), view.y.name: view.y.text()}
-    items.update({k: f"{v:g}" for k, v in view.fixed.items()})
+    items.update({k: number_text(v) for k, v in view.fixed.items()})
     items["subsystem"] = view.subsystem
     return urlencode(items, safe=":")
 

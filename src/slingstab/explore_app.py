@@ -322,6 +322,9 @@ class Explorer:
         top = float(max(np.abs(theta).max(), np.abs(lam).max(), 1e-9))
         self.history_plot.x_range.update(start=0.0, end=float(res.time[-1]))
         self.history_plot.y_range.update(start=-1.05 * top, end=1.05 * top)
+        self.history_plot.title.text = (f"nonlinear run at m̂ = {p[0]:.4g}, ℓ̂ = {p[1]:.4g} (δθ = 0.001 rad): measured "
+                                        f"rate {res.measured_rate:+.4g}, linear {res.predicted_eigenvalue.real:+.4g} "
+                                        f"[g/v] ({res.dominant})")
 
     def export_png(self):
         """Send the PNG ``slingstab chart`` draws from the exported config (a download in the browser)."""
