@@ -85,9 +85,9 @@ def run(updates: int) -> dict:
 
 
 def page_engine() -> bool:
-    from slingstab import explore
+    from slingstab import kernels
 
-    return explore.have_numba()
+    return kernels.available()
 
 
 def main(argv=None):

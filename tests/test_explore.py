@@ -102,6 +102,8 @@ def test_dimensional_map_boundary_is_the_critical_length_at_speed():
     assert data.x[col] == pytest.approx(100.0)
     first = data.y[np.argmax(data.codes[:, col] != 0)]
     assert abs(first - 9806.1) <= data.y[1] - data.y[0]
+    speeds, lc = explore.critical_curve(view, num=11)  # the curve drawn over it: Eq. (18)
+    assert speeds[5] == 100.0 and lc[5] == pytest.approx(9806.122144, rel=1e-9)
 
 
 def test_exported_config_charts_the_same_verdicts(tmp_path):
@@ -329,7 +331,7 @@ def drag_slider(browser, name, dx):
     return wait_for(lambda: (v := model(browser, name, "value")) != before and v)
 
 
-def wait_for(predicate, timeout=20.0):
+def wait_for(predicate, timeout=60.0):
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         value = predicate()

@@ -279,12 +279,6 @@ class RegionMap:
     lines: dict
 
 
-def have_numba() -> bool:
-    import importlib.util
-
-    return importlib.util.find_spec("numba") is not None
-
-
 def _sweep_args(view: View, num=None):
     """sweep_response's five arguments for the view (τ̂ None when it is 0 and not an axis)."""
     axes = {view.x.name: view.x.values(num), view.y.name: view.y.values(num)}
@@ -304,7 +298,11 @@ def _plane(result, view, arr):
 def _verdict_engine(args) -> str:
     """The compiled kernel for lagged maps when numba is installed (20× the numpy lag path), else hurwitz."""
     lagged = args[4] is not None and np.any(np.asarray(args[4]) != 0)
-    return "compiled" if lagged and have_numba() else "hurwitz"
+    if not lagged:
+        return "hurwitz"  # τ̂ = 0: the numpy tensor grid is as quick, and numba's import is not paid
+    from . import kernels
+
+    return "compiled" if kernels.available() else "hurwitz"
 
 
 def region_map(view: View) -> RegionMap:
@@ -408,11 +406,14 @@ def critical_curve(view: View, num: int = CURVE_POINTS):
     """ℓ̂c along the view's other axis when one axis is ℓ̂ (else None): (other values, ℓ̂c) [-].
 
     ℓ̂c of :func:`slingstab.critical.critical_lengths` (the subsystem's, or the governing one for
-    "combined"); NaN where it is not finite or the point has no critical length (D/W = 0).
+    "combined"); NaN where it is not finite or the point has no critical length (D/W = 0).  In
+    dimensional mode: (airspeed [kt], ℓc of Eq. (18) [ft or m]).
     """
     from . import critical
 
-    if view.vehicle is not None or "length" not in (view.x.name, view.y.name):
+    if view.vehicle is not None:
+        return _dimensional_curve(view, num)
+    if "length" not in (view.x.name, view.y.name):
         return None
     other = view.y if view.x.name == "length" else view.x
     values = other.values(num)
@@ -426,6 +427,18 @@ def critical_curve(view: View, num: int = CURVE_POINTS):
             s for s in res.subsystems if s.subsystem == view.subsystem)
         out[i] = sub.critical_length if math.isfinite(sub.critical_length) else np.nan
     return values, out
+
+
+def _dimensional_curve(view, num):
+    """Eq. (18) ℓc against airspeed (as the exported critical-length-speed chart), in the view's length unit."""
+    from . import sweep
+    from .vehicle import KNOT
+
+    speeds = np.linspace(*view.vehicle.speed, num)
+    curves = sweep.critical_length_vs_speed(build_vehicle(view.vehicle), speeds * KNOT)
+    lc = {"lateral": curves.lateral, "longitudinal": curves.longitudinal,
+          "combined": np.minimum(curves.lateral, curves.longitudinal)}[view.subsystem]
+    return speeds, lc / _length_metre(view.vehicle.length_unit)
 
 
 def to_config(view: View, name: str = "explore") -> str:

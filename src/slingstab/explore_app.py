@@ -199,7 +199,7 @@ class Explorer:
         try:
             view = self.read_view()
             data = explore.region_map(view)
-        except InputError as exc:
+        except (InputError, ValueError) as exc:  # what was typed cannot be drawn: say so, keep the last view
             self.message.text = f"error: {exc}"
             return
         self.message.text = "" if self.message.text.startswith("error: ") else self.message.text
@@ -269,7 +269,7 @@ class Explorer:
             return
         if found is not None:
             other, lc = found
-            ok = np.isfinite(lc)
+            ok = np.isfinite(lc) & (lc > 0)  # 0: unstable at every length, no curve to draw
             xs, ys = (lc[ok], other[ok]) if view.x.name == "length" else (other[ok], lc[ok])
             self.curve.data = dict(x=xs.tolist(), y=ys.tolist())
 
