@@ -5,6 +5,7 @@ installed (Bokeh) and then need selenium (the test extra) and Debian's chromium 
 with the extra present a missing browser fails the test instead of skipping it (the pinned CI run
 installs them).
 """
+import base64
 import csv
 import importlib.util
 import io
@@ -321,6 +322,12 @@ return null;
 """
 
 
+def click_button(browser, name):
+    """Click button ``name`` through its view (what a mouse click on it runs)."""
+    assert browser.execute_script(FIND_HANDLE.replace("f.shadow_el.querySelector('.noUi-handle')", "(f.click(), true)"),
+                                  name)
+
+
 def drag_slider(browser, name, dx):
     """Drag the handle of slider ``name`` by ``dx`` pixels, as a hand would; returns its new position."""
     from selenium.webdriver.common.action_chains import ActionChains
@@ -396,13 +403,22 @@ def test_browser_map_slider_export_and_errors(server, browser, tmp_path):
     shared = query(urlsplit(browser.current_url).query)  # the address bar is the shareable link
     assert float(shared["drag_weight"]) == drag_weight and shared["x"] == "length"
 
-    # the export: the page's YAML, charted, is the page's verdict grid
-    (tmp_path / "view.yaml").write_text(model(browser, "yaml", "text"))
-    r = subprocess.run([SCRIPT, "chart", "view.yaml", "-o", "out", "-q"], cwd=tmp_path, capture_output=True, text=True)
+    # the export: the downloaded YAML, charted, is the page's verdict grid; the PNG is the chart's
+    downloads = tmp_path / "downloads"
+    downloads.mkdir()
+    browser.execute_cdp_cmd("Browser.setDownloadBehavior", {"behavior": "allow", "downloadPath": str(downloads)})
+    click_button(browser, "export_yaml")
+    yaml_file = wait_for(lambda: next(downloads.glob("explore*.yaml"), None))
+    r = subprocess.run([SCRIPT, "chart", str(yaml_file), "-o", "out", "-q"], cwd=tmp_path, capture_output=True,
+                       text=True)
     assert r.returncode == 0, r.stderr
     rows = list(csv.DictReader(open(tmp_path / "out" / "explore.csv")))
     charted = np.array([row["longitudinal"] for row in rows], dtype=object).reshape(N, N)
     assert matches(page_verdicts(browser), charted)
+    click_button(browser, "export_png")
+    link = wait_for(lambda: model(browser, "png_link", "text"))  # what "save explore.png" saves
+    png = base64.b64decode(link.split("base64,")[1].split('"')[0])
+    assert png == (tmp_path / "out" / "explore.png").read_bytes()
 
     severe = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
     assert severe == []

@@ -87,7 +87,6 @@ class Explorer:
         self.lines = {k: ColumnDataSource(data=dict(xs=[], ys=[])) for k in LINE_STYLE}
         self.curve = ColumnDataSource(data=dict(x=[], y=[]), name="curve_source")
         self.history = ColumnDataSource(data=dict(t=[], theta=[], lam=[]), name="history_source")
-        self.png = ColumnDataSource(data=dict(b64=[]), name="png_source")
         self._widgets()
         self.plot = self._map_figure()
         self.layout = row(self.controls, column(self.message, self.plot_holder, self.readout, self.share),
@@ -127,10 +126,13 @@ class Explorer:
         self.yaml_button = Button(label="Export YAML config", name="export_yaml")
         self.png_button = Button(label="Export PNG (as slingstab chart)", name="export_png")
         self.png_button.on_click(self.export_png)
+        # a link, not a scripted download: a browser lets a page start one download by itself, not two
+        self.png_link = Div(text="", name="png_link")
         self.nondim_box = column(self.x, self.x_range, self.y, self.y_range, *self.sliders.values())
         self.dim_box = column(*self.vehicle_inputs.values(), self.speed, self.tether, self.tether_unit)
         self.controls = column(Div(text="<b>slingstab explore</b>"), self.mode, self.subsystem, self.nondim_box,
-                               self.dim_box, self.yaml_button, self.png_button, width=300)
+                               self.dim_box, self.yaml_button, self.png_button, self.png_link,
+                               width=300)
         self.plot_holder = column()
         self.readout = Div(text="move the mouse over the map", name="readout", width=FRAME + 200)
         self.share = Div(text="", name="share")
@@ -147,10 +149,6 @@ class Explorer:
         self.yaml = PreText(text="", name="yaml", width=720)
         self.yaml_button.js_on_click(CustomJS(args=dict(pre=self.yaml), code="const data = pre.text, "
                                               "mime = 'text/yaml', name = 'explore.yaml';" + DOWNLOAD_JS))
-        self.png.js_on_change("data", CustomJS(code="const b = atob(this.data.b64[0]); const data = new Uint8Array("
-                                               "b.length); for (let i = 0; i < b.length; i++) data[i] = "
-                                               "b.charCodeAt(i); const mime = 'image/png', name = 'explore.png';"
-                                               + DOWNLOAD_JS))
 
     def _slider(self, name, value):
         lo, hi, scale = explore.SLIDERS[name]
@@ -207,6 +205,7 @@ class Explorer:
         self._show(view, data)
         self.share.text = f'<a href="?{explore.to_query(view)}" id="share-link">link to this view</a>'
         self.yaml.text = explore.to_config(view)
+        self.png_link.text = ""  # a PNG of the previous view is gone with it
         self.curve.data = dict(x=[], y=[])
         self.curve_later.request()
 
@@ -327,8 +326,10 @@ class Explorer:
                                         f"[g/v] ({res.dominant})")
 
     def export_png(self):
-        """Send the PNG ``slingstab chart`` draws from the exported config (a download in the browser)."""
-        self.png.data = dict(b64=[base64.b64encode(explore.render_png(self.view)).decode("ascii")])
+        """Offer the PNG ``slingstab chart`` draws from the exported config, as a download link."""
+        b64 = base64.b64encode(explore.render_png(self.view)).decode("ascii")
+        self.png_link.text = (f'<a href="data:image/png;base64,{b64}" download="explore.png">save explore.png</a> '
+                              f"(the chart of this view)")
 
 
 def _extent(values, spacing):
