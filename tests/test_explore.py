@@ -25,7 +25,6 @@ from conftest import SCRIPT, assert_one_line, assert_refused
 from slingstab import analytic, explore, sweep
 from slingstab.charts import REGION_COLORS, REGION_NAMES
 from slingstab.errors import InputError
-from slingstab.vehicle import SLUG
 
 HAVE_EXTRA = importlib.util.find_spec("bokeh") is not None
 needs_extra = pytest.mark.skipif(not HAVE_EXTRA, reason="the explore extra (bokeh) is not installed")
@@ -89,8 +88,7 @@ def test_dimensional_point_is_the_papers_ch54():
     view = explore.parse_query({"mode": "dimensional"})
     m, ell, dw, b, tau = explore.point_parameters(view, 100.0, 1000.0)
     assert m == pytest.approx(46.6 / 620) and dw == pytest.approx(1.54) and (b, tau) == (1.0, 0.0)
-    assert ell == pytest.approx(1000 * 0.3048 * 9.80665 / (100 * 1852 / 3600) ** 2)
-    assert m * SLUG == pytest.approx(46.6 / 620 * SLUG)
+    assert ell == pytest.approx(1000 * 0.3048 * 9.80665 / (100 * 1852 / 3600) ** 2)  # ℓ̂ = ℓ g / v²
 
 
 def test_dimensional_map_boundary_is_the_critical_length_at_speed():
@@ -261,6 +259,14 @@ def test_serves_on_loopback_and_ctrl_c_stops_it():
 
 
 @needs_extra
+def test_sigterm_stops_it_too():
+    srv = Server()
+    srv.proc.send_signal(signal.SIGTERM)
+    out, err = srv.proc.communicate(timeout=30)
+    assert srv.proc.returncode == 128 + signal.SIGTERM and err == "slingstab: interrupted by SIGTERM\n"
+
+
+@needs_extra
 def test_another_host_warns_and_a_busy_port_is_refused():
     srv = Server("--host", "localhost")
     try:
@@ -285,7 +291,8 @@ def server():
         pytest.skip("the explore extra (bokeh) is not installed")
     srv = Server()
     yield srv
-    srv.stop()
+    code, err = srv.interrupt()  # after the browser's sessions
+    assert code == 130 and err == "slingstab: interrupted\n"
 
 
 @pytest.fixture(scope="module")

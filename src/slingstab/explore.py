@@ -471,8 +471,6 @@ def to_config(view: View, name: str = "explore") -> str:
 
 def render_png(view: View) -> bytes:
     """The PNG ``slingstab chart`` draws from :func:`to_config` (the same pipeline, in memory)."""
-    import io
-
     from . import charts, config, pipeline
 
     chart = config.validate(config.parse_yaml(to_config(view), "explore.yaml")).charts[0]

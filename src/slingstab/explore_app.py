@@ -144,8 +144,9 @@ class Explorer:
         self.history_plot = figure(width=720, height=260, x_axis_label="t [v/g]", y_axis_label="deviation [deg]",
                                    title="nonlinear time history (perturbation δθ = 0.001 rad)", name="history",
                                    x_range=Range1d(0, 1), y_range=Range1d(-1, 1))
-        self.history_plot.line("t", "theta", source=self.history, legend_label="tether angle θ − θe", color="#08519c")
-        self.history_plot.line("t", "lam", source=self.history, legend_label="lateral angle λ", color="#d62728")
+        self.history_plot.line("t", "theta", source=self.history, legend_label="tether angle θ − θe",
+                               color=DYNAMIC_COLOR)
+        self.history_plot.line("t", "lam", source=self.history, legend_label="lateral angle λ", color=ANALYTIC_COLOR)
         self.yaml = PreText(text="", name="yaml", width=720)
         self.yaml_button.js_on_click(CustomJS(args=dict(pre=self.yaml), code="const data = pre.text, "
                                               "mime = 'text/yaml', name = 'explore.yaml';" + DOWNLOAD_JS))

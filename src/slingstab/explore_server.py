@@ -57,15 +57,41 @@ def start(host: str = LOOPBACK, port: int = 0):
 
 
 def serve(host: str = LOOPBACK, port: int = 0, open_browser: bool = True, query: str = "") -> None:
-    """Serve until interrupted (Ctrl-C: the signal's exception leaves here after the server stopped)."""
+    """Serve until a signal (Ctrl-C, SIGTERM, SIGHUP); then stop the server and raise
+    :class:`~slingstab.errors.Interrupted`, which the CLI reports in one line (exit 130 for Ctrl-C).
+
+    The signals are taken by the event loop while it serves: raised inside a callback, the CLI's
+    exception would be caught and logged by asyncio, and the server would go on.
+    """
+    import signal
+
+    from . import errors
+
     server, url = start(host, port)
+    loop = server.io_loop.asyncio_loop
+    caught = []
+
+    def stop(signum):
+        if caught:  # a second signal while stopping: leave now
+            raise errors.Interrupted(signum)
+        caught.append(signum)
+        server.io_loop.stop()
+
+    previous = {s: signal.getsignal(s) for s in errors.SIGNALS if signal.getsignal(s) is not signal.SIG_IGN}
     try:
-        print(url + (f"?{query}" if query else ""), flush=True)
+        for s in previous:
+            loop.add_signal_handler(s, stop, s)
+        link = url + (f"?{query}" if query else "")
+        print(link, flush=True)
         if open_browser:
             import webbrowser
 
-            server.io_loop.add_callback(webbrowser.open, url + (f"?{query}" if query else ""))
+            server.io_loop.add_callback(webbrowser.open, link)
         server.io_loop.start()
     finally:
         server.stop()
-        server.io_loop.stop()
+        for s, handler in previous.items():
+            loop.remove_signal_handler(s)
+            signal.signal(s, handler)
+    if caught:
+        raise errors.Interrupted(caught[0])
