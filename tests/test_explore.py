@@ -188,7 +188,8 @@ def test_click_shows_the_modes_table_of_slingstab_modes_and_simulates():
 @needs_extra
 def test_page_switches_axes_scales_and_mode_and_reports_typing_errors():
     p = page({"x": "length", "y": "mass_ratio"})
-    p.x_range.value = "0.3:20:log"
+    p.x_scale.value = "log"
+    assert p.x_range.value == "0.3:20:log"
     assert type(p.plot.x_scale).__name__ == "LogScale" and "spacing: log" in p.yaml.text
     kept = p.yaml.text
     p.y_range.value = "3:0.05"
@@ -196,8 +197,8 @@ def test_page_switches_axes_scales_and_mode_and_reports_typing_errors():
     assert p.yaml.text == kept  # the last good view stays
     p.y_range.value = "0.05:3"
     assert p.message.text == ""
-    p.x.value = "drag_weight"
-    p.x_range.value = "0.01:10:log"
+    p.x.value = "drag_weight"  # its default range comes with it, on the slider's log scale
+    assert p.x_range.value == "0.01:10:log" and p.x_scale.value == "log"
     assert p.sliders["length"].visible and not p.sliders["drag_weight"].visible
     assert "x: drag_weight" in p.yaml.text and p.curve.data["x"] == []  # no ℓ̂ axis, no ℓ̂c curve
     p.mode.value = "dimensional"
@@ -206,6 +207,28 @@ def test_page_switches_axes_scales_and_mode_and_reports_typing_errors():
     p.vehicle_inputs["preset"].value = ""
     p.vehicle_inputs["helicopter_mass"].value = "9000kg"
     assert p.message.text.startswith("error: load_mass: missing")
+    p.vehicle_inputs["load_mass"].value = "2000kg"
+    p.vehicle_inputs["load_drag_area"].value = "4m^2"
+    assert p.message.text == "" and "helicopter_mass: 9000kg" in p.yaml.text and "speed: 20kt" in p.yaml.text
+
+
+def test_typed_vehicle_exports_a_valid_config(tmp_path):
+    view = explore.parse_query({"mode": "dimensional", "helicopter_mass": "9000kg", "load_mass": "2000kg",
+                                "load_drag_area": "20m^2", "tether_unit": "m"})
+    assert view.vehicle.tether == (30.0, 4500.0)
+    (tmp_path / "v.yaml").write_text(explore.to_config(view))
+    r = subprocess.run([SCRIPT, "validate", "v.yaml"], cwd=tmp_path, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    data = explore.region_map(view)
+    speeds, lc = explore.critical_curve(view, num=len(data.x))
+    assert np.array_equal(speeds, data.x)
+    # the fill turns unstable where the Eq. (18) curve says, column by column (within a grid step)
+    assert (data.codes != 0).any() and (data.codes == 0).any()
+    for j in range(0, len(data.x), 57):
+        unstable = data.codes[:, j] != 0
+        first = data.y[np.argmax(unstable)] if unstable.any() else np.inf
+        want = lc[j]
+        assert abs(first - want) <= data.y[1] - data.y[0] or (want > data.y[-1] and not unstable.any())
 
 
 # ---------------------------------------------------------------------------------------- the server

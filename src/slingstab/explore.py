@@ -117,7 +117,7 @@ def _number(key: str, text: str) -> float:
     return x
 
 
-def _checked(key: str, x: float) -> float:
+def check_value(key: str, x: float) -> float:
     why = domain.problem(key, x)
     if why is not None:
         raise InputError(f"{key} {why}")
@@ -137,7 +137,7 @@ def parse_axis(key: str, text: str) -> Axis:
     parts = parts[:-1] if spacing == "log" else parts
     if len(parts) not in (2, 3):
         raise InputError(f"{key}={text!r}: give START:STOP, START:STOP:NUM or START:STOP:NUM:log")
-    start, stop = (_checked(key, _number(key, p)) for p in parts[:2])
+    start, stop = (check_value(key, _number(key, p)) for p in parts[:2])
     num = DEFAULT_POINTS
     if len(parts) == 3:
         if not parts[2].isdigit() or not 2 <= int(parts[2]) <= MAX_POINTS:
@@ -177,17 +177,17 @@ def parse_query(args: dict) -> View:
         raise InputError(f"subsystem={q['subsystem']!r}: use one of {', '.join(SUBSYSTEMS)}")
     axes = {}
     for key in (x, y):
-        text = q[key] if ":" in q[key] else _default_range(key)
+        text = q[key] if ":" in q[key] else default_range(key)
         axes[key] = parse_axis(key, text)
     fixed = {}
     for key in PARAMETERS:
         if key not in (x, y):
             text = q[key]
-            fixed[key] = _checked(key, _number(key, text.split(":")[0]))
+            fixed[key] = check_value(key, _number(key, text.split(":")[0]))
     return View(axes[x], axes[y], fixed, q["subsystem"])
 
 
-def _default_range(key):
+def default_range(key):
     """An axis chosen without a range: the default's, else the slider's span (log from a decade up)."""
     if ":" in DEFAULT_QUERY.get(key, ""):
         return DEFAULT_QUERY[key]
@@ -224,6 +224,15 @@ def _positive_pair(key, text, default):
     return (a, b)
 
 
+def vehicle_spec(vehicle: Vehicle) -> dict:
+    """The config ``vehicle`` of a dimensional view: typed values get the map's lowest airspeed as the
+    reference speed a config needs (the map is drawn at every airspeed, the load's drag area fixed)."""
+    spec = dict(vehicle.spec)
+    if "preset" not in spec and "speed" not in spec:
+        spec["speed"] = f"{number_text(vehicle.speed[0])}kt"
+    return spec
+
+
 def build_vehicle(vehicle: Vehicle):
     """The :class:`slingstab.vehicle.Vehicle` of a dimensional view (validated as a config's ``vehicle``)."""
     from pydantic import ValidationError
@@ -231,7 +240,7 @@ def build_vehicle(vehicle: Vehicle):
     from . import config
 
     try:
-        return config.VehicleSpec(**vehicle.spec).build()
+        return config.VehicleSpec(**vehicle_spec(vehicle)).build()
     except ValidationError as exc:
         err = exc.errors()[0]
         loc = tuple(err["loc"]) + tuple((err.get("ctx") or {}).get("loc", ()))  # a located error names its field
@@ -377,7 +386,7 @@ def point_parameters(view: View, x: float, y: float) -> tuple[float, float, floa
         return p.mass_ratio, p.length, p.drag_weight, p.ballistic_ratio, 0.0
     values = {**view.fixed, view.x.name: x, view.y.name: y}
     for name in (view.x.name, view.y.name):
-        _checked(name, values[name])
+        check_value(name, values[name])
     return tuple(float(values[p]) for p in PARAMETERS)
 
 
@@ -402,19 +411,21 @@ def point_report(params) -> tuple[str, str]:
     return str(verdict), "\n\n".join(tables)
 
 
-def critical_curve(view: View, num: int = CURVE_POINTS):
+def critical_curve(view: View, num: int | None = None):
     """ℓ̂c along the view's other axis when one axis is ℓ̂ (else None): (other values, ℓ̂c) [-].
 
     ℓ̂c of :func:`slingstab.critical.critical_lengths` (the subsystem's, or the governing one for
     "combined"); NaN where it is not finite or the point has no critical length (D/W = 0).  In
-    dimensional mode: (airspeed [kt], ℓc of Eq. (18) [ft or m]).
+    dimensional mode: (airspeed [kt], ℓc of Eq. (18) [ft or m]).  ``num``: points (default
+    :data:`CURVE_POINTS`; dimensional: the map's airspeeds).
     """
     from . import critical
 
-    if view.vehicle is not None:
-        return _dimensional_curve(view, num)
+    if view.vehicle is not None:  # closed form: one point per column of the map
+        return _dimensional_curve(view, num or view.vehicle.num)
     if "length" not in (view.x.name, view.y.name):
         return None
+    num = num or CURVE_POINTS
     other = view.y if view.x.name == "length" else view.x
     values = other.values(num)
     out = np.full(num, np.nan)
@@ -452,7 +463,7 @@ def to_config(view: View, name: str = "explore") -> str:
     if view.vehicle is not None:
         v = view.vehicle
         chart = {"name": name, "kind": "critical-length-speed", "subsystem": view.subsystem,
-                 "vehicle": dict(v.spec),
+                 "vehicle": vehicle_spec(v),
                  "speed": {"start": f"{v.speed[0]:g}kt", "stop": f"{v.speed[1]:g}kt", "num": 181},
                  "formats": ["png"]}
     else:

@@ -109,6 +109,13 @@ class Explorer:
         nd = explore.parse_query({}) if dim else v
         self.x_range = TextInput(title="x range START:STOP[:NUM][:log]", value=nd.x.text(), name="x_range")
         self.y_range = TextInput(title="y range START:STOP[:NUM][:log]", value=nd.y.text(), name="y_range")
+        self.x_scale = Select(title="x scale", value=nd.x.spacing, options=["linear", "log"], name="x_scale")
+        self.y_scale = Select(title="y scale", value=nd.y.spacing, options=["linear", "log"], name="y_scale")
+        for axis, scale, rng in ((self.x, self.x_scale, self.x_range), (self.y, self.y_scale, self.y_range)):
+            axis.on_change("value", lambda attr, old, new, rng=rng: setattr(rng, "value", explore.default_range(new)))
+            scale.on_change("value", lambda attr, old, new, rng=rng: setattr(rng, "value", _with_scale(rng.value, new)))
+            rng.on_change("value", lambda attr, old, new, scale=scale: setattr(
+                scale, "value", "log" if new.strip().endswith(":log") else "linear"))
         self.subsystem = Select(title="subsystem", value=v.subsystem, options=list(explore.SUBSYSTEMS),
                                 name="subsystem")
         self.sliders = {p: self._slider(p, nd.fixed.get(p, explore.SLIDER_DEFAULTS[p])) for p in names}
@@ -128,7 +135,8 @@ class Explorer:
         self.png_button.on_click(self.export_png)
         # a link, not a scripted download: a browser lets a page start one download by itself, not two
         self.png_link = Div(text="", name="png_link")
-        self.nondim_box = column(self.x, self.x_range, self.y, self.y_range, *self.sliders.values())
+        self.nondim_box = column(row(self.x, self.x_scale), self.x_range, row(self.y, self.y_scale), self.y_range,
+                                 *self.sliders.values())
         self.dim_box = column(*self.vehicle_inputs.values(), self.speed, self.tether, self.tether_unit)
         self.controls = column(Div(text="<b>slingstab explore</b>"), self.mode, self.subsystem, self.nondim_box,
                                self.dim_box, self.yaml_button, self.png_button, self.png_link,
@@ -189,7 +197,7 @@ class Explorer:
             raise InputError(f"x and y are both {x!r}; choose two different parameters")
         fixed = {p: self.slider_value(p) for p in explore.PARAMETERS if p not in (x, y)}
         for p, value in fixed.items():
-            explore._checked(p, value)
+            explore.check_value(p, value)
         return explore.View(explore.parse_axis(x, self.x_range.value.strip()),
                             explore.parse_axis(y, self.y_range.value.strip()), fixed, self.subsystem.value)
 
@@ -331,6 +339,12 @@ class Explorer:
         b64 = base64.b64encode(explore.render_png(self.view)).decode("ascii")
         self.png_link.text = (f'<a href="data:image/png;base64,{b64}" download="explore.png">save explore.png</a> '
                               f"(the chart of this view)")
+
+
+def _with_scale(text, scale):
+    """A range text with ``:log`` added or removed."""
+    base = text.strip().removesuffix(":log")
+    return base + (":log" if scale == "log" else "")
 
 
 def _extent(values, spacing):
