@@ -197,6 +197,10 @@ def test_page_switches_axes_scales_and_mode_and_reports_typing_errors():
     assert p.yaml.text == kept  # the last good view stays
     p.y_range.value = "0.05:3"
     assert p.message.text == ""
+    bad = page({"drag_weight": "abc"})
+    assert bad.message.text == "error in the link: drag_weight='abc': not a number; showing the default view"
+    bad.sliders["drag_weight"].value = 0.1  # the user moves on: the message goes
+    assert bad.message.text == "" and "drag_weight: 1.2589" in bad.yaml.text
     p.x.value = "drag_weight"  # its default range comes with it, on the slider's log scale
     assert p.x_range.value == "0.01:10:log" and p.x_scale.value == "log"
     assert p.sliders["length"].visible and not p.sliders["drag_weight"].visible

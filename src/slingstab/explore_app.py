@@ -209,7 +209,8 @@ class Explorer:
         except (InputError, ValueError) as exc:  # what was typed cannot be drawn: say so, keep the last view
             self.message.text = f"error: {exc}"
             return
-        self.message.text = "" if self.message.text.startswith("error: ") else self.message.text
+        if self._shown is not None:  # the first drawing keeps the link's error in view; later ones clear it
+            self.message.text = ""
         self.view = view
         self._show(view, data)
         self.share.text = f'<a href="?{explore.to_query(view)}" id="share-link">link to this view</a>'
@@ -330,9 +331,8 @@ class Explorer:
         top = float(max(np.abs(theta).max(), np.abs(lam).max(), 1e-9))
         self.history_plot.x_range.update(start=0.0, end=float(res.time[-1]))
         self.history_plot.y_range.update(start=-1.05 * top, end=1.05 * top)
-        self.history_plot.title.text = (f"nonlinear run at m̂ = {p[0]:.4g}, ℓ̂ = {p[1]:.4g} (δθ = 0.001 rad): measured "
-                                        f"rate {res.measured_rate:+.4g}, linear {res.predicted_eigenvalue.real:+.4g} "
-                                        f"[g/v] ({res.dominant})")
+        self.history_plot.title.text = (f"nonlinear run, δθ = 0.001 rad: measured rate {res.measured_rate:+.4g}, "
+                                        f"linear {res.predicted_eigenvalue.real:+.4g} [g/v] ({res.dominant})")
 
     def export_png(self):
         """Offer the PNG ``slingstab chart`` draws from the exported config, as a download link."""
