@@ -14,6 +14,7 @@ import shutil
 import signal
 import socket
 import subprocess
+import sys
 import time
 from pathlib import Path
 from urllib.parse import parse_qsl, urlsplit
@@ -22,7 +23,7 @@ import numpy as np
 import pytest
 
 from conftest import SCRIPT, assert_one_line, assert_refused
-from slingstab import analytic, explore, sweep
+from slingstab import analytic, explore, stability
 from slingstab.charts import REGION_COLORS, REGION_NAMES
 from slingstab.errors import InputError
 
@@ -67,7 +68,7 @@ def test_map_is_the_sweep_verdicts():
     view = explore.parse_query(query(ISSUE_QUERY.replace("0.3:20", "0.3:20:60").replace("0.05:3", "0.05:3:50")))
     data = explore.region_map(view)
     L, M = np.meshgrid(data.x, data.y)
-    lon, _, _ = sweep.stability.verdicts(M, L, 1.0, 1.0, engine="eig", thrust_lag=0.3)
+    lon, _, _ = stability.verdicts(M, L, 1.0, 1.0, engine="eig", thrust_lag=0.3)
     assert data.codes.shape == (50, 60)
     assert np.array_equal(data.codes, np.where(lon & 4, 4, lon & 3))
     assert {"static", "dynamic"} <= {k for k, (xs, _) in data.lines.items() if xs}
@@ -179,7 +180,7 @@ def test_click_shows_the_modes_table_of_slingstab_modes_and_simulates():
     p.doc.callbacks.trigger_event(ButtonClick(p.simulate))
     assert len(p.history.data["t"]) > 100 and len(p.history.data["theta"]) == len(p.history.data["t"])
     title = p.history_plot.title.text  # δθ excites the longitudinal divergence: measured at its linear rate
-    lon, _ = sweep.stability.modes(0.8, 5.0, 1.0, 1.0)
+    lon, _ = stability.modes(0.8, 5.0, 1.0, 1.0)
     linear = max(md.eigenvalue.real for md in lon.modes if not md.structural)
     measured = float(title.split("measured rate ")[1].split(",")[0])
     assert f"linear {linear:+.4g} [g/v] (longitudinal)" in title and measured == pytest.approx(linear, rel=0.02)
@@ -233,6 +234,20 @@ def test_typed_vehicle_exports_a_valid_config(tmp_path):
         first = data.y[np.argmax(unstable)] if unstable.any() else np.inf
         want = lc[j]
         assert abs(first - want) <= data.y[1] - data.y[0] or (want > data.y[-1] and not unstable.any())
+
+
+@needs_extra
+def test_benchmark_reports_its_keys():
+    """The README's `python benchmarks/bench_explore.py --json` (a few moves here; speed is not asserted)."""
+    import json
+
+    bench = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_explore.py"
+    r = subprocess.run([sys.executable, str(bench), "--json", "--updates", "3"], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0, r.stderr
+    doc = json.loads(r.stdout)
+    assert doc["grid"] == [400, 400] and doc["updates"] == 3
+    assert {"update_ms", "update_cpu_ms", "curve_ms", "rss_growth_mb", "load_average"} <= set(doc)
 
 
 # ---------------------------------------------------------------------------------------- the server
