@@ -1048,10 +1048,12 @@ def example(
 # --------------------------------------------------------------------------
 @app.command(short_help="The stability map in the browser (extra: explore).")
 def explore(
-    port: Annotated[int, typer.Option("--port", min=0, max=65535, help="Port to serve on; 0 (default): a free one.")] = 0,
+    port: Annotated[int, typer.Option("--port", min=0, max=65535, metavar="PORT",
+                                      help="Port to serve on; 0 (default): a free one.")] = 0,
     host: Annotated[str, typer.Option("--host", metavar="ADDRESS", help="Address to bind (default 127.0.0.1, this "
                                       "machine only); another one serves the explorer to the network.")] = "127.0.0.1",
-    no_browser: Annotated[bool, typer.Option("--no-browser", help="Print the URL only; do not open a browser.")] = False,
+    no_browser: Annotated[bool, typer.Option("--no-browser",
+                                             help="Print the URL only; do not open a browser.")] = False,
     view: Annotated[Optional[str], typer.Option("--view", metavar="QUERY", help="Start view as a link's query, e.g. "
                                                 "'x=length&y=mass_ratio&drag_weight=1'.")] = None,
 ):
