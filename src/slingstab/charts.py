@@ -1,4 +1,4 @@
-"""Figures (matplotlib object API, Agg; no pyplot global state, no physics).
+"""Figures (matplotlib object API; no pyplot, no global state, no physics).
 
 Every function takes data computed by :mod:`slingstab.sweep` and returns a
 :class:`matplotlib.figure.Figure`; :func:`save` writes it at :data:`DPI` with
@@ -12,17 +12,15 @@ import io
 from pathlib import Path
 
 import matplotlib
+import numpy as np
+from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Patch
 
-matplotlib.use("Agg")  # noqa: E402  (harmless if already Agg; never opens a window)
-
-import numpy as np  # noqa: E402
-from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize  # noqa: E402
-from matplotlib.figure import Figure  # noqa: E402
-from matplotlib.lines import Line2D  # noqa: E402
-from matplotlib.patches import Patch  # noqa: E402
-
-from . import outputs  # noqa: E402
-from .sweep import PARAMETERS, CriticalLengthCurves, SpeedCurves, SweepResult  # noqa: E402
+from . import outputs
+from .sweep import PARAMETERS, CriticalLengthCurves, SpeedCurves, SweepResult
+from .vehicle import FOOT as FT, KNOT as KT  # pint's factors (units.TABLE), as everywhere
 
 STYLE = Path(__file__).with_name("slingstab.mplstyle")
 
@@ -443,10 +441,6 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
         fig.suptitle(title or f"Critical length vs thrust lag, D/W = {_fmt(curves.drag_weight)}, "
                               f"b = {_fmt(curves.ballistic_ratio)}")
     return fig
-
-
-FT = 0.3048
-KT = 1852.0 / 3600.0
 
 
 def _label_offset(x, y, x0, y0):

@@ -239,12 +239,7 @@ def _check_point(p, dimensional):
     """The nondimensional point, however it was given, inside the domain (one line naming its source)."""
     from . import domain
 
-    for name, value in zip(domain.DOMAINS, p.params):
-        if name == "length" and math.isnan(value):
-            continue
-        where = (f"the {name.replace('_', ' ')} {domain.SYMBOLS[name]} from the dimensional inputs" if dimensional
-                 else f"--{name.replace('_', '-')}")
-        domain.check(name, value, where)
+    domain.check_point(p.params, dimensional)
 
 
 def _freeze_imports() -> None:
@@ -362,19 +357,6 @@ def check_stem(name, option):
                          f"'_', '-', '.' (got {name[:40]!r})")
 
 
-def _time_units(p, veh):
-    """(time scale [s] of one output unit, its name): seconds with dimensional inputs, else v/g."""
-    return (p.unit_time, "s") if veh is not None else (1.0, "v/g")
-
-
-def _print_point_header(p, veh):
-    from . import report
-
-    print(report.parameters_text(p))
-    if veh is not None:
-        print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
-
-
 @point_command(short_help="Eigenvalues, damping, mode shapes and verdicts at a point.")
 def modes(
     point,
@@ -390,43 +372,11 @@ def modes(
     """
     p, veh = resolve_point(**point)
     tau = thrust_lag_value(thrust_lag, p, veh)
-    import dataclasses
+    from . import modal
 
-    from . import report, schemas, stability
-
-    lon, lat = stability.modes(*p.params, thrust_lag=tau)
-    scale, unit = _time_units(p, veh)
-    combined = stability.combine(lon.verdict, lat.verdict)
-    doc = schemas.ModesDocument(
-        parameters=report.parameters_dict(p),
-        time_unit=unit,
-        v_over_g_s=p.unit_time if veh is not None else None,
-        inputs=report.inputs_dict(veh, p),
-        thrust_lag=_lag_json(tau),
-        longitudinal=report.modes_dict(lon, scale, matrix=matrices),
-        lateral=report.modes_dict(lat, scale, matrix=matrices),
-        stable=bool(combined == stability.STABLE),
-        instability=stability.instability_kinds(combined),
-        verdict=stability.verdict_name(combined),
-    )
-    if as_json:
-        print(doc.dump())
-    else:
-        _print_point_header(p, veh)
-        if tau != 0:
-            print(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
-                  + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
-        for title, sub in (("Longitudinal", doc.longitudinal), ("Lateral", doc.lateral)):
-            print()
-            print(report.modes_table(title, dataclasses.asdict(sub), unit))
-            if matrices:
-                print(f"state matrix A [1/{unit}], x' = A x, x = [{', '.join(sub.states)}]:")
-                for row in sub.matrix:
-                    print("  " + "  ".join(f"{a:+12.6g}" for a in row))
-        print()
-        kinds = " and ".join(doc.instability)
-        print(f"vehicle: {'UNSTABLE (' + kinds + ')' if kinds else doc.verdict.upper()}")
-    if fail_if_unstable and doc.instability:
+    result = modal.point_modes(p, veh, tau)
+    print(result.document(matrices).dump() if as_json else result.to_text(matrices))
+    if fail_if_unstable and result.instability:
         raise typer.Exit(EXIT_UNSTABLE)
 
 

@@ -71,3 +71,112 @@ def check_values(name: str, values, where: str) -> None:
         items = list(values) if isinstance(values, (list, tuple)) else [values]
     for x in items:
         check(name, x, where)
+
+
+def check_argument(name: str, value) -> None:
+    """Refuse a library argument that is not real numbers (:class:`TypeError`) or has no meaning.
+
+    ``value`` is a number or an array_like of numbers (checked at once, with numpy).  Refused:
+    NaN, negative values, 0 unless the parameter allows it, ±inf unless it allows +inf, with the
+    command line's message naming the keyword argument instead of the option.  Finite values
+    beyond :data:`DOMAINS`' range are the caller's to judge (the command line and configs refuse
+    them; the closed forms keep their signs there until floating point over- or underflows).
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`DOMAINS`, as the keyword argument is spelled.
+    value : float or array_like
+        The argument as given [-].
+
+    Raises
+    ------
+    TypeError
+        A string, a bool, None, complex numbers or anything else that is not real numbers.
+    InputError
+        A value outside the domain (an :class:`InputError` is a :class:`ValueError`).
+
+    Examples
+    --------
+    >>> check_argument("mass_ratio", -1)
+    Traceback (most recent call last):
+    ...
+    slingstab.errors.InputError: mass_ratio must be > 0 (got -1)
+    """
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        if not _meaningful(name, float(value)):
+            check(name, value, name)
+        return
+    if value is None or isinstance(value, (bool, str, bytes)):
+        raise TypeError(f"{name} must be a real number or an array of them (got {type(value).__name__})")
+    import numpy as np
+
+    try:
+        a = np.asarray(value)
+    except (TypeError, ValueError):  # ragged nesting
+        raise TypeError(f"{name} must be a real number or an array of them (got {type(value).__name__})") from None
+    if a.dtype.kind not in "iuf":
+        raise TypeError(f"{name} must be real numbers (got an array of {a.dtype})")
+    _, _, zero, inf = DOMAINS[name]
+    a = a.astype(float, copy=False)
+    with np.errstate(invalid="ignore"):
+        ok = ((a >= 0) if zero else (a > 0)) & ((a <= np.inf) if inf else (a < np.inf))
+    if not ok.all():
+        check(name, a[~ok].flat[0], name)
+
+
+def _meaningful(name: str, x: float) -> bool:
+    """``x`` is a value the parameter can take at all (see :func:`check_argument`)."""
+    _, _, zero, inf = DOMAINS[name]
+    return (x >= 0 if zero else x > 0) and (x <= math.inf if inf else x < math.inf)
+
+
+def check_arguments(**values) -> None:
+    """:func:`check_argument` for each keyword (``mass_ratio=…, length=…``), in the order given."""
+    for name, value in values.items():
+        check_argument(name, value)
+
+
+def check_choice(name: str, value, choices) -> None:
+    """Refuse ``value`` unless it is one of ``choices``, in the words click uses for an option.
+
+    Raises
+    ------
+    TypeError
+        ``value`` is not a string.
+    ValueError
+        It is none of ``choices``.
+    """
+    if not isinstance(value, str):
+        raise TypeError(f"{name} must be a string, one of {', '.join(map(repr, choices))} "
+                        f"(got {type(value).__name__})")
+    if value not in choices:
+        raise ValueError(f"{name}: {value!r} is not one of {', '.join(map(repr, choices))}")
+
+
+def check_scalar(name: str, value) -> float:
+    """One real number that ``name`` can take, as a float (:func:`check_argument` for one number).
+
+    Raises
+    ------
+    TypeError
+        Not one real number (an array, a string, None).
+    InputError
+        A value without meaning for ``name`` (NaN, negative, …).
+    """
+    import numbers
+
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number (got {type(value).__name__})")
+    check_argument(name, float(value))
+    return float(value) + 0.0  # -0 is 0
+
+
+def check_point(params, dimensional: bool) -> None:
+    """(m̂, ℓ̂, D/W, b) inside the domain; from dimensional inputs the message says so (ℓ̂ NaN: not given)."""
+    for name, value in zip(DOMAINS, params):
+        if name == "length" and math.isnan(value):
+            continue
+        where = (f"the {name.replace('_', ' ')} {SYMBOLS[name]} from the dimensional inputs" if dimensional
+                 else f"--{name.replace('_', '-')}")
+        check(name, value, where)

@@ -27,41 +27,21 @@ def _fmt(x, width=10, prec=4):
     return f"{x:{width}.{prec}g}"
 
 
-#: States that are rates: with a time unit of ``time_scale`` seconds they scale by 1/time_scale.
-RATE_STATES = {"q", "r"}
-
-
-def _shape_in_units(states, shape, time_scale):
-    """Mode shape with rate components in the same time unit as the eigenvalue, largest = 1."""
-    scaled = [c / time_scale if s in RATE_STATES else c for s, c in zip(states, shape)]
-    k = max(range(len(scaled)), key=lambda i: abs(scaled[i]))
-    return [c / scaled[k] for c in scaled]
-
-
-def matrix_in_units(states, A, time_scale: float):
-    """State matrix with time (and the rate states q, r) in units of ``time_scale`` [s].
-
-    x_s = D x with D = diag(1/time_scale for rates, else 1), so A_s = D A D⁻¹ / time_scale,
-    whose eigenvalues are those of A divided by ``time_scale``.
-    """
-    d = [1.0 / time_scale if s in RATE_STATES else 1.0 for s in states]
-    n = len(states)
-    return [[float(A[i][j]) * d[i] / d[j] / time_scale for j in range(n)] for i in range(n)]
-
-
 def modes_dict(sub: SubsystemModes, time_scale: float = 1.0, matrix: bool = False) -> schemas.SubsystemModes:
     """One subsystem as :class:`slingstab.schemas.SubsystemModes`; rates divided by ``time_scale`` [s].
 
     Eigenvalues, frequencies and the rate components of the mode shapes (q, r) are in
-    1/``time_scale``: per v/g with the default 1, per second with ``time_scale = v/g``.
-    With ``matrix`` the state matrix in the same units is included.
+    1/``time_scale``: per v/g with the default 1, per second with ``time_scale = v/g``
+    (:meth:`slingstab.stability.SubsystemModes.in_time_unit`; a subsystem already in its unit
+    takes 1).  With ``matrix`` the state matrix in the same units is included.
     """
     from .stability import verdict_name
 
+    if time_scale != 1.0:
+        sub = sub.in_time_unit(time_scale)
     out = []
     for mode in sub.modes:
-        shape = _shape_in_units(sub.states, mode.shape, time_scale)
-        lam = mode.eigenvalue / time_scale
+        lam = mode.eigenvalue
         re, im = float(lam.real), float(lam.imag)
         w = abs(lam)
         out.append(schemas.Eigenvalue(
@@ -71,12 +51,12 @@ def modes_dict(sub: SubsystemModes, time_scale: float = 1.0, matrix: bool = Fals
             period=_num(2 * math.pi / abs(im)) if im != 0 else None,
             time_to_double=_num(math.log(2) / re) if re > 0 and not mode.structural else None,
             time_to_half=_num(-math.log(2) / re) if re < 0 else None,
-            shape={s: schemas.Complex.of(c) for s, c in zip(sub.states, shape)},
+            shape={s: schemas.Complex.of(c) for s, c in zip(sub.states, mode.shape)},
         ))
     return schemas.SubsystemModes(
         states=list(sub.states), eigenvalues=out, stable=sub.stable, instability=sub.instability,
         verdict=verdict_name(sub.verdict),
-        matrix=matrix_in_units(sub.states, sub.matrix, time_scale) if matrix else None,
+        matrix=[[float(a) for a in row] for row in sub.matrix] if matrix else None,
     )
 
 
@@ -120,6 +100,12 @@ def modes_table(title: str, d: dict, time_unit: str) -> str:
     }[v]
     lines.append(f"verdict: {explain}")
     return "\n".join(lines)
+
+
+def thrust_lag_text(tau: float, unit_time: float | None = None) -> str:
+    """The line that states a thrust lag τ̂ [-]; in seconds too when ``unit_time`` (v/g [s]) is given."""
+    return (f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
+            + (f" = {tau * unit_time:.4g} s" if unit_time is not None and math.isfinite(tau) else ""))
 
 
 def parameters_text(p) -> str:

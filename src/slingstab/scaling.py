@@ -10,6 +10,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .errors import InputError
+
 STANDARD_GRAVITY = 9.80665  # [m/s^2]
 SEA_LEVEL_DENSITY = 1.225  # [kg/m^3], ISA
 
@@ -86,10 +88,26 @@ def nondimensionalize(
         D/W of the load [-]; overrides the value implied by K_L.
     gravity : float
         g [m/s^2].
+
+    Raises
+    ------
+    InputError
+        A mass, the speed or gravity that is not a finite number > 0, or no load drag
+        (an :class:`~slingstab.errors.InputError` is a :class:`ValueError`).
+
+    See Also
+    --------
+    slingstab.Vehicle : the same from drag areas and quantities with units (``Vehicle(...).point(tether)``).
     """
+    for name, value in (("helicopter_mass", helicopter_mass), ("load_mass", load_mass), ("speed", speed),
+                        ("gravity", gravity)):
+        if not (isinstance(value, (int, float)) and not isinstance(value, bool)):
+            raise TypeError(f"{name} must be a number in SI units (got {type(value).__name__})")
+        if not (math.isfinite(value) and value > 0):
+            raise InputError(f"{name} must be a finite number > 0 (got {value:g})")
     if drag_weight is None:
         if load_drag_constant is None:
-            raise ValueError("give the load drag (drag area) or its drag-to-weight ratio")
+            raise InputError("give the load drag (drag area) or its drag-to-weight ratio")
         drag_weight = load_drag_constant * speed**2 / (load_mass * gravity)
     k_load = drag_weight * load_mass * gravity / speed**2  # consistent with the D/W used
     if helicopter_drag_constant is None:

@@ -92,7 +92,12 @@ def dump(doc) -> str:
 
     Undefined numbers (NaN, ±inf) become null; numpy scalars become the Python numbers they hold.
     """
-    return json.dumps(_plain(dataclasses.asdict(doc)), indent=2, ensure_ascii=False, allow_nan=False)
+    return json.dumps(to_dict(doc), indent=2, ensure_ascii=False, allow_nan=False)
+
+
+def to_dict(doc) -> dict:
+    """``doc`` as the plain dict that :func:`dump` writes as JSON (NaN and ±inf as None)."""
+    return _plain(dataclasses.asdict(doc))
 
 
 def _plain(x):

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import model
+from . import domain, model
 
 STABLE, STATIC, DYNAMIC, MARGINAL = 0, 1, 2, 4
 VERDICT_NAMES = {
@@ -47,8 +47,40 @@ _ROUNDOFF = 64.0 * np.finfo(float).eps
 
 
 def verdict_name(code) -> np.ndarray | str:
-    """``'stable'``, ``'static'``, ``'dynamic'``, ``'static+dynamic'`` or ``'marginal'``."""
+    """The name of a verdict code, or an array of names for an array of codes.
+
+    Parameters
+    ----------
+    code : int or array_like of int
+        Verdict codes, 0 to 4 (:data:`STABLE`, :data:`STATIC`, :data:`DYNAMIC`, both, :data:`MARGINAL`).
+
+    Returns
+    -------
+    str or ndarray of str
+        ``'stable'``, ``'static'``, ``'dynamic'``, ``'static+dynamic'`` or ``'marginal'``.
+
+    Raises
+    ------
+    TypeError
+        Codes that are not integers.
+    ValueError
+        A code that no verdict has (flags are exclusive: marginal never with a growing flag).
+
+    Examples
+    --------
+    >>> verdict_name(STATIC | DYNAMIC)
+    'static+dynamic'
+    >>> verdict_name(99)
+    Traceback (most recent call last):
+    ...
+    ValueError: verdict code must be one of 0, 1, 2, 3, 4 (got 99)
+    """
     code = np.asarray(code)
+    if code.dtype.kind not in "iu":
+        raise TypeError(f"verdict code must be an integer or an array of them (got {code.dtype})")
+    if code.size and (code.min() < 0 or code.max() > MARGINAL):
+        bad = code[(code < 0) | (code > MARGINAL)].flat[0]
+        raise ValueError(f"verdict code must be one of {', '.join(map(str, VERDICT_NAMES))} (got {bad})")
     names = np.array(["stable", "static", "dynamic", "static+dynamic", "marginal"], dtype=object)
     idx = np.where(code & MARGINAL, 4, code & 3)
     return str(names[idx]) if idx.ndim == 0 else names[idx]
@@ -634,7 +666,31 @@ def verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0, engine="hurwi
     Returns
     -------
     longitudinal, lateral, combined : ndarray of uint8
+        Verdict codes (:func:`verdict_name` names them), in the broadcast shape.
+
+    Raises
+    ------
+    TypeError
+        An argument that is not real numbers, or an engine that is not a string.
+    ValueError
+        A value outside slingstab's domain (:mod:`slingstab.domain`), or an unknown engine;
+        the messages are the command line's.
+
+    Examples
+    --------
+    >>> lon, lat, both = verdicts(0.5, 5.0, 1.0)
+    >>> verdict_name(lon), verdict_name(lat), verdict_name(both)
+    ('stable', 'stable', 'stable')
+    >>> verdict_name(verdicts(0.5, 20.0, 1.0)[2])     # beyond the critical length, Eq. (13)
+    'static'
+    >>> verdicts(-1, 5, 1)
+    Traceback (most recent call last):
+    ...
+    slingstab.errors.InputError: mass_ratio must be > 0 (got -1)
     """
+    domain.check_choice("engine", engine, tuple(ENGINES))
+    domain.check_arguments(mass_ratio=mass_ratio, length=length, drag_weight=drag_weight,
+                           ballistic_ratio=ballistic_ratio, thrust_lag=thrust_lag)
     if np.all(np.asarray(thrust_lag) == 0):
         lon, lat = ENGINES[engine](mass_ratio, length, drag_weight, ballistic_ratio)
     else:
@@ -648,10 +704,20 @@ def growth_rate(mass_ratio, length, drag_weight, ballistic_ratio=1.0, subsystem=
 
     Parameters
     ----------
+    mass_ratio, length, drag_weight, ballistic_ratio : array_like
+        m̂, ℓ̂, D/W, b [-], broadcast together.
     subsystem : {"longitudinal", "lateral", "both"}
     thrust_lag : array_like
         τ̂ ≥ 0 [-].
+
+    Raises
+    ------
+    TypeError, ValueError
+        As :func:`verdicts`.
     """
+    domain.check_choice("subsystem", subsystem, ("longitudinal", "lateral", "both"))
+    domain.check_arguments(mass_ratio=mass_ratio, length=length, drag_weight=drag_weight,
+                           ballistic_ratio=ballistic_ratio, thrust_lag=thrust_lag)
     if np.all(np.asarray(thrust_lag) == 0):
         B_lon, B_lat = deflated_matrices(mass_ratio, length, drag_weight, ballistic_ratio)
     else:
@@ -724,9 +790,26 @@ class Mode:
         return float(-np.log(2) / re) if re < 0 else float("nan")
 
 
+#: States that are rates: with a time unit of ``time_scale`` seconds they scale by 1/time_scale.
+RATE_STATES = {"q", "r"}
+
+
 @dataclass
 class SubsystemModes:
-    """All modes of one subsystem, its state names and its verdict."""
+    """All modes of one subsystem, its state names and its verdict.
+
+    Attributes
+    ----------
+    states : tuple of str
+        State names (``u``, ``gamma``, ``q``, ``delta``; ``phi``, ``r``, ``epsilon``; with a thrust lag
+        ``gamma_T``, ``psi_T``).
+    modes : list of Mode
+        The structural zero first, then the others by decreasing real part.
+    verdict : int
+        Verdict code (:func:`verdict_name`).
+    matrix : ndarray, shape (n, n)
+        State matrix A of x' = A x [1/time].
+    """
 
     states: tuple[str, ...]
     modes: list[Mode]
@@ -735,11 +818,36 @@ class SubsystemModes:
 
     @property
     def stable(self) -> bool:
+        """True when nothing grows and nothing is marginal."""
         return self.verdict == STABLE
 
     @property
     def instability(self) -> list[str]:
+        """``["static"]``, ``["dynamic"]``, both, or ``[]``."""
         return instability_kinds(self.verdict)
+
+    @property
+    def eigenvalues(self) -> np.ndarray:
+        """The modes' eigenvalues, structural zero first [1/time], complex."""
+        return np.array([m.eigenvalue for m in self.modes], dtype=complex)
+
+    def in_time_unit(self, time_scale: float) -> SubsystemModes:
+        """The same modes with time in units of ``time_scale`` [s] (v/g for seconds; 1 keeps v/g).
+
+        Eigenvalues and the state matrix are divided by ``time_scale``; the rate components
+        (q, r) of each shape too, before it is scaled again to a largest component of 1.
+        """
+        modes = [Mode(m.eigenvalue / time_scale, m.name, self._shape_in_unit(m.shape, time_scale), m.structural)
+                 for m in self.modes]
+        d = np.array([1.0 / time_scale if s in RATE_STATES else 1.0 for s in self.states])
+        A = np.asarray(self.matrix, dtype=float)
+        return SubsystemModes(self.states, modes, self.verdict, A * d[:, None] / d[None, :] / time_scale)
+
+    def _shape_in_unit(self, shape, time_scale):
+        """A shape with its rate components divided by ``time_scale``, scaled to a largest component of 1."""
+        scaled = [c / time_scale if s in RATE_STATES else c for s, c in zip(self.states, shape)]
+        k = max(range(len(scaled)), key=lambda i: abs(scaled[i]))  # the first of equals
+        return np.array([c / scaled[k] for c in scaled])
 
 
 def _normalize(vec):

@@ -295,3 +295,46 @@ def _a(kind):
 
 def _example(kind):
     return EXAMPLES[kind]
+
+
+def to_si(value, kind: str, field: str) -> float:
+    """A quantity given as an SI float, a string with a unit or a pint Quantity, in SI units.
+
+    Parameters
+    ----------
+    value : float, str or pint.Quantity
+        A float is taken as SI already; a string is read by :func:`parse`; a
+        Quantity (of any registry) is converted by its own registry.
+    kind : str
+        One of :data:`KINDS`.
+    field : str
+        The argument's name, for the messages.
+
+    Returns
+    -------
+    float
+        [SI unit of ``kind``]; NaN stays NaN (a quantity left out).
+
+    Raises
+    ------
+    InputError
+        A string that :func:`parse` refuses, or a Quantity of another kind.
+    TypeError
+        Anything else (None, a bool, a list).
+
+    Examples
+    --------
+    >>> to_si("100 kt", "speed", "speed")
+    51.44444444444445
+    """
+    if isinstance(value, (int, float)) and not isinstance(value, bool):
+        return float(value)
+    if isinstance(value, str):
+        return parse(value, kind, field)
+    if hasattr(value, "dimensionality") and hasattr(value, "to"):  # a pint Quantity: no pint import needed
+        dim, si = KINDS[kind]
+        if not value.check(dim):
+            raise InputError(f"{field}: {value} is not {_a(kind)} (it has dimension {value.dimensionality})")
+        return float(value.to(si).magnitude)
+    raise TypeError(f"{field} must be a number in SI units, a string with a unit (e.g. {_example(kind)!r}) "
+                    f"or a pint Quantity (got {type(value).__name__})")

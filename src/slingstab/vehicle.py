@@ -1,27 +1,40 @@
-"""Dimensional configurations (plain SI floats) and the CH-54 example.
+"""Dimensional configurations and the CH-54 example.
 
-Units enter only at the edges: :mod:`slingstab.units` parses what people type
-into SI floats, this module turns SI floats into the four nondimensional
-parameters (:mod:`slingstab.scaling`; no numpy on this path).
+Units enter only at the edges: a :class:`Vehicle` takes SI floats, strings with
+units (``"620 slug"``, read by :mod:`slingstab.units`) or pint Quantities, and
+holds SI floats; this module turns them into the four nondimensional
+parameters (:mod:`slingstab.scaling`; no numpy on this path, and no pint for
+floats or the usual units).
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 from . import scaling
 from .errors import InputError
+from .units import TABLE, to_si
 
-# exact definitions, so that the CH-54 preset needs no unit library
-SLUG = 14.593902937206364  # [kg]
-FOOT = 0.3048  # [m]
-KNOT = 1852.0 / 3600.0  # [m/s]
-POUND_FORCE = 4.4482216152605  # [N]
+# pint's own factors (units.TABLE): a CH-54 typed with units is the same floats as the preset
+SLUG = TABLE["slug"][0]  # [kg]
+FOOT = TABLE["ft"][0]  # [m]
+SQUARE_FOOT = TABLE["ft^2"][0]  # [m²]
+KNOT = TABLE["kt"][0]  # [m/s]
+
+#: Vehicle field -> kind of quantity (:data:`slingstab.units.KINDS`); fields that may be left out are NaN.
+QUANTITIES = {"helicopter_mass": "mass", "load_mass": "mass", "speed": "speed", "tether_length": "length",
+              "load_drag_area": "area", "helicopter_drag_area": "area", "air_density": "density",
+              "gravity": "acceleration"}
 
 
 @dataclass(frozen=True)
 class Vehicle:
-    """A helicopter and its slung load in SI units.
+    """A helicopter and its slung load, held in SI units.
+
+    Every quantity may be given as a float in SI units, a string with a unit
+    (``"620 slug"``, ``"100kt"``, ``"64ft^2"``) or a pint Quantity; the
+    attributes hold SI floats.  ``None`` for an optional quantity is the same as
+    leaving it out.
 
     Attributes
     ----------
@@ -54,6 +67,15 @@ class Vehicle:
     gravity: float = scaling.STANDARD_GRAVITY
 
     def __post_init__(self):
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if value is None and f.default is not None and isinstance(f.default, float) and math.isnan(f.default):
+                value = math.nan
+            if f.name in QUANTITIES:
+                value = to_si(value, QUANTITIES[f.name], f.name)
+            elif isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise TypeError(f"{f.name} must be a number (got {type(value).__name__})")
+            object.__setattr__(self, f.name, float(value))
         if not (math.isfinite(self.speed) and self.speed > 0):
             raise InputError(f"speed must be a finite number > 0 (got {self.speed:g}): hover is outside the model, "
                              "which is linearized about forward flight with v as its unit of speed")
@@ -125,6 +147,74 @@ class Vehicle:
         except (ZeroDivisionError, OverflowError):
             raise InputError(_extreme_speed(self.speed)) from None
 
+    @classmethod
+    def ch54(cls, tether_length=math.nan, helicopter_drag_area=math.nan) -> Vehicle:
+        """The paper's CH-54 with an empty conex box at 100 kt (see :func:`ch54`).
+
+        Examples
+        --------
+        >>> veh = Vehicle.ch54()
+        >>> round(veh.helicopter_mass, 3), veh.drag_weight
+        (9048.22, 1.54)
+        """
+        return ch54(tether_length, helicopter_drag_area)
+
+    def point(self, tether=None) -> scaling.Nondimensional:
+        """The nondimensional point (m̂, ℓ̂, D/W, b) of this vehicle on a tether.
+
+        Parameters
+        ----------
+        tether : float, str or pint.Quantity, optional
+            Tether length ℓ [m as a float]; default this vehicle's ``tether_length``.
+
+        Returns
+        -------
+        slingstab.scaling.Nondimensional
+            With ``unit_length`` v²/g [m] and ``unit_time`` v/g [s] to undo the scaling.
+
+        Examples
+        --------
+        >>> p = Vehicle.ch54().point("200 ft")
+        >>> round(p.mass_ratio, 4), round(p.length, 4), p.drag_weight, p.ballistic_ratio
+        (0.0752, 0.2195, 1.54, 1.0)
+        """
+        return (self if tether is None else replace(self, tether_length=tether)).nondimensional()
+
+    @property
+    def unit_time(self) -> float:
+        """v/g [s], the paper's unit of time at this speed."""
+        return self.speed / self.gravity
+
+    @property
+    def unit_length(self) -> float:
+        """v²/g [m], the paper's unit of length at this speed."""
+        return self.speed**2 / self.gravity
+
+    def to_length(self, length, unit: str = "m") -> float:
+        """A nondimensional length ℓ̂ (e.g. a critical length) in metres, feet or another length unit.
+
+        Parameters
+        ----------
+        length : float
+            ℓ̂ [v²/g].
+        unit : str
+            A length unit of :data:`slingstab.units.TABLE`: ``"m"``, ``"ft"``, ``"km"``, ``"nmi"``, …
+
+        Examples
+        --------
+        >>> round(Vehicle.ch54().to_length(11.1, "ft"))
+        9832
+        """
+        factor, kind = TABLE.get(unit, (None, None))
+        if kind != "length":
+            raise ValueError(f"unit: {unit!r} is not one of "
+                             f"{', '.join(repr(k) for k, (_, kd) in TABLE.items() if kd == 'length')}")
+        return length * self.unit_length / factor
+
+    def to_time(self, time) -> float:
+        """A nondimensional time [v/g] (or a rate's reciprocal) in seconds."""
+        return time * self.unit_time
+
     def at_speed(self, speed: float) -> Vehicle:
         """Same vehicle at another airspeed; a quoted D/W is rescaled by v²."""
         dw = self.drag_weight
@@ -156,7 +246,7 @@ def ch54(tether_length=math.nan, helicopter_drag_area=math.nan) -> Vehicle:
         load_mass=46.6 * SLUG,
         speed=100.0 * KNOT,
         tether_length=tether_length,
-        load_drag_area=1.0 * 8.0 * 8.0 * FOOT**2,
+        load_drag_area=1.0 * 8.0 * 8.0 * SQUARE_FOOT,
         helicopter_drag_area=helicopter_drag_area,
         drag_weight=1.54,
     )
