@@ -1,12 +1,19 @@
 """slingstab: stability of a helicopter carrying a slung load.
 
 Built on Cliff & Bailey, "Dynamic stability of a translating vehicle with a
-simple sling load", J. Aircraft 12(10), 1975.  The core is unitless and
-vectorized::
+simple sling load", J. Aircraft 12(10), 1975.  The functions below are what the
+command line prints; each returns data (``*_response``, ``modes``) that a
+``.plot()`` or ``str()`` shows::
 
     >>> import slingstab
-    >>> A = slingstab.longitudinal_matrix(0.5, 5.0, 1.0, 1.0)   # x = [u, γ, q, δ]
-    >>> lon, lat, both = slingstab.verdicts(0.5, 5.0, 1.0, 1.0)
+    >>> res = slingstab.modes(0.5, 2.0, 1.0)                     # m̂, ℓ̂, D/W (b = 1, τ̂ = 0)
+    >>> res.verdict
+    'stable'
+    >>> veh = slingstab.Vehicle.ch54()                           # dimensional: times in seconds
+    >>> slingstab.modes(vehicle=veh, tether="200 ft").time_unit
+    's'
+    >>> slingstab.sweep_response(0.5, [1.0, 20.0], 1.0).names()
+    array(['stable', 'static'], dtype=object)
 """
 __version__ = "1.0.0"
 
@@ -23,8 +30,16 @@ _EXPORTS = {
     "MARGINAL": "stability",
     "STABLE": "stability",
     "STATIC": "stability",
+    "growth_rate": "stability",
     "verdict_name": "stability",
     "verdicts": "stability",
+    "modes": "modal",
+    "ModesResult": "modal",
+    "sweep_response": "grid",
+    "SweepResponse": "grid",
+    "Vehicle": "vehicle",
+    "ch54": "vehicle",
+    "Nondimensional": "scaling",
 }
 
 __all__ = sorted(_EXPORTS)

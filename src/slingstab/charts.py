@@ -501,3 +501,47 @@ def closing(fig):
         yield fig
     finally:
         fig.clear()
+
+
+def verdict_map(axes: dict, codes, fixed: dict | None = None, subsystem: str = "combined", *, ax=None) -> Figure:
+    """Verdict regions over one or two parameter axes (the fill of :func:`stability_region_plot`).
+
+    Parameters
+    ----------
+    axes : dict of str to ndarray
+        One or two parameters (:data:`LABELS` keys) and their 1-D values [-]: x, then y.
+    codes : ndarray of uint8, shape (len(x),) or (len(x), len(y))
+        Verdict codes.
+    fixed : dict of str to float, optional
+        The other parameters, named in the title (τ̂ = 0, the paper's default, is not).
+    subsystem : str
+        Named in the title.
+    ax : matplotlib.axes.Axes, optional
+        Where to draw; default a new :class:`~matplotlib.figure.Figure` (no pyplot).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``ax``'s figure.
+    """
+    names = list(axes)
+    with style():
+        if ax is None:
+            ax = Figure(figsize=(6.0, 4.6) if len(names) == 2 else (6.0, 2.2), layout="constrained").subplots()
+        cmap = ListedColormap(REGION_COLORS)
+        norm = BoundaryNorm(np.arange(-0.5, 5.5), cmap.N)
+        c = region_codes(codes)
+        x = axes[names[0]]
+        if len(names) == 2:
+            ax.pcolormesh(x, axes[names[1]], c.T, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+            ax.set_ylabel(LABELS[names[1]])
+        else:
+            ax.pcolormesh(x, [0.0, 1.0], np.vstack([c, c]), cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+            ax.set_yticks([])
+        ax.set_xlabel(LABELS[names[0]])
+        ax.legend(handles=[Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
+                           for i in sorted(set(np.unique(c).tolist()))], loc="best", fontsize="small")
+        shown = ", ".join(f"{SYMBOLS[p]} = {_fmt(v)}" for p, v in (fixed or {}).items()
+                          if not (p == "thrust_lag" and v == 0))
+        ax.set_title(f"{subsystem.capitalize()} stability" + (f", {shown}" if shown else ""))
+    return ax.figure

@@ -16,22 +16,18 @@ from __future__ import annotations
 import os
 import sys
 
+# The signal handlers are installed by the entry points (slingstab.entry, slingstab.__main__)
+# before this module's heavy imports; importing it (a library user, a test) changes nothing.
+import functools
+import inspect
+import math
+from enum import Enum
+from typing import Annotated, Optional
+
+import typer
+
+from . import __version__
 from .errors import InputError, install_signal_handlers
-
-# Run as the console script or with -m: catch Ctrl-C/SIGTERM/SIGHUP before the heavy imports below
-# (typer, then numpy), so that a signal at any moment is one line, not a traceback.
-if __name__ == "__main__" or os.path.basename(sys.argv[0] if sys.argv else "") == "slingstab":
-    install_signal_handlers()
-
-import functools  # noqa: E402
-import inspect  # noqa: E402
-import math  # noqa: E402
-from enum import Enum  # noqa: E402
-from typing import Annotated, Optional  # noqa: E402
-
-import typer  # noqa: E402
-
-from . import __version__  # noqa: E402
 
 EXIT_UNSTABLE = 1
 COMPLETE_VAR = "_SLINGSTAB_COMPLETE"

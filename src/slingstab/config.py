@@ -18,6 +18,7 @@ import os
 import re
 import stat
 from pathlib import Path
+from collections.abc import Mapping
 from typing import Annotated, Any, Literal, Optional, Union
 
 import yaml
@@ -723,6 +724,10 @@ def _load_yaml(text: str):
         loader.dispose()
 
 
+#: What a config that is not a mapping (a list, a number) is told.
+NOT_A_MAPPING = "the config must be a mapping with 'version' and 'charts'"
+
+
 def parse_yaml(text: str, filename: str = "<config>"):
     """YAML text → LineDict; syntax errors become located InputErrors.
 
@@ -745,7 +750,7 @@ def parse_yaml(text: str, filename: str = "<config>"):
     except yaml.YAMLError as exc:
         raise InputError(f"{filename}: invalid YAML: {' '.join(str(exc).split())}") from None
     if not isinstance(raw, dict):
-        raise InputError(f"{filename}:1: the config must be a mapping with 'version' and 'charts'")
+        raise InputError(f"{filename}:1: {NOT_A_MAPPING}")
     return raw
 
 
@@ -762,7 +767,30 @@ class ConfigErrors(InputError):
 
 
 def validate(raw, filename: str = "<config>") -> Config:
-    """Validate a parsed config; errors become a :class:`ConfigErrors` listing each, in file order."""
+    """Validate a parsed config; errors become a :class:`ConfigErrors` listing each, in file order.
+
+    Parameters
+    ----------
+    raw : mapping
+        The parsed YAML (:func:`parse_yaml`), or any mapping of the same keys.
+    filename : str
+        Named in the messages.
+
+    Raises
+    ------
+    ConfigErrors
+        Every error, one located line each; a ``raw`` that is not a mapping is one of them,
+        in the words a YAML file that is not a mapping gets.
+
+    Examples
+    --------
+    >>> validate([1, 2])
+    Traceback (most recent call last):
+    ...
+    slingstab.config.ConfigErrors: <config>:1: the config must be a mapping with 'version' and 'charts'
+    """
+    if not isinstance(raw, Mapping):
+        raise ConfigErrors([f"{filename}:1: {NOT_A_MAPPING}"])
     try:
         # top-level keys starting with "x-" are the user's (a place for anchors to merge with <<: *name)
         return Config.model_validate({k: v for k, v in raw.items() if not (isinstance(k, str) and k.startswith("x-"))})

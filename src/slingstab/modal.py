@@ -171,22 +171,24 @@ def modes(mass_ratio=None, length=None, drag_weight=None, ballistic_ratio=None, 
     >>> res.verdict, res.stable
     ('stable', True)
     >>> res.lateral.eigenvalues.round(4)
-    array([ 0.    +0.j    , -0.2887+1.1125j, -0.2887-1.1125j])
+    array([ 0.  +0.j    , -0.25+0.7058j, -0.25-0.7058j])
     >>> [m.name for m in res.lateral.modes]
     ['heading (rigid rotation)', 'lateral pendulum oscillation', 'lateral pendulum oscillation']
-    >>> round(res.lateral.modes[1].damping_ratio, 4)
-    0.2511
+    >>> round(res.lateral.modes[1].damping_ratio, 4), round(res.lateral.modes[1].natural_frequency, 4)
+    (0.3339, 0.7488)
     >>> res.to_dict()["verdict"]
     'stable'
 
-    With dimensional inputs the times are in seconds:
+    With dimensional inputs the times are in seconds: the CH-54's load on 200 ft swings
+    sideways like a 61 m pendulum under g/cos θe,
 
     >>> res = modes(vehicle=Vehicle.ch54(), tether="200 ft")
     >>> res.time_unit, round(res.lateral.modes[1].period, 2)
-    ('s', 5.34)
+    ('s', 11.61)
     """
     if vehicle is not None:
-        p, tau = _dimensional_point(mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag, vehicle, tether)
+        vehicle, p, tau = _dimensional_point(mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag, vehicle,
+                                             tether)
     else:
         if tether is not None:
             raise ValueError("tether: give it with a vehicle (nondimensional inputs take length)")
@@ -212,7 +214,7 @@ def point_modes(p: scaling.Nondimensional, vehicle: Vehicle | None, thrust_lag: 
 
 
 def _dimensional_point(mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag, vehicle, tether):
-    """(Nondimensional, τ̂) of a vehicle on a tether, b and D/W overridden as ``slingstab modes`` allows."""
+    """(Vehicle on its tether, Nondimensional, τ̂), b and D/W overridden as ``slingstab modes`` allows."""
     if not isinstance(vehicle, Vehicle):
         raise TypeError(f"vehicle must be a slingstab.Vehicle (got {type(vehicle).__name__})")
     if mass_ratio is not None or length is not None:
@@ -221,7 +223,9 @@ def _dimensional_point(mass_ratio, length, drag_weight, ballistic_ratio, thrust_
         raise ValueError("give either ballistic_ratio or the vehicle's helicopter_drag_area, not both")
     if drag_weight is not None:
         vehicle = replace(vehicle, drag_weight=domain.check_scalar("drag_weight", drag_weight))
-    p = vehicle.point(tether)
+    if tether is not None:
+        vehicle = replace(vehicle, tether_length=tether)
+    p = vehicle.point()
     if ballistic_ratio is not None:
         p = scaling.Nondimensional(p.mass_ratio, p.length, p.drag_weight,
                                    domain.check_scalar("ballistic_ratio", ballistic_ratio), p.unit_length, p.unit_time)
@@ -230,4 +234,4 @@ def _dimensional_point(mass_ratio, length, drag_weight, ballistic_ratio, thrust_
     domain.check_point(p.params, dimensional=True)
     tau = to_si(thrust_lag, "time", "thrust_lag") / p.unit_time
     domain.check("thrust_lag", tau, f"thrust_lag {thrust_lag} (τ̂ = τ g/v)")
-    return p, float(tau) + 0.0
+    return vehicle, p, float(tau) + 0.0

@@ -98,6 +98,14 @@ def nondimensionalize(
     See Also
     --------
     slingstab.Vehicle : the same from drag areas and quantities with units (``Vehicle(...).point(tether)``).
+
+    Examples
+    --------
+    The paper's CH-54 (620 slug, 46.6 slug load, D/W = 1.54) at 100 kt on a 60.96 m (200 ft) tether:
+
+    >>> p = nondimensionalize(9048.22, 680.076, 51.444, tether_length=60.96, drag_weight=1.54)
+    >>> round(p.mass_ratio, 4), round(p.length, 4), p.ballistic_ratio, round(p.unit_time, 3)
+    (0.0752, 0.2259, 1.0, 5.246)
     """
     for name, value in (("helicopter_mass", helicopter_mass), ("load_mass", load_mass), ("speed", speed),
                         ("gravity", gravity)):

@@ -678,10 +678,10 @@ def verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0, engine="hurwi
 
     Examples
     --------
-    >>> lon, lat, both = verdicts(0.5, 5.0, 1.0)
+    >>> lon, lat, both = verdicts(0.5, 2.0, 1.0)
     >>> verdict_name(lon), verdict_name(lat), verdict_name(both)
     ('stable', 'stable', 'stable')
-    >>> verdict_name(verdicts(0.5, 20.0, 1.0)[2])     # beyond the critical length, Eq. (13)
+    >>> verdict_name(verdicts(0.5, 5.0, 1.0)[2])      # beyond ℓ̂c = 4.24 of Eq. (13)
     'static'
     >>> verdicts(-1, 5, 1)
     Traceback (most recent call last):

@@ -176,7 +176,7 @@ class Vehicle:
         --------
         >>> p = Vehicle.ch54().point("200 ft")
         >>> round(p.mass_ratio, 4), round(p.length, 4), p.drag_weight, p.ballistic_ratio
-        (0.0752, 0.2195, 1.54, 1.0)
+        (0.0752, 0.2259, 1.54, 1.0)
         """
         return (self if tether is None else replace(self, tether_length=tether)).nondimensional()
 
@@ -202,8 +202,8 @@ class Vehicle:
 
         Examples
         --------
-        >>> round(Vehicle.ch54().to_length(11.1, "ft"))
-        9832
+        >>> round(Vehicle.ch54().to_length(11.1, "ft"))      # the paper's ℓ̂c ≈ 11.1: about 9800 ft
+        9828
         """
         factor, kind = TABLE.get(unit, (None, None))
         if kind != "length":

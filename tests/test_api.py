@@ -1,0 +1,313 @@
+"""The library API: what the command line prints, as Python objects (slingstab.modes, Vehicle, sweep_response).
+
+Results are checked against the closed forms of the paper and against the installed command line's
+own output; bad arguments against the command line's refusal messages.
+"""
+import doctest
+import importlib
+import json
+import math
+import pkgutil
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+
+import slingstab
+from slingstab import config, model, scaling, stability, units
+from slingstab.errors import InputError
+
+from conftest import SCRIPT
+
+#: The modules whose docstring examples are the API's documentation.
+DOCTESTED = ("slingstab", "slingstab.domain", "slingstab.stability", "slingstab.modal", "slingstab.grid",
+             "slingstab.vehicle", "slingstab.units", "slingstab.scaling", "slingstab.config")
+
+
+def cli(*args):
+    r = subprocess.run([SCRIPT, *map(str, args)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+@pytest.mark.parametrize("name", DOCTESTED)
+def test_docstring_examples_run(name):
+    result = doctest.testmod(importlib.import_module(name), optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    assert result.failed == 0 and result.attempted > 0
+
+
+# -- modes ----------------------------------------------------------------------------------------------
+def test_modes_lateral_pair_is_the_closed_form_quadratic():
+    m, l, dw, b = 0.5, 2.0, 1.0, 0.7
+    res = slingstab.modes(m, l, dw, ballistic_ratio=b)
+    c1, c0 = (float(c) for c in model.lateral_coefficients(m, l, dw, b))  # s² + c₁s + c₀, deflated
+    lam = res.lateral.eigenvalues
+    assert lam.dtype == complex and lam[0] == 0  # the structural heading zero first
+    assert sorted(lam[1:].imag) == pytest.approx([-math.sqrt(c0 - c1**2 / 4), math.sqrt(c0 - c1**2 / 4)])
+    assert lam[1:].real == pytest.approx([-c1 / 2, -c1 / 2])
+    pendulum = res.lateral.modes[1]
+    assert pendulum.name == "lateral pendulum oscillation"
+    assert pendulum.natural_frequency == pytest.approx(math.sqrt(c0))
+    assert pendulum.damping_ratio == pytest.approx(c1 / (2 * math.sqrt(c0)))
+    assert abs(pendulum.shape).max() == pytest.approx(1.0)
+    assert res.stable and res.verdict == "stable" and res.instability == []
+
+
+def test_modes_beyond_the_critical_length_is_static():
+    lc = (1 + 0.5) / (0.5 * math.sin(math.pi / 4) * 1.0)  # Eq. (13) at D/W = 1
+    res = slingstab.modes(0.5, 1.01 * lc, 1.0)
+    assert res.verdict == "static" and not res.stable and res.instability == ["static"]
+    assert res.lateral.eigenvalues.real.max() > 0 and res.lateral.verdict == stability.STATIC
+
+
+@pytest.mark.parametrize("args,kwargs,cli_args", [
+    ((0.5, 2.0, 1.0), {"ballistic_ratio": 0.7}, ["--mass-ratio", 0.5, "--length", 2, "--drag-weight", 1, "-b", 0.7]),
+    ((0.3, 5.0, 0.8), {"thrust_lag": math.inf}, ["--mass-ratio", 0.3, "--length", 5, "--drag-weight", 0.8,
+                                                 "--thrust-lag", "inf"]),
+    ((), {"vehicle": slingstab.Vehicle.ch54(), "tether": "200 ft", "thrust_lag": "2 s"},
+     ["--ch54", "--tether", "200ft", "--thrust-lag", "2s"]),
+])
+def test_modes_is_what_the_command_line_prints(args, kwargs, cli_args):
+    res = slingstab.modes(*args, **kwargs)
+    assert res.to_dict() == json.loads(cli("modes", *cli_args, "--json"))
+    assert res.to_dict(matrices=True) == json.loads(cli("modes", *cli_args, "--json", "--matrices"))
+    assert str(res) + "\n" == cli("modes", *cli_args)
+    assert res.to_text(matrices=True) + "\n" == cli("modes", *cli_args, "--matrices")
+
+
+def test_dimensional_modes_are_in_seconds():
+    veh = slingstab.Vehicle.ch54()
+    res = slingstab.modes(vehicle=veh, tether="200 ft")
+    p = veh.point("200 ft")
+    ref = slingstab.modes(*p.params)
+    assert res.time_unit == "s" and ref.time_unit == "v/g"
+    np.testing.assert_allclose(res.longitudinal.eigenvalues, ref.longitudinal.eigenvalues / veh.unit_time, rtol=1e-14)
+    # the lateral pendulum: a 200 ft pendulum under g/cos θe, slowed by the helicopter's share of the motion
+    period = res.lateral.modes[1].period
+    assert period == pytest.approx(ref.lateral.modes[1].period * veh.unit_time, rel=1e-14)
+    assert 2 * math.pi * math.sqrt(200 * 0.3048 / (9.80665 * math.hypot(1, 1.54))) < period < 1.1 * 11.0
+
+
+def test_modes_html_names_every_mode_and_the_verdict():
+    res = slingstab.modes(0.5, 2.0, 1.0)
+    page = res._repr_html_()
+    assert page.startswith("<table>") and page.endswith("</table>")
+    for sub in (res.longitudinal, res.lateral):
+        for m in sub.modes:
+            assert m.name in page
+    assert ": stable</caption>" in page
+
+
+def test_the_modes_command_does_not_hold_the_physics():
+    """cli.modes only parses, calls slingstab.modal and prints."""
+    import inspect
+
+    from slingstab import cli as cli_module
+
+    source = inspect.getsource(cli_module.modes)
+    assert "stability." not in source and "schemas." not in source
+
+
+# -- Vehicle and units ----------------------------------------------------------------------------------
+def test_vehicle_takes_strings_quantities_or_si_floats_alike():
+    ureg = units.registry()
+    ch54 = slingstab.Vehicle.ch54()
+    typed = slingstab.Vehicle(helicopter_mass="620 slug", load_mass="46.6slug", speed="100kt",
+                              load_drag_area="64ft^2", drag_weight=1.54)
+    quantities = slingstab.Vehicle(helicopter_mass=620 * ureg.slug, load_mass=46.6 * ureg.slug,
+                                   speed=100 * ureg.knot, load_drag_area=64 * ureg.ft**2, drag_weight=1.54,
+                                   helicopter_drag_area=None)
+    assert typed == ch54 == quantities  # bit for bit: one source of unit factors
+    assert ch54.helicopter_mass == (620 * ureg.slug).to("kg").magnitude
+    assert ch54.point(200 * ureg.ft) == ch54.point("200 ft") == ch54.point(200 * 0.3048) == ch54.point("60.96 m")
+
+
+def test_vehicle_results_in_feet_metres_and_seconds():
+    veh = slingstab.Vehicle.ch54()
+    lc = (1 + 46.6 / 620) / ((46.6 / 620) * math.sin(math.atan(1.54)) * 1.54)  # Eq. (13): ≈ 11.1
+    assert veh.to_length(lc, "ft") == pytest.approx(9800, rel=0.01)  # the paper's "about 9800 ft"
+    assert veh.to_length(lc, "m") == pytest.approx(veh.to_length(lc, "ft") * 0.3048, rel=1e-15)
+    assert veh.to_time(1.0) == veh.unit_time == pytest.approx(100 * 1852 / 3600 / 9.80665, rel=1e-15)
+    with pytest.raises(ValueError, match="'kg' is not one of"):
+        veh.to_length(lc, "kg")
+
+
+@pytest.mark.parametrize("kwargs,error,message", [
+    ({"helicopter_mass": "620 ft"}, InputError, "helicopter_mass: '620 ft' is not a mass"),
+    ({"speed": 0}, InputError, "speed must be a finite number > 0 (got 0)"),
+    ({"speed": [100]}, TypeError, "speed must be a number in SI units, a string with a unit"),
+    ({"load_mass": None}, TypeError, "load_mass must be a number"),
+])
+def test_vehicle_refusals(kwargs, error, message):
+    base = {"helicopter_mass": 9000.0, "load_mass": 700.0, "speed": 50.0, "drag_weight": 1.0}
+    with pytest.raises(error) as exc:
+        slingstab.Vehicle(**{**base, **kwargs})
+    assert message in str(exc.value)
+
+
+def test_vehicle_refuses_a_quantity_of_another_kind():
+    ureg = units.registry()
+    with pytest.raises(InputError, match=r"speed: 100 foot is not a speed \(it has dimension \[length\]\)"):
+        slingstab.Vehicle(helicopter_mass=9000.0, load_mass=700.0, speed=100 * ureg.ft, drag_weight=1.0)
+
+
+@pytest.mark.parametrize("command,extra", [("modes", ["--tether", "200ft"]), ("critical-length", []),
+                                           ("critical-length", ["--tether", "200ft"])])
+def test_both_ch54_paths_agree_bit_for_bit(command, extra):
+    preset = json.loads(cli(command, "--ch54", *extra, "--json"))
+    typed = json.loads(cli(command, "--helicopter-mass", "620slug", "--load-mass", "46.6slug", "--speed", "100kt",
+                           "--load-drag-area", "64ft^2", "--drag-weight", "1.54", *extra, "--json"))
+    assert preset == typed
+    ureg = units.registry()
+    assert preset["inputs"]["helicopter_mass_kg"] == (620 * ureg.slug).to("kg").magnitude
+
+
+def test_unit_constants_are_pints_own_values():
+    from slingstab import vehicle
+
+    ureg = units.registry()
+    for constant, unit in ((vehicle.SLUG, "slug"), (vehicle.FOOT, "ft"), (vehicle.KNOT, "knot"),
+                           (vehicle.SQUARE_FOOT, "ft**2")):
+        assert constant == ureg.Quantity(1.0, unit).to_base_units().magnitude
+
+
+# -- sweep_response --------------------------------------------------------------------------------------
+def test_sweep_response_shape_is_the_array_arguments_lengths():
+    m, l, dw = [0.3, 0.9], np.linspace(0.5, 30, 7), [0.5, 1.0, 2.0]
+    res = slingstab.sweep_response(m, l, dw, ballistic_ratio=0.7)
+    assert res.shape == res.verdicts.shape == (2, 7, 3) and list(res.axes) == ["mass_ratio", "length", "drag_weight"]
+    assert res.fixed == {"ballistic_ratio": 0.7, "thrust_lag": 0.0}
+    M, L, T = np.meshgrid(m, l, dw, indexing="ij")
+    lon, lat, both = stability.verdicts(M, L, T, 0.7)
+    np.testing.assert_array_equal(res.verdicts, both)
+    np.testing.assert_array_equal(res.longitudinal, lon)
+    np.testing.assert_array_equal(res.lateral, lat)
+    # Eq. (13) along ℓ̂ for the lateral subsystem (m̂ < 1: no Eq. (16) instability)
+    lc = (1 + M) / (M * np.sin(np.arctan(T)) * T)
+    np.testing.assert_array_equal(res.lateral == stability.STABLE, L < lc)
+
+
+def test_sweep_response_with_a_thrust_lag_axis_and_scalars():
+    res = slingstab.sweep_response(0.5, 5.0, 1.0, thrust_lag=[0.0, 1.0, math.inf])
+    assert res.shape == (3,) and list(res.axes) == ["thrust_lag"]
+    for k, tau in enumerate([0.0, 1.0, math.inf]):
+        assert res.verdicts[k] == stability.verdicts(0.5, 5.0, 1.0, thrust_lag=tau)[2]
+    point = slingstab.sweep_response(0.5, 2.0, 1.0)
+    assert point.shape == () and point.names() == "stable"
+
+
+def test_sweep_response_plot_returns_the_figure():
+    from matplotlib.figure import Figure
+
+    res = slingstab.sweep_response(0.5, np.linspace(0.5, 20, 30), np.linspace(0.1, 3, 20))
+    fig = res.plot()
+    assert isinstance(fig, Figure)
+    ax = fig.axes[0]
+    assert ax.get_xlabel().startswith("tether length") and ax.get_ylabel().startswith("load drag/weight")
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["stable", "static"]
+    own = Figure().subplots()
+    assert slingstab.sweep_response(0.5, np.linspace(0.5, 20, 30), 1.0).plot(ax=own) is own.figure
+    with pytest.raises(ValueError, match="one or two array axes"):
+        slingstab.sweep_response([0.3, 0.5], [1.0, 2.0], [0.5, 1.0]).plot()
+
+
+# -- refusals ---------------------------------------------------------------------------------------------
+@pytest.mark.parametrize("call,error,message", [
+    (lambda: slingstab.verdicts(-1, 5, 1), ValueError, "mass_ratio must be > 0 (got -1)"),
+    (lambda: slingstab.verdicts(0.5, 5, 1, thrust_lag=-1), ValueError, "thrust_lag must be >= 0 (got -1)"),
+    (lambda: slingstab.verdicts(0.5, 5, 1, thrust_lag=-math.inf), ValueError, "thrust_lag must be >= 0 (got -inf)"),
+    (lambda: slingstab.verdicts(0.5, math.nan, 1), ValueError, "length must be > 0 (got nan)"),
+    (lambda: slingstab.verdicts(0.5, [2.0, math.nan], 1), ValueError, "length must be > 0 (got nan)"),
+    (lambda: slingstab.verdicts(0.5, 5, -0.5), ValueError, "drag_weight must be >= 0 (got -0.5)"),
+    (lambda: slingstab.verdicts(0.5, 5, 1, math.inf), ValueError, "ballistic_ratio must be from 1e-06 to 1e+06"),
+    (lambda: slingstab.verdicts("0.5", 5, 1), TypeError, "mass_ratio must be a real number or an array of them"),
+    (lambda: slingstab.verdicts(0.5, 5, 1, engine="bogus"), ValueError,
+     "engine: 'bogus' is not one of 'hurwitz', 'eig'"),
+    (lambda: slingstab.growth_rate(0.5, 5, 1, subsystem="both ways"), ValueError, "subsystem: 'both ways' is not"),
+    (lambda: slingstab.verdict_name(99), ValueError, "verdict code must be one of 0, 1, 2, 3, 4 (got 99)"),
+    (lambda: slingstab.verdict_name(1.0), TypeError, "verdict code must be an integer"),
+    (lambda: slingstab.nondimensionalize(9000.0, 700.0, 0.0, drag_weight=1.0), ValueError,
+     "speed must be a finite number > 0 (got 0)"),
+    (lambda: config.validate([1, 2]), ValueError,
+     "<config>:1: the config must be a mapping with 'version' and 'charts'"),
+    (lambda: slingstab.modes(0.5, -2, 1), ValueError, "length must be > 0 (got -2)"),
+    (lambda: slingstab.modes(0.5, 2, 1, thrust_lag=math.nan), ValueError, "thrust_lag must be >= 0 (got nan)"),
+    (lambda: slingstab.modes(0.5, [2, 3], 1), TypeError, "length must be a real number"),
+    (lambda: slingstab.modes(0.5, 2), TypeError, "modes() missing drag_weight"),
+    (lambda: slingstab.modes(0.5, vehicle=slingstab.Vehicle.ch54(), tether="200ft"), ValueError,
+     "give either nondimensional (mass_ratio, length) or dimensional inputs, not both"),
+    (lambda: slingstab.modes(vehicle=slingstab.Vehicle.ch54()), ValueError, "tether is needed"),
+    (lambda: slingstab.sweep_response(0.5, [1.0, -1.0], 1.0), ValueError, "length must be > 0 (got -1)"),
+    (lambda: slingstab.sweep_response(0.5, [[1.0]], 1.0), TypeError, "length must be a number or a 1-D array"),
+    (lambda: slingstab.sweep_response(0.5, 1.0, 1.0, engine="fast"), ValueError, "engine: 'fast' is not one of"),
+])
+def test_bad_arguments_are_refused_in_the_command_lines_words(call, error, message):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # no RuntimeWarning on the way to the refusal
+        with pytest.raises(error) as exc:
+            call()
+    assert message in str(exc.value)
+
+
+@pytest.mark.parametrize("option,value,call", [
+    ("--mass-ratio", "-1", lambda: slingstab.modes(-1, 2, 1)),
+    ("--length", "nan", lambda: slingstab.modes(0.5, math.nan, 1)),
+    ("--thrust-lag", "-1", lambda: slingstab.modes(0.5, 2, 1, thrust_lag=-1)),
+])
+def test_the_library_and_the_command_line_refuse_alike(option, value, call):
+    point = {"--mass-ratio": "0.5", "--length": "2", "--drag-weight": "1", "--thrust-lag": "0", option: value}
+    r = subprocess.run([SCRIPT, "modes", *[x for kv in point.items() for x in kv]], capture_output=True, text=True)
+    assert r.returncode == 2
+    with pytest.raises(ValueError) as exc:
+        call()
+    name = option[2:].replace("-", "_")
+    assert r.stderr == f"slingstab: error: {option}{str(exc.value)[len(name):]}\n"
+
+
+# -- importing changes nothing global -------------------------------------------------------------------
+STATE = """
+import gc, json, signal, sys, warnings
+import matplotlib
+def state():
+    handlers = {}
+    for s in signal.valid_signals():
+        try:
+            handlers[int(s)] = repr(signal.getsignal(s))
+        except (ValueError, OSError):
+            pass
+    return {"backend": matplotlib.get_backend(), "rc": repr(sorted(dict(matplotlib.rcParams).items())),
+            "filters": repr(warnings.filters), "signals": handlers, "gc": [gc.isenabled(), gc.get_threshold(),
+            gc.get_freeze_count()], "recursion": sys.getrecursionlimit()}
+import importlib
+ours = sys.argv[1:]
+if ours[0] == "--dependencies":  # the other libraries these modules import, to be loaded first
+    for name in ours[1:]:
+        importlib.import_module(name)
+    print(json.dumps(sorted(m for m in list(sys.modules) if m.split(".")[0] not in ("slingstab", "__main__"))))
+    sys.exit()
+theirs = json.loads(sys.stdin.read())
+for name in theirs:  # numpy, scipy, ... set their own warnings filters: not slingstab's doing
+    try:
+        importlib.import_module(name)
+    except Exception:
+        pass
+before = state()
+for name in ours:
+    importlib.import_module(name)
+after = state()
+print(json.dumps({k: [before[k], after[k]] for k in before if before[k] != after[k]}))
+"""
+
+
+def test_importing_any_module_changes_no_global_state():
+    names = ["slingstab." + m.name for m in pkgutil.iter_modules(slingstab.__path__) if m.name != "__main__"]
+    assert "slingstab.charts" in names and "slingstab.cli" in names
+    env = {"MPLBACKEND": "svg", "PATH": ""}  # a user's backend, not Agg; no console-script name in argv[0]
+    deps = subprocess.run([sys.executable, "-c", STATE, "--dependencies", *names], capture_output=True, text=True,
+                          env=env, check=True).stdout
+    assert "matplotlib.figure" in deps and "numpy" in deps
+    r = subprocess.run([sys.executable, "-c", STATE, *names], input=deps, capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout) == {}
