@@ -311,3 +311,20 @@ def test_importing_any_module_changes_no_global_state():
     r = subprocess.run([sys.executable, "-c", STATE, *names], input=deps, capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout) == {}
+
+
+# -- the README's Python section ------------------------------------------------------------------------
+def test_readme_python_examples_run(tmp_path, monkeypatch):
+    """Every ```python block of README's "From Python (notebooks)" runs as shown (doctest)."""
+    from conftest import ROOT
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text.split("## From Python (notebooks)\n", 1)[1].split("\n## ", 1)[0]
+    blocks = [b.split("```", 1)[0] for b in section.split("```python\n")[1:]]
+    assert len(blocks) >= 3
+    monkeypatch.chdir(tmp_path)  # the example writes regions.png
+    test = doctest.DocTestParser().get_doctest("\n".join(blocks), {}, "README", "README.md", 0)
+    runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    runner.run(test)
+    assert runner.failures == 0 and runner.tries >= 15
+    assert (tmp_path / "regions.png").stat().st_size > 0
