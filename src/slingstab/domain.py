@@ -39,6 +39,7 @@ SYMBOLS = {"mass_ratio": "m̂", "length": "ℓ̂", "drag_weight": "D/W", "ballis
 
 
 def describe(name: str) -> str:
+    """The domain of ``name`` in words, e.g. ``"0 or from 1e-06 to 1e+06"``."""
     lo, hi, zero, inf = DOMAINS[name]
     if inf:
         return f"0, from {lo:g} to {hi:g}, or inf" if zero else f"from {lo:g} to {hi:g}, or inf"
