@@ -211,6 +211,8 @@ def test_sweep_response_plot_returns_the_figure():
     assert slingstab.sweep_response(0.5, np.linspace(0.5, 20, 30), 1.0).plot(ax=own) is own.figure
     with pytest.raises(ValueError, match="one or two array axes"):
         slingstab.sweep_response([0.3, 0.5], [1.0, 2.0], [0.5, 1.0]).plot()
+    with pytest.raises(ValueError, match="plot: thrust_lag has a value that is not finite"):
+        slingstab.sweep_response(0.5, [1.0, 2.0], 1.0, thrust_lag=[0.0, math.inf]).plot()
 
 
 # -- refusals ---------------------------------------------------------------------------------------------

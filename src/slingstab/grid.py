@@ -19,7 +19,7 @@ ENGINES = ("auto", "compiled", "hurwitz", "eig")
 SUBSYSTEMS = ("combined", "longitudinal", "lateral")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays inside: compare their fields, not the results
 class SweepResponse:
     """Verdict codes on the grid of the array arguments of :func:`sweep_response`.
 
@@ -75,7 +75,7 @@ class SweepResponse:
         Raises
         ------
         ValueError
-            No array axis, or more than two (fix the others to numbers).
+            No array axis, or more than two (fix the others to numbers), or an axis with inf.
         """
         from . import charts
 
@@ -83,6 +83,10 @@ class SweepResponse:
         if not 1 <= len(self.axes) <= 2:
             raise ValueError(f"plot draws one or two array axes (this sweep has {len(self.axes)}): "
                              "give the other parameters as numbers")
+        for name, values in self.axes.items():
+            if not np.isfinite(values).all():
+                raise ValueError(f"plot: {name} has a value that is not finite (inf); a chart axis needs finite "
+                                 "values: sweep the limit apart")
         return charts.verdict_map(self.axes, codes, self.fixed, subsystem, ax=ax)
 
 

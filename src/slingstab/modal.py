@@ -21,7 +21,7 @@ from .vehicle import Vehicle
 TITLES = {"longitudinal": "Longitudinal", "lateral": "Lateral"}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # arrays inside: compare their fields, not the results
 class ModesResult:
     """Modes and verdicts of both subsystems at one point.
 
