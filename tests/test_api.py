@@ -330,3 +330,15 @@ def test_readme_python_examples_run(tmp_path, monkeypatch):
     runner.run(test)
     assert runner.failures == 0 and runner.tries >= 15
     assert (tmp_path / "regions.png").stat().st_size > 0
+
+
+def test_nondimensionalize_takes_drag_areas_as_the_vehicle_does():
+    veh = slingstab.Vehicle(helicopter_mass="620 slug", load_mass="46.6 slug", speed="100 kt",
+                            load_drag_area="64 ft^2", helicopter_drag_area="50 ft^2", tether_length="200 ft")
+    p = slingstab.nondimensionalize(veh.helicopter_mass, veh.load_mass, veh.speed, veh.tether_length,
+                                    load_drag_area=veh.load_drag_area, helicopter_drag_area=veh.helicopter_drag_area)
+    assert p.params == pytest.approx(veh.point().params, rel=1e-15)
+    # b = (K_H/M)/(K_L/m) with K = ½ρ·area: the areas' ratio over the masses'
+    assert p.ballistic_ratio == pytest.approx((50 / 620) / (64 / 46.6), rel=1e-12)
+    with pytest.raises(ValueError, match="give the load drag as an area or as a constant, not both"):
+        slingstab.nondimensionalize(9000.0, 700.0, 50.0, load_drag_area=5.9, load_drag_constant=3.6)

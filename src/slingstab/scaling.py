@@ -69,6 +69,10 @@ def nondimensionalize(
     helicopter_drag_constant=None,
     drag_weight=None,
     gravity=STANDARD_GRAVITY,
+    *,
+    load_drag_area=None,
+    helicopter_drag_area=None,
+    air_density=SEA_LEVEL_DENSITY,
 ) -> Nondimensional:
     """Turn a dimensional configuration into (m̂, ℓ̂, D/W, b), paper's scaling.
 
@@ -88,11 +92,16 @@ def nondimensionalize(
         D/W of the load [-]; overrides the value implied by K_L.
     gravity : float
         g [m/s^2].
+    load_drag_area, helicopter_drag_area : float, optional
+        C_D S of the load, f of the helicopter [m^2], instead of K_L, K_H (K = ½ ρ C_D S).
+    air_density : float
+        ρ [kg/m^3] for the drag areas; default sea-level ISA.
 
     Raises
     ------
     InputError
-        A mass, the speed or gravity that is not a finite number > 0, or no load drag
+        A mass, the speed or gravity that is not a finite number > 0, a drag given both as a
+        constant and as an area, or no load drag
         (an :class:`~slingstab.errors.InputError` is a :class:`ValueError`).
 
     See Also
@@ -106,6 +115,13 @@ def nondimensionalize(
     >>> p = nondimensionalize(9048.22, 680.076, 51.444, tether_length=60.96, drag_weight=1.54)
     >>> round(p.mass_ratio, 4), round(p.length, 4), p.ballistic_ratio, round(p.unit_time, 3)
     (0.0752, 0.2259, 1.0, 5.246)
+
+    From the box's drag area (C_D = 1 on 8 × 8 ft) instead of the quoted D/W, and a
+    helicopter of 50 ft² equivalent flat-plate area:
+
+    >>> p = nondimensionalize(9048.22, 680.076, 51.444, load_drag_area=5.946, helicopter_drag_area=4.645)
+    >>> round(p.drag_weight, 3), round(p.ballistic_ratio, 4)
+    (1.445, 0.0587)
     """
     for name, value in (("helicopter_mass", helicopter_mass), ("load_mass", load_mass), ("speed", speed),
                         ("gravity", gravity)):
@@ -113,6 +129,14 @@ def nondimensionalize(
             raise TypeError(f"{name} must be a number in SI units (got {type(value).__name__})")
         if not (math.isfinite(value) and value > 0):
             raise InputError(f"{name} must be a finite number > 0 (got {value:g})")
+    for area, constant, name in ((load_drag_area, load_drag_constant, "load"),
+                                 (helicopter_drag_area, helicopter_drag_constant, "helicopter")):
+        if area is not None and constant is not None:
+            raise InputError(f"give the {name} drag as an area or as a constant, not both")
+    if load_drag_area is not None:
+        load_drag_constant = drag_constant(load_drag_area, air_density)
+    if helicopter_drag_area is not None:
+        helicopter_drag_constant = drag_constant(helicopter_drag_area, air_density)
     if drag_weight is None:
         if load_drag_constant is None:
             raise InputError("give the load drag (drag area) or its drag-to-weight ratio")
