@@ -93,9 +93,7 @@ class ModesResult:
         """The text ``slingstab modes`` prints: the point, a damp-style table per subsystem, the verdict."""
         p, veh, tau, unit = self.point, self.vehicle, self.thrust_lag, self.time_unit
         doc = self.document(matrices)
-        lines = [report.parameters_text(p)]
-        if veh is not None:
-            lines.append(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
+        lines = report.point_header(p, veh is not None)
         if tau != 0:
             lines.append(report.thrust_lag_text(tau, p.unit_time if veh is not None else None))
         for name, sub in (("longitudinal", doc.longitudinal), ("lateral", doc.lateral)):
@@ -170,8 +168,9 @@ def modes(mass_ratio=None, length=None, drag_weight=None, ballistic_ratio=None, 
     >>> res = modes(0.5, 2.0, 1.0, ballistic_ratio=0.7)
     >>> res.verdict, res.stable
     ('stable', True)
-    >>> res.lateral.eigenvalues.round(4)
-    array([ 0.  +0.j    , -0.25+0.7058j, -0.25-0.7058j])
+    >>> lam = res.lateral.eigenvalues                  # complex, the structural zero first
+    >>> lam.dtype, complex(lam[0]), complex(lam[1].round(4))
+    (dtype('complex128'), 0j, (-0.25+0.7058j))
     >>> [m.name for m in res.lateral.modes]
     ['heading (rigid rotation)', 'lateral pendulum oscillation', 'lateral pendulum oscillation']
     >>> round(res.lateral.modes[1].damping_ratio, 4), round(res.lateral.modes[1].natural_frequency, 4)

@@ -27,18 +27,16 @@ def _fmt(x, width=10, prec=4):
     return f"{x:{width}.{prec}g}"
 
 
-def modes_dict(sub: SubsystemModes, time_scale: float = 1.0, matrix: bool = False) -> schemas.SubsystemModes:
-    """One subsystem as :class:`slingstab.schemas.SubsystemModes`; rates divided by ``time_scale`` [s].
+def modes_dict(sub: SubsystemModes, matrix: bool = False) -> schemas.SubsystemModes:
+    """One subsystem as :class:`slingstab.schemas.SubsystemModes`, in the subsystem's own time unit.
 
-    Eigenvalues, frequencies and the rate components of the mode shapes (q, r) are in
-    1/``time_scale``: per v/g with the default 1, per second with ``time_scale = v/g``
-    (:meth:`slingstab.stability.SubsystemModes.in_time_unit`; a subsystem already in its unit
-    takes 1).  With ``matrix`` the state matrix in the same units is included.
+    Eigenvalues, frequencies and the rate components of the mode shapes (q, r) are per v/g as
+    :func:`slingstab.stability.modes` gives them, per second after
+    :meth:`slingstab.stability.SubsystemModes.in_time_unit` (v/g [s]).  With ``matrix`` the state
+    matrix in the same units is included.
     """
     from .stability import verdict_name
 
-    if time_scale != 1.0:
-        sub = sub.in_time_unit(time_scale)
     out = []
     for mode in sub.modes:
         lam = mode.eigenvalue
@@ -100,6 +98,14 @@ def modes_table(title: str, d: dict, time_unit: str) -> str:
     }[v]
     lines.append(f"verdict: {explain}")
     return "\n".join(lines)
+
+
+def point_header(p, dimensional: bool) -> list[str]:
+    """The lines that open a point's text: the four numbers, and the units with dimensional inputs."""
+    lines = [parameters_text(p)]
+    if dimensional:
+        lines.append(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
+    return lines
 
 
 def thrust_lag_text(tau: float, unit_time: float | None = None) -> str:
