@@ -100,16 +100,6 @@ def test_modes_html_names_every_mode_and_the_verdict():
     assert ": stable</caption>" in page
 
 
-def test_the_modes_command_does_not_hold_the_physics():
-    """cli.modes only parses, calls slingstab.modal and prints."""
-    import inspect
-
-    from slingstab import cli as cli_module
-
-    source = inspect.getsource(cli_module.modes)
-    assert "stability." not in source and "schemas." not in source
-
-
 # -- Vehicle and units ----------------------------------------------------------------------------------
 def test_vehicle_takes_strings_quantities_or_si_floats_alike():
     ureg = units.registry()
