@@ -327,7 +327,9 @@ def to_si(value, kind: str, field: str) -> float:
     >>> to_si("100 kt", "speed", "speed")
     51.44444444444445
     """
-    if isinstance(value, (int, float)) and not isinstance(value, bool):
+    import numbers
+
+    if isinstance(value, numbers.Real) and not isinstance(value, bool):  # numpy's numbers too
         return float(value)
     if isinstance(value, str):
         return parse(value, kind, field)

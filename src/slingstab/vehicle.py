@@ -9,6 +9,7 @@ floats or the usual units).
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, fields, replace
 
 from . import scaling
@@ -73,7 +74,7 @@ class Vehicle:
                 value = math.nan
             if f.name in QUANTITIES:
                 value = to_si(value, QUANTITIES[f.name], f.name)
-            elif isinstance(value, bool) or not isinstance(value, (int, float)):
+            elif isinstance(value, bool) or not isinstance(value, numbers.Real):
                 raise TypeError(f"{f.name} must be a number (got {type(value).__name__})")
             object.__setattr__(self, f.name, float(value))
         if not (math.isfinite(self.speed) and self.speed > 0):
