@@ -12,15 +12,14 @@ import io
 from pathlib import Path
 
 import matplotlib
-import numpy as np
-from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize
-from matplotlib.figure import Figure
-from matplotlib.lines import Line2D
-from matplotlib.patches import Patch
+import numpy as np  # noqa: E402
+from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
+from matplotlib.patches import Patch  # noqa: E402
 
-from . import outputs
-from .sweep import PARAMETERS, CriticalLengthCurves, SpeedCurves, SweepResult
-from .vehicle import FOOT as FT, KNOT as KT  # pint's factors (units.TABLE), as everywhere
+from . import outputs  # noqa: E402
+from .sweep import PARAMETERS, CriticalLengthCurves, SpeedCurves, SweepResult  # noqa: E402
 
 STYLE = Path(__file__).with_name("slingstab.mplstyle")
 
@@ -441,6 +440,9 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
         fig.suptitle(title or f"Critical length vs thrust lag, D/W = {_fmt(curves.drag_weight)}, "
                               f"b = {_fmt(curves.ballistic_ratio)}")
     return fig
+
+
+from .vehicle import FOOT as FT, KNOT as KT  # noqa: E402  (pint's factors, units.TABLE: one source)
 
 
 def _label_offset(x, y, x0, y0):

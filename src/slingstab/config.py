@@ -18,7 +18,6 @@ import os
 import re
 import stat
 from pathlib import Path
-from collections.abc import Mapping
 from typing import Annotated, Any, Literal, Optional, Union
 
 import yaml
@@ -771,8 +770,8 @@ def validate(raw, filename: str = "<config>") -> Config:
 
     Parameters
     ----------
-    raw : mapping
-        The parsed YAML (:func:`parse_yaml`), or any mapping of the same keys.
+    raw : dict
+        The parsed YAML (:func:`parse_yaml`), or a dict of the same keys.
     filename : str
         Named in the messages.
 
@@ -789,7 +788,7 @@ def validate(raw, filename: str = "<config>") -> Config:
     ...
     slingstab.config.ConfigErrors: <config>:1: the config must be a mapping with 'version' and 'charts'
     """
-    if not isinstance(raw, Mapping):
+    if not isinstance(raw, dict):  # as parse_yaml gives it (a LineDict)
         raise ConfigErrors([f"{filename}:1: {NOT_A_MAPPING}"])
     try:
         # top-level keys starting with "x-" are the user's (a place for anchors to merge with <<: *name)
