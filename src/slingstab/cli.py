@@ -482,7 +482,6 @@ def _lag_branches(p, tau, length_limit, branch):
 
 def _critical_length_text(doc, p, veh, ballistic_given):
     """Text form of ``critical-length``: the governing (safe) length first."""
-    from . import report
     from .vehicle import FOOT
 
     inputs = doc.inputs
@@ -510,7 +509,8 @@ def _critical_length_text(doc, p, veh, ballistic_given):
     lag = doc.thrust_lag != 0
     if lag:
         tau = math.inf if doc.thrust_lag == "inf" else doc.thrust_lag
-        print(report.thrust_lag_text(tau, p.unit_time if veh is not None else None))
+        print(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
+              + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
     other = "lateral" if doc.governing == "longitudinal" else "longitudinal"
     tags = {"lateral": "lateral" + ("" if lag else ", Eqs. (13)/(17)"),
             "longitudinal": "longitudinal" + ("" if lag else (", Eq. (13)" if p.ballistic_ratio == 1 else ", b ≠ 1"))}
@@ -916,9 +916,13 @@ def _simulate_text(doc, p, veh, res):
     from . import report
 
     unit = doc.time_unit
-    lines = report.point_header(p, veh is not None)
+    lines = [report.parameters_text(p)]
+    if veh is not None:
+        lines.append(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
     if res.thrust_lag != 0:
-        lines.append(report.thrust_lag_text(res.thrust_lag, p.unit_time if veh is not None else None))
+        tau = res.thrust_lag
+        lines.append(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
+                     + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
     lines.append(f"perturbation: {', '.join(f'{k}={v:g}' for k, v in doc.perturbation.items())}; "
                  f"{doc.method}, rtol={doc.rtol:g}, atol={doc.atol:g}; ran {doc.duration:.4g} {unit}")
     for sub, f in doc.subsystems.items():
