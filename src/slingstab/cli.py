@@ -16,18 +16,20 @@ from __future__ import annotations
 import os
 import sys
 
-# The signal handlers are installed by the entry points (slingstab.entry, slingstab.__main__)
-# before this module's heavy imports; importing it (a library user, a test) changes nothing.
-import functools
-import inspect
-import math
-from enum import Enum
-from typing import Annotated, Optional
-
-import typer
-
-from . import __version__
 from .errors import InputError, install_signal_handlers
+
+# The signal handlers are installed by the entry points (slingstab.entry, slingstab.__main__, main below)
+# before the heavy imports; importing this module (a library user, a test) changes nothing.
+
+import functools  # noqa: E402
+import inspect  # noqa: E402
+import math  # noqa: E402
+from enum import Enum  # noqa: E402
+from typing import Annotated, Optional  # noqa: E402
+
+import typer  # noqa: E402
+
+from . import __version__  # noqa: E402
 
 EXIT_UNSTABLE = 1
 COMPLETE_VAR = "_SLINGSTAB_COMPLETE"
