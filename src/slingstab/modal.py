@@ -161,7 +161,8 @@ def modes(mass_ratio=None, length=None, drag_weight=None, ballistic_ratio=None, 
     TypeError
         An argument that is not a number (or, for quantities, not a string or Quantity either).
     ValueError
-        A value outside slingstab's domain, or both kinds of input, in the command line's words.
+        A value without meaning (NaN, negative, an infinite m̂, …; :func:`slingstab.domain.check_argument`),
+        or both kinds of input, in the command line's words.
 
     Examples
     --------

@@ -673,7 +673,8 @@ def verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0, engine="hurwi
     TypeError
         An argument that is not real numbers, or an engine that is not a string.
     ValueError
-        A value outside slingstab's domain (:mod:`slingstab.domain`), or an unknown engine;
+        A value without meaning (NaN, negative, -inf, …; :func:`slingstab.domain.check_argument`), or an
+        unknown engine;
         the messages are the command line's.
 
     Examples
