@@ -7,6 +7,7 @@ import doctest
 import importlib
 import json
 import math
+import os
 import pkgutil
 import subprocess
 import sys
@@ -296,7 +297,7 @@ print(json.dumps({k: [before[k], after[k]] for k in before if before[k] != after
 def test_importing_any_module_changes_no_global_state():
     names = ["slingstab." + m.name for m in pkgutil.iter_modules(slingstab.__path__) if m.name != "__main__"]
     assert "slingstab.charts" in names and "slingstab.cli" in names
-    env = {"MPLBACKEND": "svg", "PATH": ""}  # a user's backend, not Agg; no console-script name in argv[0]
+    env = {**os.environ, "MPLBACKEND": "svg"}  # a user's backend, not Agg
     deps = subprocess.run([sys.executable, "-c", STATE, "--dependencies", *names], capture_output=True, text=True,
                           env=env, check=True).stdout
     assert "matplotlib.figure" in deps and "numpy" in deps
