@@ -130,7 +130,7 @@ def quantity_range(text: str, kind: str, option: str) -> np.ndarray:
         One line naming ``option``.
     """
     from . import units
-    from .sweep import MAX_AXIS_POINTS
+    from .domain import MAX_AXIS_POINTS
 
     parts = str(text).strip().split(":")
     if len(parts) not in (1, 3, 4):
