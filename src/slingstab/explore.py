@@ -67,6 +67,7 @@ class Axis:
     spacing: str = "linear"
 
     def values(self, num: int | None = None) -> np.ndarray:
+        """The axis' points [-]: ``num`` of them (default: the axis' own number)."""
         n = self.num if num is None else num
         if self.spacing == "log":
             return np.geomspace(self.start, self.stop, n)
@@ -101,9 +102,11 @@ class View:
     vehicle: Vehicle | None = None
 
     def value(self, name: str) -> float:
+        """The value of a parameter that is not an axis [-]."""
         return self.fixed[name]
 
     def with_fixed(self, name: str, value: float) -> View:
+        """The same view with one non-axis parameter changed."""
         return dataclasses.replace(self, fixed={**self.fixed, name: float(value)})
 
 
@@ -118,6 +121,7 @@ def _number(key: str, text: str) -> float:
 
 
 def check_value(key: str, x: float) -> float:
+    """``x`` when inside the domain of parameter ``key`` (:mod:`slingstab.domain`), else InputError."""
     why = domain.problem(key, x)
     if why is not None:
         raise InputError(f"{key} {why}")

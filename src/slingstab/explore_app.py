@@ -41,6 +41,7 @@ class Latest:
         self._schedule, self._job, self._pending = schedule, job, False
 
     def request(self):
+        """Ask for a run; no-op when one is already waiting (it will see the newest state)."""
         if not self._pending:
             self._pending = True
             self._schedule(self._run)

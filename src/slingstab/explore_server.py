@@ -72,6 +72,7 @@ def serve(host: str = LOOPBACK, port: int = 0, open_browser: bool = True, query:
     caught = []
 
     def stop(signum):
+        """The loop's signal handler: stop serving (a second signal: leave at once)."""
         if caught:  # a second signal while stopping: leave now
             raise errors.Interrupted(signum)
         caught.append(signum)
