@@ -101,14 +101,6 @@ class View:
     subsystem: str = "combined"
     vehicle: Vehicle | None = None
 
-    def value(self, name: str) -> float:
-        """The value of a parameter that is not an axis [-]."""
-        return self.fixed[name]
-
-    def with_fixed(self, name: str, value: float) -> View:
-        """The same view with one non-axis parameter changed."""
-        return dataclasses.replace(self, fixed={**self.fixed, name: float(value)})
-
 
 def _number(key: str, text: str) -> float:
     try:
