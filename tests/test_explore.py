@@ -254,9 +254,10 @@ def test_benchmark_reports_its_keys():
 class Server:
     """``slingstab explore --no-browser`` in a subprocess; ``url`` is the line it printed."""
 
-    def __init__(self, *args):
-        self.proc = subprocess.Popen([SCRIPT, "explore", "--no-browser", *args], stdout=subprocess.PIPE,
-                                     stderr=subprocess.PIPE, text=True)
+    def __init__(self, *args, browser=False, env=None):
+        flags = [] if browser else ["--no-browser"]
+        self.proc = subprocess.Popen([SCRIPT, "explore", *flags, *args], stdout=subprocess.PIPE,
+                                     stderr=subprocess.PIPE, text=True, env=env)
         self.url = self.proc.stdout.readline().strip()
         self.port = urlsplit(self.url).port if self.url else None
 
@@ -298,6 +299,21 @@ def test_serves_on_loopback_and_ctrl_c_stops_it():
     assert_one_line(err, "slingstab: interrupted")
     with pytest.raises(OSError):
         socket.create_connection(("127.0.0.1", srv.port), timeout=2)
+
+
+@needs_extra
+def test_opens_the_browser_unless_told_not_to(tmp_path):
+    """The README's plain `slingstab explore`: the browser ($BROWSER, here a script) gets the printed URL."""
+    opened = tmp_path / "opened"
+    browser = tmp_path / "browser"
+    browser.write_text(f"#!/bin/sh\necho \"$1\" > {opened}\n")
+    browser.chmod(0o755)
+    srv = Server(browser=True, env={**os.environ, "BROWSER": str(browser)})
+    try:
+        wait_for(lambda: opened.exists() and opened.read_text().strip())
+        assert opened.read_text().strip() == srv.url
+    finally:
+        srv.stop()
 
 
 @needs_extra
