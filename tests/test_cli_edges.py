@@ -210,21 +210,21 @@ def test_simulate_into_a_file_path_is_refused_before_the_run(tmp_path):
 
 
 def test_default_duration_is_capped_at_the_duration_limit(monkeypatch):
-    from slingstab import model, simulation
+    from slingstab import simulation
 
-    monkeypatch.setattr(simulation, "MAX_DURATION", 5.0)  # the default here is 16 v/g
-    res = simulation.simulate_response(model.Nondimensional(0.5, 2.0, 1.0, 1.0), {"delta": 1e-3})
+    monkeypatch.setattr(simulation, "MAX_DURATION", 5.0)  # the default here is 10 v/g
+    res = simulation.simulate_response(0.5, 2.0, 1.0, 1.0, perturb={"delta": 1e-3})
     assert res.duration == 5.0
     assert any("capped" in w and "5 v/g" in w for w in res.warnings)
 
 
 def test_integration_work_is_bounded(monkeypatch):
-    from slingstab import model, simulation
+    from slingstab import simulation
     from slingstab.errors import InputError
 
     monkeypatch.setattr(simulation, "MAX_EVALUATIONS", 100)  # this run needs about 650
     with pytest.raises(InputError, match="more than 100 evaluations of the equations of motion"):
-        simulation.simulate_response(model.Nondimensional(0.5, 2.0, 1.0, 1.0), {"delta": 1e-3})
+        simulation.simulate_response(0.5, 2.0, 1.0, 1.0, perturb={"delta": 1e-3})
 
 
 # --------------------------------------------------------------------------
@@ -320,7 +320,7 @@ def test_the_small_drag_weight_the_case_ii_refusal_suggests_does_simulate(tmp_pa
 
 
 def test_integration_budget_message_counts_evaluations(tmp_path):
-    r = run("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "--rtol", "1e-13",
-            "--atol", "1e-20", "--out-dir", tmp_path)
+    r = run("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "--method", "RK23",
+            "--rtol", "1e-13", "--atol", "1e-20", "--out-dir", tmp_path)
     assert r.returncode == 2 and len(r.stderr.splitlines()) == 1
     assert "more than 100,000 evaluations of the equations of motion" in r.stderr

@@ -33,12 +33,13 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
+from . import domain
 from .errors import InputError
 from .stems import MAX_NAME_LENGTH, NAME_RE  # noqa: F401  (public names re-exported)
 
 SUPPORTED_VERSION = 1
-PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio")
-MAX_AXIS_POINTS = 4000
+#: The grid parameters every chart gives (τ̂, ``thrust_lag``, is optional).
+PARAMETERS = domain.PARAMETERS[:4]
 MAX_PANELS = 12
 
 
@@ -164,7 +165,7 @@ class Range(Strict):
 
     start: float
     stop: float
-    num: int = Field(101, ge=2, le=MAX_AXIS_POINTS)
+    num: int = Field(101, ge=2, le=domain.MAX_AXIS_POINTS)
     spacing: Literal["linear", "log"] = "linear"
 
     @field_validator("start", "stop")
@@ -221,7 +222,7 @@ class Grid(Strict):
     length: Optional[ParamSpec] = None
     drag_weight: Optional[ParamSpec] = None
     ballistic_ratio: ParamSpec = 1.0
-    #: τ̂ = τ g/v, the thrust lag (issue 12); absent = 0, the paper; ``.inf`` = thrust fixed in inertial axes
+    #: τ̂ = τ g/v, the thrust lag; absent = 0, the paper; ``.inf`` = thrust fixed in inertial axes
     thrust_lag: Optional[ParamSpec] = None
 
     def parameters(self) -> list[str]:
@@ -482,7 +483,7 @@ class VehicleSpec(Strict):
 class SpeedRange(Strict):
     start: str
     stop: str
-    num: int = Field(200, ge=2, le=MAX_AXIS_POINTS)
+    num: int = Field(200, ge=2, le=domain.MAX_AXIS_POINTS)
 
     @field_validator("start", "stop", mode="before")
     @classmethod
@@ -544,7 +545,7 @@ class CriticalLengthSpeedChart(ChartBase):
 
 
 class CriticalLengthLagChart(ChartBase):
-    """ℓ̂c against the thrust lag τ̂ (issue 12); one curve per m̂ (critical.py, root-finding)."""
+    """ℓ̂c against the thrust lag τ̂; one curve per m̂ (critical.py, root-finding)."""
 
     kind: Literal["critical-length-lag"]
     grid: Grid
