@@ -151,8 +151,8 @@ class Explorer:
         self.simulate = Button(label="Simulate the nonlinear model here", name="simulate", disabled=True)
         self.simulate.on_click(self.run_simulation)
         self.history_plot = figure(width=720, height=260, x_axis_label="t [v/g]", y_axis_label="deviation [deg]",
-                                   title="nonlinear time history (perturbation δθ = 0.001 rad)", name="history",
-                                   x_range=Range1d(0, 1), y_range=Range1d(-1, 1))
+                                   title="nonlinear time history (slingstab simulate's default perturbation)",
+                                   name="history", x_range=Range1d(0, 1), y_range=Range1d(-1, 1))
         self.history_plot.line("t", "theta", source=self.history, legend_label="tether angle θ − θe",
                                color=DYNAMIC_COLOR)
         self.history_plot.line("t", "lam", source=self.history, legend_label="lateral angle λ", color=ANALYTIC_COLOR)
@@ -322,7 +322,7 @@ class Explorer:
             return
         p = self._clicked
         try:
-            res = simulation.simulate_response(p[:4], {}, thrust_lag=p[4])
+            res = simulation.simulate_response(*p)
         except InputError as exc:
             self.message.text = f"error: {exc}"
             return
@@ -332,7 +332,8 @@ class Explorer:
         top = float(max(np.abs(theta).max(), np.abs(lam).max(), 1e-9))
         self.history_plot.x_range.update(start=0.0, end=float(res.time[-1]))
         self.history_plot.y_range.update(start=-1.05 * top, end=1.05 * top)
-        self.history_plot.title.text = (f"nonlinear run, δθ = 0.001 rad: measured rate {res.measured_rate:+.4g}, "
+        start = ", ".join(f"{k} = {v:.3g}" for k, v in res.perturbation.items())
+        self.history_plot.title.text = (f"nonlinear run from {start}: measured rate {res.measured_rate:+.4g}, "
                                         f"linear {res.predicted_eigenvalue.real:+.4g} [g/v] ({res.dominant})")
 
     def export_png(self):
