@@ -5,6 +5,7 @@ own output; bad arguments against the command line's refusal messages.
 """
 import doctest
 import importlib
+import importlib.util
 import json
 import math
 import os
@@ -296,6 +297,8 @@ print(json.dumps({k: [before[k], after[k]] for k in before if before[k] != after
 
 def test_importing_any_module_changes_no_global_state():
     names = ["slingstab." + m.name for m in pkgutil.iter_modules(slingstab.__path__) if m.name != "__main__"]
+    if importlib.util.find_spec("bokeh") is None:  # the explore extra is optional: its page needs Bokeh
+        names.remove("slingstab.explore_app")
     assert "slingstab.charts" in names and "slingstab.cli" in names
     env = {**os.environ, "MPLBACKEND": "svg"}  # a user's backend, not Agg
     deps = subprocess.run([sys.executable, "-c", STATE, "--dependencies", *names], capture_output=True, text=True,
