@@ -82,6 +82,45 @@ def case1_quadratic(mass_ratio, length, drag_weight):
     return t * (1.0 + c * c - m), _divide(1.0 + m, l * c) - m * t * t
 
 
+def longitudinal_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
+    """Deflated longitudinal characteristic polynomial s³ + a₂ s² + a₁ s + a₀ (paper's thrust law).
+
+    det(sI - A) = s (s³ + a₂ s² + a₁ s + a₀) for every parameter set, A the
+    longitudinal matrix of Eqs. (4)-(10).  For b = 1 the cubic factors as
+    (s + 2 tan θe)(s² + p s + q), the corrected form of Eq. (11)
+    (:func:`case1_quadratic`).  Each coefficient is affine in 1/ℓ̂ (through
+    the pendulum stiffness w² = (1+m̂)/(ℓ̂ cos θe)).
+
+    Returns
+    -------
+    a2, a1, a0 : float or ndarray
+        Coefficients [-] (time unit v/g); floats for plain numbers.
+    """
+    s, c, t = trig(drag_weight)
+    m, l, b = _value(mass_ratio), _value(length), _value(ballistic_ratio)
+    opm = 1.0 + m
+    s2 = s * s
+    c2 = c * c
+    w2 = _divide(opm, l * c)  # pendulum stiffness (1+m̂)/(ℓ̂ cos θe)
+    a2 = 2.0 * t * (b + m * (s2 + b * c2)) / opm - m * t + t * (1.0 + c2)
+    a1 = w2 + (s2 * (4.0 * b * opm - 2.0 * b * t * t * (m - 1.0) - m * (3.0 - t * t)) - 3.0 * m * m * t * t) / opm
+    a0 = 2.0 * t * ((b + m) * w2 - m * s2 * (1.0 + b * t * t) - m * m * t * t) / opm
+    return a2, a1, a0
+
+
+def lateral_coefficients(mass_ratio, length, drag_weight):
+    """Deflated lateral characteristic polynomial s² + c₁ s + c₀, Eq. (15) (any b).
+
+    Returns
+    -------
+    c1, c0 : float or ndarray
+        c₁ = tan θe (1 - m̂) [g/v],  c₀ = (1+m̂)/(ℓ̂ cos θe) - m̂ tan² θe [(g/v)²].
+    """
+    s, c, t = trig(drag_weight)
+    m, l = _value(mass_ratio), _value(length)
+    return t * (1.0 - m), _divide(1.0 + m, l * c) - m * t * t
+
+
 def case1_characteristic(mass_ratio, length, drag_weight):
     """Coefficients (highest first) of the quartic of Eq. (11), b = 1."""
     import numpy as np

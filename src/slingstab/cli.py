@@ -430,162 +430,48 @@ def modes(
         raise typer.Exit(EXIT_UNSTABLE)
 
 
-EQ_LATERAL = "Eq. (13) = Eq. (17); dimensional Eq. (18)"
-EQ_LON_B1 = "Eq. (13) (b = 1: the longitudinal and lateral static boundaries coincide)"
-EQ_LON = "b ≠ 1 longitudinal static boundary (1+m̂)(b+m̂)/(m̂ sinθe tanθe (m̂ + cos²θe + b sin²θe))"
-
-
-@point_command("critical-length", short_help="Longest statically stable tether, Eqs. (13)-(18), any b.")
-def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annotated[float, typer.Option(
-        "--length-limit", metavar="NUMBER", help="With --thrust-lag: the longest ℓ̂ searched (default 1e4).")] = 1e4,
+@point_command("critical-length", short_help="Longest tether below which every tether is stable, any b and τ̂.")
+def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annotated[Optional[float], typer.Option(
+        "--length-limit", metavar="NUMBER", help="The longest ℓ̂ searched (default: 1e4 with --thrust-lag; "
+                                                 "with the paper's thrust law the search is exact to ∞).")] = None,
         as_json: JsonOpt = False, fail_if_unstable: Annotated[bool, typer.Option(
         "--fail-if-unstable", help="With --tether or --length: exit with code 1 when that tether is unstable "
                                    "(static or dynamic verdict at that length).")] = False):
-    """Longest tether for static stability: the shorter (governing) of the lateral boundary, Eqs. (13), (17),
-    (18), and the longitudinal one (the same for b = 1).
+    """Critical length: the longest tether ℓc such that every shorter tether is stable (static or dynamic loss
+    alike), with the stable ℓ̂ intervals of each subsystem, how stability is lost at each end, and the closed-form
+    static boundaries, Eqs. (13), (17), (18) and the b ≠ 1 one, beside it.  0 when even the shortest tether is
+    unstable (no safe length).
 
     With --tether or --length, also the verdict at that length.
     """
     p, veh = resolve_point(**point, need_length=False)
-    from . import analytic, report, schemas  # the closed forms need no numpy: stability only for a verdict
+    from . import critical, report
 
-    if p.drag_weight == 0:
-        raise InputError("D/W = 0 (Case II) has no critical length: the pendulum is neutrally stable at any length")
-    has_length = not math.isnan(p.length)
-    if fail_if_unstable and not has_length:
+    if fail_if_unstable and math.isnan(p.length):
         raise InputError("--fail-if-unstable needs a tether length (--tether or --length) to judge")
     tau = thrust_lag_value(thrust_lag, p, veh)
-    unit = p.unit_length if veh is not None else None
-    from .vehicle import FOOT
-
-    def branch(value, equation, **lag):
-        dimensional = unit is not None and math.isfinite(value)
-        return schemas.CriticalLengthBranch(
-            critical_length=value, equation=equation,
-            critical_length_ft=value * unit / FOOT if dimensional else None,
-            critical_length_m=value * unit if dimensional else None, **lag)
-
-    if tau == 0:  # the paper's thrust law: closed forms
-        lat = float(analytic.critical_length(p.mass_ratio, p.drag_weight))
-        lon = float(analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio))
-        governing = "longitudinal" if lon < lat * (1 - 1e-12) else "lateral"  # b = 1: equal; lateral is Eq. (13)
-        branches = {"lateral": branch(lat, EQ_LATERAL),
-                    "longitudinal": branch(lon, EQ_LON_B1 if p.ballistic_ratio == 1 else EQ_LON)}
-        asymptote = (1 + p.mass_ratio) / (p.mass_ratio * p.drag_weight)
-    else:
-        governing, branches = _lag_branches(p, tau, length_limit, branch)
-        asymptote = None
-    gov = branches[governing]
-    ballistic_given = point["ballistic_ratio"] is not None
-    if ballistic_given:
-        b_source = "given"
-    elif veh is not None and veh.helicopter_drag_constant is not None:
-        b_source = "helicopter drag area"
-    else:
-        b_source = "assumed b = 1"
-    verdict = stable = instability = verdict_name = None
-    if has_length:
-        from . import stability
-
-        lo_v, la_v, both = stability.verdicts(*p.params, thrust_lag=tau)
-        verdict = int(both)
-        stable = bool(verdict == stability.STABLE)
-        instability = stability.instability_kinds(verdict)
-        verdict_name = stability.verdict_name(verdict)
-    doc = schemas.CriticalLengthDocument(
-        mass_ratio=p.mass_ratio, drag_weight=p.drag_weight,
-        theta_e_deg=math.degrees(math.atan(p.drag_weight)), ballistic_ratio=p.ballistic_ratio,
-        critical_length=gov.critical_length, critical_length_ft=gov.critical_length_ft,
-        critical_length_m=gov.critical_length_m, governing=governing,
-        thrust_lag=_lag_json(tau), length_limit=None if tau == 0 else length_limit,
-        longitudinal=branches["longitudinal"], lateral=branches["lateral"],
-        asymptote=asymptote,
-        asymptote_ft=None if unit is None or asymptote is None else asymptote * unit / FOOT,
-        asymptote_m=None if unit is None or asymptote is None else asymptote * unit,
-        drag_weight_source=None if veh is None else ("quoted" if not math.isnan(veh.drag_weight) else "drag area"),
-        ballistic_ratio_source=b_source,
-        inputs=report.inputs_dict(veh, p),
-        length=p.length if has_length else None,
-        within_critical_length=bool(p.length < (gov.critical_length if gov.critical_length is not None
-                                                else length_limit)) if has_length else None,
-        stable=stable, instability=instability, verdict=verdict_name,
-    )
-    if as_json:
-        print(doc.dump())
-    else:
-        _critical_length_text(doc, p, veh, ballistic_given)
+    if length_limit is not None:
+        _number_in("length-limit", length_limit, critical.LENGTH_MIN, 1e6)
+    res = critical.critical_length(p.mass_ratio, p.drag_weight, p.ballistic_ratio, tau, length_limit=length_limit)
+    doc = report.critical_length_document(res, veh=veh, p=p, length=p.length,
+                                          ballistic_source=_ballistic_source(point, veh))
+    print(doc.dump() if as_json else report.critical_length_text(doc))
     if fail_if_unstable and doc.instability:
         raise typer.Exit(EXIT_UNSTABLE)
 
 
-def _lag_branches(p, tau, length_limit, branch):
-    """Critical lengths with a thrust lag (no closed form): root-finding along ℓ̂ (:mod:`slingstab.critical`)."""
-    from . import critical, schemas
-
-    if not (math.isfinite(length_limit) and critical.LENGTH_MIN < length_limit <= 1e6):
-        raise InputError(f"--length-limit must be from {critical.LENGTH_MIN:g} to 1e6 (got {length_limit:g})")
-    res = critical.critical_lengths(p.mass_ratio, p.drag_weight, p.ballistic_ratio, tau, length_limit=length_limit)
-    equation = (f"Hurwitz conditions of the thrust-lag polynomials solved along ℓ̂ (brentq), "
-                f"ℓ̂ from {res.length_min:g} to {length_limit:g}")
-    branches = {s.subsystem: branch(s.critical_length, equation,
-                                    stable_intervals=[list(iv) for iv in s.stable_intervals],
-                                    losses=[schemas.LengthLoss(length=ell, kind=kind) for ell, kind in s.losses])
-                for s in res.subsystems}
-    return res.governing.subsystem, branches
+def _number_in(name, value, low, high):
+    if not (math.isfinite(value) and low < value <= high):
+        raise InputError(f"--{name} must be above {low:g} and at most {high:g} (got {value:g})")
 
 
-def _critical_length_text(doc, p, veh, ballistic_given):
-    """Text form of ``critical-length``: the governing (safe) length first."""
-    from .vehicle import FOOT
-
-    inputs = doc.inputs
-    print(f"mass ratio m̂ = {p.mass_ratio:.5g}")
-    if inputs is not None and inputs.drag_weight_from_area is not None and inputs.drag_weight_quoted is not None:
-        print(f"load D/W = {p.drag_weight:.4g} (quoted, used); from the drag area at ρ = {veh.air_density:.4g} kg/m³: "
-              f"{inputs.drag_weight_from_area:.4g}")
-    else:
-        print(f"load D/W = {p.drag_weight:.4g}")
-    print(f"trail angle θe = {doc.theta_e_deg:.2f}°")
-    src = f" ({doc.ballistic_ratio_source})" if veh is not None else ("" if ballistic_given else " (assumed)")
-    print(f"ballistic ratio b = {p.ballistic_ratio:.4g}{src}")
-    if inputs is not None:
-        print(f"speed v = {inputs.speed_kt:.4g} kt ({veh.speed:.4g} m/s); "
-              f"unit length v²/g = {p.unit_length / FOOT:.5g} ft")
-
-    def line(label, br):
-        if br.critical_length is None:
-            return f"{label}: stable for every ℓ̂ up to the limit {doc.length_limit:g}"
-        text = f"ℓ̂c = {br.critical_length:.4g}"
-        if br.critical_length_ft is not None:
-            text += f" = {br.critical_length_ft:.5g} ft = {br.critical_length_m:.5g} m"
-        return f"{label}: {text}"
-
-    lag = doc.thrust_lag != 0
-    if lag:
-        tau = math.inf if doc.thrust_lag == "inf" else doc.thrust_lag
-        print(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
-              + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
-    other = "lateral" if doc.governing == "longitudinal" else "longitudinal"
-    tags = {"lateral": "lateral" + ("" if lag else ", Eqs. (13)/(17)"),
-            "longitudinal": "longitudinal" + ("" if lag else (", Eq. (13)" if p.ballistic_ratio == 1 else ", b ≠ 1"))}
-    both = " (b = 1: both subsystems)" if p.ballistic_ratio == 1 and not lag else ""
-    print(line(f"CRITICAL LENGTH (governing: {tags[doc.governing]}){both}", getattr(doc, doc.governing)))
-    print(line(f"  other boundary ({tags[other]})", getattr(doc, other)))
-    if lag:
-        for name in (doc.governing, other):
-            br = getattr(doc, name)
-            ivs = ", ".join(f"[{a:.4g}, {b:.4g}]" for a, b in br.stable_intervals) or "none"
-            print(f"  {name}: stable ℓ̂ intervals up to {doc.length_limit:g}: {ivs}")
-            for loss in br.losses:
-                print(f"  {name}: stability lost at ℓ̂ = {loss.length:.6g} ({loss.kind})")
-    elif doc.asymptote_ft is not None:
-        print(f"high-speed asymptote (M+m)/K_L, Eq. (18): {doc.asymptote_ft:.5g} ft = {doc.asymptote_m:.5g} m")
-    else:
-        print(f"high-speed asymptote (M+m)/K_L, Eq. (18): ℓ̂ = {doc.asymptote:.4g} in units of v²/g at this speed")
-    if doc.length is not None:
-        kinds = " and ".join(doc.instability)
-        print(f"at ℓ̂ = {doc.length:.4g}: {'within' if doc.within_critical_length else 'BEYOND'} the critical length; "
-              f"verdict {'UNSTABLE (' + kinds + ')' if kinds else doc.verdict}")
+def _ballistic_source(point, veh) -> str:
+    """Where b comes from: given, from the helicopter drag area, or assumed 1."""
+    if point["ballistic_ratio"] is not None:
+        return "given"
+    if veh is not None and veh.helicopter_drag_constant is not None:
+        return "helicopter drag area"
+    return "assumed b = 1"
 
 
 # --------------------------------------------------------------------------

@@ -21,6 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import analytic
 from .analytic import trig
 
 # The scaling (SI floats -> the four numbers) needs no numpy and lives in slingstab.scaling; it is part of
@@ -243,15 +244,7 @@ def longitudinal_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1
         Coefficients [-] (time unit v/g).
     """
     m, l, t, b = _broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
-    s, c, t = _trig(t)
-    opm = 1.0 + m
-    s2 = s * s
-    c2 = c * c
-    w2 = opm / (l * c)  # pendulum stiffness (1+m̂)/(ℓ̂ cos θe)
-    a2 = 2.0 * t * (b + m * (s2 + b * c2)) / opm - m * t + t * (1.0 + c2)
-    a1 = w2 + (s2 * (4.0 * b * opm - 2.0 * b * t * t * (m - 1.0) - m * (3.0 - t * t)) - 3.0 * m * m * t * t) / opm
-    a0 = 2.0 * t * ((b + m) * w2 - m * s2 * (1.0 + b * t * t) - m * m * t * t) / opm
-    return a2, a1, a0
+    return analytic.longitudinal_coefficients(m, l, t, b)
 
 
 def lateral_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
@@ -263,8 +256,7 @@ def lateral_coefficients(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
         c₁ = tan θe (1 - m̂),  c₀ = (1+m̂)/(ℓ̂ cos θe) - m̂ tan² θe.
     """
     m, l, t, b = _broadcast(mass_ratio, length, drag_weight, ballistic_ratio)
-    s, c, t = _trig(t)
-    return t * (1.0 - m), (1.0 + m) / (l * c) - m * t * t
+    return analytic.lateral_coefficients(m, l, t)
 
 
 # --------------------------------------------------------------------------

@@ -153,3 +153,186 @@ def inputs_dict(veh, p) -> schemas.Inputs | None:
         air_density_kg_m3=veh.air_density, gravity_m_s2=veh.gravity,
         v_over_g_s=p.unit_time, v2_over_g_m=p.unit_length,
     )
+
+
+# -- critical-length --------------------------------------------------------
+def _branch(sub, unit_length, equation):
+    """One subsystem of a :class:`slingstab.critical.CriticalLength` as a schema branch (ft/m with a unit length [m])."""
+    from .vehicle import FOOT
+
+    def dims(value):
+        if unit_length is None or not math.isfinite(value):
+            return None, None
+        return value * unit_length / FOOT, value * unit_length
+
+    crit_ft, crit_m = dims(sub.critical_length)
+    static_ft, static_m = dims(sub.static_boundary)
+    return schemas.CriticalLengthBranch(
+        critical_length=_num(sub.critical_length), critical_length_ft=crit_ft, critical_length_m=crit_m,
+        equation=equation,
+        stable_intervals=[[a, _num(b)] for a, b in sub.stable_intervals],
+        losses=[schemas.LengthLoss(length=ell, kind=kind) for ell, kind in sub.losses],
+        gains=[schemas.LengthLoss(length=ell, kind=kind) for ell, kind in sub.gains],
+        shortest=sub.shortest, static_boundary=_num(sub.static_boundary),
+        static_boundary_ft=static_ft, static_boundary_m=static_m, static_equation=sub.static_equation,
+    )
+
+
+def _within(res, length):
+    """Is ``length`` shorter than the governing critical length? None when the search did not reach it."""
+    crit = res.critical_length
+    if math.isinf(crit):
+        return True if length <= res.length_limit else None
+    return bool(length < crit)
+
+
+def _ballistic_assumption(res, veh, p, source) -> str:
+    """Where b comes from and why; with a quoted D/W and both drag areas, the other b and its critical length too."""
+    from . import assumptions
+
+    text = assumptions.B_SOURCES[source]
+    other = None if veh is None or source != "helicopter drag area" or math.isnan(veh.drag_weight) \
+        else veh.ballistic_ratio_from_areas
+    if other is None:
+        return text
+    from . import critical
+    from .vehicle import FOOT
+
+    alt = critical.critical_length(res.mass_ratio, res.drag_weight, other, res.thrust_lag,
+                                   length_limit=None if res.thrust_lag == 0 else res.length_limit)
+    ell = alt.critical_length * p.unit_length / FOOT
+    return (f"{text}: b = {res.ballistic_ratio:.4g} from the quoted D/W = {res.drag_weight:.4g} (used, as the paper "
+            f"quotes D/W); from the two drag areas b = {other:.4g}, governing ℓc = {ell:.5g} ft")
+
+
+def critical_length_document(res, *, veh=None, p=None, ballistic_source="given", length=math.nan,
+                             ) -> schemas.CriticalLengthDocument:
+    """``critical-length --json`` of a :class:`slingstab.critical.CriticalLength`.
+
+    ``veh``/``p`` (a :class:`~slingstab.vehicle.Vehicle` and its nondimensional point) add the
+    dimensional inputs and lengths; ``length`` (ℓ̂ [-]) adds the verdict at that tether.
+    """
+    from . import assumptions
+    from .vehicle import FOOT
+
+    unit = p.unit_length if veh is not None else None
+    gov = res.governing
+    from .critical import EQ_LAG_SCAN, EQ_PAPER_SCAN
+
+    equation = EQ_PAPER_SCAN if res.thrust_lag == 0 and math.isinf(res.length_limit) else \
+        f"{EQ_PAPER_SCAN if res.thrust_lag == 0 else EQ_LAG_SCAN}, ℓ̂ from {res.length_min:g} to {res.length_limit:g}"
+    lon, lat = _branch(res.longitudinal, unit, equation), _branch(res.lateral, unit, equation)
+    govb = lon if gov is res.longitudinal else lat
+    asymptote = (1 + res.mass_ratio) / (res.mass_ratio * res.drag_weight) if res.thrust_lag == 0 else None
+    verdict = stable = instability = None
+    has_length = not math.isnan(length)
+    if has_length:
+        from . import stability
+
+        code = int(stability.verdicts(res.mass_ratio, length, res.drag_weight, res.ballistic_ratio,
+                                      thrust_lag=res.thrust_lag)[2])
+        verdict, stable, instability = stability.verdict_name(code), code == stability.STABLE, \
+            stability.instability_kinds(code)
+    return schemas.CriticalLengthDocument(
+        mass_ratio=res.mass_ratio, drag_weight=res.drag_weight,
+        theta_e_deg=math.degrees(math.atan(res.drag_weight)), ballistic_ratio=res.ballistic_ratio,
+        critical_length=govb.critical_length, critical_length_ft=govb.critical_length_ft,
+        critical_length_m=govb.critical_length_m, answer=res.answer, answer_text=res.words(),
+        governing=gov.subsystem, loss=res.loss or None,
+        stable_intervals=[[a, _num(b)] for a, b in res.stable_intervals],
+        thrust_lag="inf" if math.isinf(res.thrust_lag) else res.thrust_lag,
+        length_min=res.length_min, length_limit=_num(res.length_limit),
+        longitudinal=lon, lateral=lat, asymptote=asymptote,
+        asymptote_ft=None if unit is None or asymptote is None else asymptote * unit / FOOT,
+        asymptote_m=None if unit is None or asymptote is None else asymptote * unit,
+        drag_weight_source=None if veh is None else ("quoted" if not math.isnan(veh.drag_weight) else "drag area"),
+        ballistic_ratio_source=ballistic_source, inputs=inputs_dict(veh, p),
+        length=length if has_length else None, within_critical_length=_within(res, length) if has_length else None,
+        stable=stable, instability=instability, verdict=verdict,
+        assumptions=assumptions.assumptions(res.thrust_lag) + [_ballistic_assumption(res, veh, p, ballistic_source)],
+        warnings=assumptions.length_caveats(govb.critical_length_m, None if veh is None else veh.tether_length),
+    )
+
+
+def _length_text(value, ft, m, none="none"):
+    if value is None:
+        return none
+    text = f"ℓ̂ = {value:.4g}"
+    return text + (f" = {ft:.5g} ft = {m:.5g} m" if ft is not None else "")
+
+
+def _subsystem_lines(br, limit):
+    """The lines of one subsystem: its critical length, how it is lost, its intervals and static boundary."""
+    if br.critical_length is None:
+        crit = f"stable for every ℓ̂ up to the searched limit {limit:g}"
+    elif br.critical_length == 0:
+        crit = f"ℓ̂c = 0: unstable ({br.shortest}) already on the shortest tether"
+    else:
+        crit = "ℓ̂c = " + _length_text(br.critical_length, br.critical_length_ft, br.critical_length_m)[5:]
+        crit += f" (lost {br.losses[0].kind})" if br.losses else ""
+    ivs = ", ".join(f"[{a:.4g}, {'∞' if b is None else f'{b:.4g}'}]" for a, b in br.stable_intervals) or "none"
+    extra = [f"stable ℓ̂ intervals: {ivs}"]
+    extra += [f"stability lost at ℓ̂ = {x.length:.6g} ({x.kind})" for x in br.losses[1:]]
+    extra += [f"stability regained at ℓ̂ = {x.length:.6g} ({x.kind} below)" for x in br.gains]
+    extra.append("static boundary (closed form, a real eigenvalue through 0): "
+                 + _length_text(br.static_boundary, br.static_boundary_ft, br.static_boundary_m)
+                 + f"; {br.static_equation}")
+    return crit, extra
+
+
+def critical_length_text(doc: schemas.CriticalLengthDocument) -> str:
+    """Text form of ``critical-length``: the governing answer first, then each subsystem, then the assumptions."""
+    from . import assumptions
+    from .vehicle import FOOT
+
+    inputs = doc.inputs
+    out = [f"mass ratio m̂ = {doc.mass_ratio:.5g}"]
+    if inputs is not None and inputs.drag_weight_from_area is not None and inputs.drag_weight_quoted is not None:
+        out.append(f"load D/W = {doc.drag_weight:.4g} (quoted, used); from the drag area at "
+                   f"ρ = {inputs.air_density_kg_m3:.4g} kg/m³: {inputs.drag_weight_from_area:.4g}")
+    else:
+        out.append(f"load D/W = {doc.drag_weight:.4g}")
+    out.append(f"trail angle θe = {doc.theta_e_deg:.2f}°")
+    src = {"given": "", "assumed b = 1": " (assumed)"}.get(doc.ballistic_ratio_source, f" ({doc.ballistic_ratio_source})")
+    out.append(f"ballistic ratio b = {doc.ballistic_ratio:.4g}{src}")
+    if inputs is not None:
+        out.append(f"speed v = {inputs.speed_kt:.4g} kt ({inputs.speed_m_s:.4g} m/s); "
+                   f"unit length v²/g = {inputs.v2_over_g_m / FOOT:.5g} ft")
+    tau = math.inf if doc.thrust_lag == "inf" else doc.thrust_lag
+    if tau != 0:
+        out.append(assumptions.thrust_lag_line(tau, inputs.v_over_g_s if inputs is not None else None))
+    lag = tau != 0
+    tags = {"lateral": "lateral" + ("" if lag else ", Eqs. (13)/(17)"),
+            "longitudinal": "longitudinal" + ("" if lag else (", Eq. (13)" if doc.ballistic_ratio == 1 else ", b ≠ 1"))}
+    other = "lateral" if doc.governing == "longitudinal" else "longitudinal"
+    limit = math.inf if doc.length_limit is None else doc.length_limit
+    for i, name in enumerate((doc.governing, other)):
+        crit, extra = _subsystem_lines(getattr(doc, name), limit)
+        head = f"CRITICAL LENGTH (governing: {tags[name]})" if i == 0 else f"  other subsystem ({tags[name]})"
+        out.append(f"{head}: {crit}")
+        if i == 0:
+            out.append(f"  {doc.answer_text}")
+        out += [f"  {name}: {x}" for x in extra]
+    if doc.asymptote_ft is not None:
+        out.append(f"high-speed asymptote (M+m)/K_L, Eq. (18): {doc.asymptote_ft:.5g} ft = {doc.asymptote_m:.5g} m")
+    elif doc.asymptote is not None:
+        out.append(f"high-speed asymptote (M+m)/K_L, Eq. (18): ℓ̂ = {doc.asymptote:.4g} in units of v²/g at this speed")
+    if doc.length is not None:
+        out.append(_at_length_text(doc, limit))
+    out.append("assumptions:")
+    out += [f"  - {a}" for a in doc.assumptions]
+    out += [f"warning: {w}" for w in doc.warnings]
+    return "\n".join(out)
+
+
+def _at_length_text(doc, limit) -> str:
+    """The verdict at a given tether, and where it lies against the critical length (never contradicting it)."""
+    kinds = " and ".join(doc.instability)
+    verdict = f"verdict {'UNSTABLE (' + kinds + ')' if kinds else doc.verdict}"
+    if doc.within_critical_length is None:
+        where = f"beyond the searched limit ℓ̂ = {limit:g}, with no loss up to it"
+    elif doc.critical_length == 0:
+        where = "no safe tether length (ℓ̂c = 0)"
+    else:
+        where = "within the critical length" if doc.within_critical_length else "BEYOND the critical length"
+    return f"at ℓ̂ = {doc.length:.4g}: {where}; {verdict}"

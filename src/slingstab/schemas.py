@@ -199,58 +199,79 @@ class ModesDocument(Document):
 
 
 # -- critical-length --------------------------------------------------------
+CRITICAL_LENGTH_HELP = ("longest ℓ̂c such that every shorter tether is stable (static or dynamic loss alike) [v²/g]; "
+                        "0 when even the shortest tether (length_min) is unstable; null when stable up to length_limit")
+StabilityLoss = Literal["static", "dynamic", "static+dynamic", "marginal"]
+
+
 @record
 class LengthLoss:
-    """Where stability is lost along ℓ̂ (thrust lag)."""
+    """A boundary along ℓ̂: where stability is lost (or regained) and the kind of instability beyond (or below) it."""
 
     length: float = described("ℓ̂ [v²/g]")
-    kind: Literal["static", "dynamic", "static+dynamic"]
+    kind: StabilityLoss = described("static: a real eigenvalue crosses 0; dynamic: a complex pair crosses the imaginary axis")
 
 
 @record
 class CriticalLengthBranch:
-    """The static-stability boundary of one subsystem."""
+    """One subsystem along ℓ̂: its critical length, stable intervals and closed-form static boundary."""
 
-    critical_length: Optional[float] = described("ℓ̂c [v²/g]; null with a thrust lag when stable up to length_limit")
+    critical_length: Optional[float] = described(CRITICAL_LENGTH_HELP)
     critical_length_ft: Optional[float] = None
     critical_length_m: Optional[float] = None
-    equation: str = described("where the value comes from")
-    stable_intervals: Optional[list[list[Optional[float]]]] = described("with a thrust lag: every stable ℓ̂ interval up to length_limit", default=None)
-    losses: Optional[list[LengthLoss]] = described("with a thrust lag: each ℓ̂ where stability is lost and the kind beyond it", default=None)
+    equation: str = described("how the stable intervals were found")
+    stable_intervals: list[list[Optional[float]]] = described("every stable ℓ̂ interval [v²/g] from length_min (null end: unbounded, or up to length_limit)")
+    losses: list[LengthLoss] = described("each ℓ̂ where stability is lost with increasing ℓ̂, and how")
+    gains: list[LengthLoss] = described("each ℓ̂ where stability is regained, and the kind of instability below it")
+    shortest: Verdict = described("verdict on the shortest tether, ℓ̂ = length_min")
+    static_boundary: Optional[float] = described("closed-form static boundary (the constant term's root) [v²/g]: a real eigenvalue crosses 0 there; it is the critical length only when nothing is lost before it; null: none")
+    static_boundary_ft: Optional[float] = None
+    static_boundary_m: Optional[float] = None
+    static_equation: str = described("where the static boundary comes from")
 
 
 @record
 class CriticalLengthDocument(Document):
     """``slingstab critical-length --json``.
 
-    The flat ``critical_length*`` keys are always the *governing* (shortest,
-    hence safe) length; the two subsystems' own values are in ``longitudinal``
-    and ``lateral``.
+    The flat ``critical_length*`` keys are always the *governing* answer: the
+    longest ℓ̂c such that every shorter tether is stable, for the vehicle as a
+    whole (0 when there is no safe length, see ``answer``); the two
+    subsystems' own values and closed-form static boundaries are in
+    ``longitudinal`` and ``lateral``.
     """
 
     mass_ratio: float
     drag_weight: float
     theta_e_deg: float
     ballistic_ratio: float
-    critical_length: Optional[float] = described("governing (shortest) ℓ̂c [v²/g]; null with a thrust lag when stable up to length_limit")
-    critical_length_ft: Optional[float] = described("governing ℓc [ft] (dimensional inputs)")
-    critical_length_m: Optional[float] = described("governing ℓc [m] (dimensional inputs)")
-    governing: SubsystemName = described("the subsystem whose boundary is the shortest")
+    critical_length: Optional[float] = described("governing " + CRITICAL_LENGTH_HELP)
+    critical_length_ft: Optional[float] = described("governing ℓc [ft] (dimensional inputs; 0 with critical_length 0)")
+    critical_length_m: Optional[float] = described("governing ℓc [m] (dimensional inputs; 0 with critical_length 0)")
+    answer: Literal["critical length", "no loss up to the searched limit", "unstable on the shortest tethers",
+                    "no stable tether length"] = described("what critical_length says")
+    answer_text: str = described("the answer in words")
+    governing: SubsystemName = described("the subsystem whose critical length is the shorter (lateral on a tie)")
+    loss: Optional[StabilityLoss] = described("how stability is lost at the governing critical length (null: not lost there)")
+    stable_intervals: list[list[Optional[float]]] = described("the ℓ̂ intervals where the whole vehicle is stable [v²/g]")
     thrust_lag: ThrustLag = described(THRUST_LAG_HELP, default=0.0)
-    length_limit: Optional[float] = described("with a thrust lag: longest ℓ̂ searched [v²/g]", default=None)
+    length_min: float = described("shortest ℓ̂ considered: the floor of the ℓ̂ domain [v²/g]")
+    length_limit: Optional[float] = described("longest ℓ̂ searched [v²/g]; null: no limit (exact on (0, ∞), the paper's thrust law)")
     longitudinal: CriticalLengthBranch
     lateral: CriticalLengthBranch
-    asymptote: Optional[float] = described("(1+m̂)/(m̂ D/W): ℓ̂ of the high-speed asymptote (M+m)/K_L (paper's thrust law; null with a lag)")
+    asymptote: Optional[float] = described("(1+m̂)/(m̂ D/W): ℓ̂ of the high-speed asymptote (M+m)/K_L of Eq. (18) (paper's thrust law; null with a lag)")
     asymptote_ft: Optional[float]
     asymptote_m: Optional[float]
     drag_weight_source: Optional[Literal["quoted", "drag area"]]
     ballistic_ratio_source: Literal["given", "helicopter drag area", "assumed b = 1"]
     inputs: Optional[Inputs]
     length: Optional[float] = described("ℓ̂ of a tether given with --tether/--length")
-    within_critical_length: Optional[bool] = described("that tether is shorter than the governing ℓc")
+    within_critical_length: Optional[bool] = described("that tether is shorter than the governing ℓc (null when not known: beyond the searched limit with no loss found)")
     stable: Optional[bool] = described("full verdict at that tether length (static and dynamic)")
     instability: Optional[list[Kind]]
     verdict: Optional[Verdict]
+    assumptions: list[str] = described("the modelling assumptions these numbers rest on")
+    warnings: list[str] = described("caveats on these numbers (e.g. a tether too long to be weightless)")
 
 
 # -- simulate ---------------------------------------------------------------

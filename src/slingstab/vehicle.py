@@ -97,6 +97,15 @@ class Vehicle:
             return None
         return scaling.drag_constant(self.helicopter_drag_area, self.air_density)
 
+    @property
+    def ballistic_ratio_from_areas(self) -> float | None:
+        """b = (K_H/M)/(K_L/m) with K_L from the load drag area rather than the quoted D/W [-] (None if either is missing)."""
+        kh = self.helicopter_drag_constant
+        if kh is None or math.isnan(self.load_drag_area):
+            return None
+        return (kh / self.helicopter_mass) / (scaling.drag_constant(self.load_drag_area, self.air_density)
+                                              / self.load_mass)
+
     def nondimensional(self) -> scaling.Nondimensional:
         """(m̂, ℓ̂, D/W, b) with the paper's scaling; b = 1 without a helicopter drag area.
 
