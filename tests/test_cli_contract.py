@@ -562,13 +562,18 @@ def test_too_large_second_chart_is_refused_before_the_first_is_written(tmp_path)
 
 
 @pytest.mark.parametrize("m, dw", [(1e-6, 1e-6), (1e-6, 1e6), (1e6, 1e-6), (1e6, 1e6)])
-def test_critical_length_at_the_domain_corners_matches_eq13(m, dw):
+def test_critical_length_at_the_domain_corners_follows_eq13_and_eq16(m, dw):
     r = run("critical-length", "--mass-ratio", m, "--drag-weight", dw, "--ballistic-ratio", "1", "--json")
     assert r.returncode == 0 and r.stderr == "", r.stderr
     d = json.loads(r.stdout)  # strict JSON: no NaN or Infinity anywhere
     sin, tan = dw / (1 + dw * dw) ** 0.5, dw
-    assert d["critical_length"] == pytest.approx((1 + m) / (m * sin * tan), rel=1e-12)  # Eq. (13)
-    assert d["longitudinal"]["critical_length"] == pytest.approx(d["critical_length"], rel=1e-12)  # b = 1
+    for sub in ("lateral", "longitudinal"):  # b = 1: both static boundaries are Eq. (13)
+        assert d[sub]["static_boundary"] == pytest.approx((1 + m) / (m * sin * tan), rel=1e-12)
+    if m < 1:  # every shorter tether is stable up to the static boundary
+        assert d["critical_length"] == pytest.approx((1 + m) / (m * sin * tan), rel=1e-12)
+        assert d["longitudinal"]["critical_length"] == pytest.approx(d["critical_length"], rel=1e-12)
+    else:  # m̂ > 1: Eq. (16) fails at every length, there is no safe tether
+        assert d["critical_length"] == 0 and d["answer"] == "no stable tether length"
     assert d["asymptote"] == pytest.approx((1 + m) / (m * dw), rel=1e-12)
 
 

@@ -101,3 +101,92 @@ def test_stability_lost_and_regained_along_length():
     probe = [np.sqrt(a * b_), np.sqrt(b_ * c), np.sqrt(c * d), 2 * d]
     v = stability.verdicts(3.26, probe, 0.0467, 1.81, thrust_lag=0.00455)[0]
     assert list(v) == [stability.STABLE, stability.DYNAMIC, stability.STABLE, stability.STATIC]
+
+
+# --------------------------------------------------------------------------
+# The one definition against an independent eigenvalue scan of the first-principles model
+# --------------------------------------------------------------------------
+def _first_principles_stable(m, ell, t, b, tau):
+    """(longitudinal, lateral) stable by numpy eigvals of nonlinear.linearize, the structural zero removed."""
+    from slingstab import nonlinear
+
+    out = []
+    for A in nonlinear.linearize(m, ell, t, b, tau)[:2]:
+        lam = np.linalg.eigvals(A)
+        lam = np.delete(lam, np.argmin(np.abs(lam)))  # the rigid mode's exact zero
+        out.append(bool(lam.real.max() < 0))
+    return out
+
+
+@pytest.mark.parametrize("tau", [0.0, 1e-3, 0.3, 30.0, np.inf])
+def test_critical_length_matches_a_first_principles_eigenvalue_scan(rng, tau):
+    n = 12
+    m = np.exp(rng.uniform(np.log(0.05), np.log(4.0), n))  # heavy loads m̂ > 1 included
+    t = np.exp(rng.uniform(np.log(0.05), np.log(3.0), n))
+    b = np.exp(rng.uniform(np.log(0.1), np.log(10.0), n))
+    b[:3] = 1.0
+    lengths = np.geomspace(2e-6, 5e3, 45)
+    zeros = 0
+    for p in zip(m, t, b):
+        r = critical.critical_length(*p, tau, length_limit=1e4)
+        for ell in lengths:
+            lon, lat = _first_principles_stable(p[0], ell, p[1], p[2], tau)
+            for s, ref in ((r.longitudinal, lon), (r.lateral, lat)):
+                edges = [x for iv in s.stable_intervals for x in iv]
+                if any(abs(ell / e - 1) < 1e-6 for e in edges if np.isfinite(e)):
+                    continue  # on a boundary: no claim either way
+                inside = any(lo < ell < hi for lo, hi in s.stable_intervals)
+                assert inside == ref, (p, tau, s.subsystem, ell, s.stable_intervals)
+            if ell < r.critical_length:  # the definition: every shorter tether is stable
+                assert lon and lat, (p, tau, ell)
+        crit = r.critical_length
+        if 0 < crit < 1e4:  # just beyond it the governing subsystem is unstable
+            gov = _first_principles_stable(p[0], crit * (1 + 1e-6), p[1], p[2], tau)
+            assert not gov[r.governing is r.lateral], (p, tau, crit)
+        elif crit == 0:
+            zeros += 1
+            assert not all(_first_principles_stable(p[0], critical.LENGTH_MIN * 1.01, p[1], p[2], tau))
+    if tau == 0:
+        assert zeros > 0  # heavy loads were drawn: some points have no safe length
+
+
+def test_heavy_load_has_no_stable_tether_length():
+    # m̂ = 2 > 1: the lateral pendulum is undamped at every length (Eq. 16), and for b = 1 the
+    # longitudinal one too (Eq. 12: m̂ > 1 + cos²θe = 1.5); only the static boundaries are at Eq. (13)
+    r = critical.critical_length(2.0, 1.0)
+    assert r.critical_length == 0 and r.answer == "no stable tether length" and r.stable_intervals == []
+    assert r.words() == "no stable tether length: unstable (dynamic) at every length"
+    assert r.lateral.static_boundary == pytest.approx(float(analytic.critical_length(2.0, 1.0)), rel=1e-15)
+    assert r.lateral.shortest == r.longitudinal.shortest == "dynamic"
+    # a tiny lag does not change the answer (the lag path agrees with the paper's)
+    small = critical.critical_length(2.0, 1.0, 1.0, 1e-6)
+    assert small.critical_length == 0 and small.answer == "no stable tether length"
+
+
+def test_zero_lag_is_exact_beyond_any_scan():
+    # m̂ = D/W = 1e-6: Eq. (13) puts the static boundary at 1e18, found without a scan
+    r = critical.critical_length(1e-6, 1e-6)
+    assert r.critical_length == pytest.approx(float(analytic.critical_length(1e-6, 1e-6)), rel=1e-12)
+    assert r.length_limit == np.inf and r.loss == "static"
+
+
+def test_a_limit_below_the_first_loss_is_not_a_critical_length():
+    r = critical.critical_length(0.5, 1.0, 1.0, 0.3, length_limit=1e-3)
+    assert r.critical_length == np.inf and r.answer == "no loss up to the searched limit"
+    assert "up to the searched limit ℓ̂ = 0.001" in r.words()
+    assert critical.critical_length(0.5, 1.0, 1.0, 0.3).critical_length == pytest.approx(5.515, abs=1e-3)
+
+
+def test_result_prints_and_serializes_like_the_command():
+    r = critical.critical_length(0.5, 1.0, 0.25, 3.0)
+    d = r.to_dict()
+    assert d["critical_length"] == r.critical_length and d["governing"] == "longitudinal"
+    assert d["answer_text"] in str(r) and d["assumptions"][0].startswith("thrust law")
+    assert d["stable_intervals"] == [[critical.LENGTH_MIN, r.critical_length]]
+
+
+def test_exported_from_the_package():
+    import slingstab
+
+    assert slingstab.critical_length is critical.critical_length
+    assert slingstab.model_assumptions()[0].startswith("thrust law")

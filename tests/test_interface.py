@@ -43,7 +43,7 @@ def test_critical_length_flat_keys_are_the_governing_longitudinal_length():
     assert d["critical_length"] == d["longitudinal"]["critical_length"]
     assert d["critical_length_ft"] == d["longitudinal"]["critical_length_ft"]
     assert d["lateral"]["critical_length_ft"] == pytest.approx(9806, abs=1)  # the unsafe one, only under lateral
-    assert "b ≠ 1" in d["longitudinal"]["equation"] and "Eq. (13)" in d["lateral"]["equation"]
+    assert "b ≠ 1" in d["longitudinal"]["static_equation"] and "Eq. (13)" in d["lateral"]["static_equation"]
     assert d["critical_length"] * d["inputs"]["v2_over_g_m"] == pytest.approx(d["critical_length_m"])
 
 

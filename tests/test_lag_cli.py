@@ -49,7 +49,7 @@ def test_critical_length_thrust_lag_json():
     assert r0["critical_length"] == pytest.approx(float(analytic.critical_length(0.5, 1.0)), rel=1e-10)
     inf = json.loads(run("critical-length", "--mass-ratio", 0.5, "--drag-weight", 1, "--thrust-lag", "inf", "--json").stdout)
     assert inf["critical_length"] is None and inf["thrust_lag"] == "inf"  # stable up to the limit (JSON has no inf)
-    assert all(inf[s]["stable_intervals"] == [[1e-4, 1e4]] for s in ("longitudinal", "lateral"))
+    assert all(inf[s]["stable_intervals"] == [[1e-6, 1e4]] for s in ("longitudinal", "lateral"))  # from the ℓ̂ floor
 
 
 def test_critical_length_thrust_lag_headline_is_the_governing_one():

@@ -7,12 +7,16 @@ vectorized::
     >>> import slingstab
     >>> A = slingstab.longitudinal_matrix(0.5, 5.0, 1.0, 1.0)   # x = [u, γ, q, δ]
     >>> lon, lat, both = slingstab.verdicts(0.5, 5.0, 1.0, 1.0)
+    >>> slingstab.critical_length(0.5, 1.0).critical_length      # Eq. (13): every shorter tether is stable
+    4.242640687119286
 """
 __version__ = "1.0.0"
 
 # Exports resolve on first use (PEP 562) so that the command line starts
 # without importing numpy.
 _EXPORTS = {
+    "model_assumptions": "assumptions",
+    "critical_length": "critical",
     "equilibrium": "model",
     "lateral_coefficients": "model",
     "lateral_matrix": "model",

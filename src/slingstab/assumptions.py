@@ -1,7 +1,7 @@
 """The modelling assumptions every number rests on, each declared once.
 
 The point commands print them beside their numbers and put them in their JSON
-(``assumptions``); :func:`assumptions` gives the list for a thrust lag, and
+(``assumptions``); :func:`model_assumptions` gives the list for a thrust lag, and
 :func:`length_caveats` the warnings a dimensional tether length calls for.
 No numerics here, and nothing beyond the standard library.
 """
@@ -49,7 +49,7 @@ def thrust_law(thrust_lag: float) -> str:
     return THRUST_LAW_INERTIAL if math.isinf(thrust_lag) else THRUST_LAW_LAG.format(tau=thrust_lag)
 
 
-def assumptions(thrust_lag: float = 0.0) -> list[str]:
+def model_assumptions(thrust_lag: float = 0.0) -> list[str]:
     """Every modelling assumption behind the linear (and nonlinear) model, for τ̂ = ``thrust_lag``.
 
     Parameters

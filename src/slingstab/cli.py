@@ -430,7 +430,7 @@ def modes(
         raise typer.Exit(EXIT_UNSTABLE)
 
 
-@point_command("critical-length", short_help="Longest tether below which every tether is stable, any b and τ̂.")
+@point_command("critical-length", short_help="Longest ℓ with every shorter tether stable; any b, τ̂.")
 def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annotated[Optional[float], typer.Option(
         "--length-limit", metavar="NUMBER", help="The longest ℓ̂ searched (default: 1e4 with --thrust-lag; "
                                                  "with the paper's thrust law the search is exact to ∞).")] = None,

@@ -156,7 +156,7 @@ def _affine_root(f, lo, hi):
         return None
     xa, fa, xb, fb = 1.0 / lo, f_lo, 1.0 / hi, f_hi
     for _ in range(2):
-        x = xa - fa * (xb - xa) / (fb - fa)
+        x = (xa * fb - xb * fa) / (fb - fa)  # the secant's root; fa, fb of opposite signs: no cancellation
         if not x > 0:
             return None
         xa, xb = 0.5 * x, 2.0 * x

@@ -249,7 +249,7 @@ def critical_length_document(res, *, veh=None, p=None, ballistic_source="given",
         ballistic_ratio_source=ballistic_source, inputs=inputs_dict(veh, p),
         length=length if has_length else None, within_critical_length=_within(res, length) if has_length else None,
         stable=stable, instability=instability, verdict=verdict,
-        assumptions=assumptions.assumptions(res.thrust_lag) + [_ballistic_assumption(res, veh, p, ballistic_source)],
+        assumptions=assumptions.model_assumptions(res.thrust_lag) + [_ballistic_assumption(res, veh, p, ballistic_source)],
         warnings=assumptions.length_caveats(govb.critical_length_m, None if veh is None else veh.tether_length),
     )
 
