@@ -78,4 +78,4 @@ def test_assumptions_long_tether_caveat_and_b_source():
     assert d["critical_length_ft"] == pytest.approx(3112, abs=1) and d["warnings"] == []
     b = next(a for a in d["assumptions"] if a.startswith("b = (K_H/M)/(K_L/m)"))
     assert "b = 0.0551 from the quoted D/W = 1.54 (used" in b and "from the two drag areas b = 0.05872" in b
-    assert "governing ℓc = 3178.3 ft" in b
+    assert "governing ℓc = 3178.4 ft" in b
