@@ -6,7 +6,7 @@ Regenerate on purpose with:
 import numpy as np
 import pytest
 
-from slingstab import charts, sweep, vehicle
+from slingstab import charts, critical, sweep, vehicle
 from slingstab.pipeline import REGION_FIELDS
 
 # the baselines fix their own resolution, so they stay comparable whatever the default dpi
@@ -37,7 +37,15 @@ def test_growth_rate():
 
 @pytest.mark.mpl_image_compare(filename="critical_length.png", **COMPARE)
 def test_critical_length():
-    c = sweep.critical_length_curves(np.geomspace(0.01, 10, 60), 0.5, [1.0, 0.25])
+    c = critical.critical_length_vs_drag(np.geomspace(0.01, 10, 60), 0.5, [1.0, 0.25], [0.0, 0.3])
+    return charts.critical_length_plot(c)
+
+
+@pytest.mark.mpl_image_compare(filename="critical_length_heavy.png", **COMPARE)
+def test_critical_length_heavy_loads():
+    # m̂ = 1.2 > 1: no stable tether length with the paper's law (Eq. 16), × marks; a small lag
+    # stabilizes short tethers, lost dynamically (dots), the closed-form static boundary dotted
+    c = critical.critical_length_vs_drag(np.geomspace(0.05, 5, 40), [0.5, 1.2], 1.0, [0.0, 0.01])
     return charts.critical_length_plot(c)
 
 
@@ -58,7 +66,7 @@ def _pixels(png: bytes):
 
 
 @pytest.mark.parametrize("make", [
-    lambda: charts.critical_length_plot(sweep.critical_length_curves(np.geomspace(0.01, 10, 40), 0.5, [1.0, 0.25])),
+    lambda: charts.critical_length_plot(critical.critical_length_vs_drag(np.geomspace(0.01, 10, 40), 0.5, [1.0, 0.25])),
     lambda: charts.stability_region_plot(
         sweep.sweep_response(np.linspace(0.05, 3, 21), np.linspace(0.2, 20, 21), 1.0, [0.25, 1.0],
                              fields=REGION_FIELDS["longitudinal"]), "length", "mass_ratio", "longitudinal"),

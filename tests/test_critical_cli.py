@@ -79,3 +79,41 @@ def test_assumptions_long_tether_caveat_and_b_source():
     b = next(a for a in d["assumptions"] if a.startswith("b = (K_H/M)/(K_L/m)"))
     assert "b = 0.0551 from the quoted D/W = 1.54 (used" in b and "from the two drag areas b = 0.05872" in b
     assert "governing ℓc = 3178.4 ft" in b
+
+
+def _chart(tmp_path, body):
+    (tmp_path / "c.yaml").write_text("version: 1\ncharts:\n" + body)
+    run("chart", tmp_path / "c.yaml", "-o", tmp_path / "out", "-q")
+    import csv
+
+    name = body.split("name: ")[1].split()[0]
+    with open(tmp_path / "out" / f"{name}.csv", newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def test_critical_length_chart_honours_the_thrust_lag(tmp_path):
+    rows = _chart(tmp_path, "  - name: lag3\n    kind: critical-length\n    grid:\n      mass_ratio: 0.5\n"
+                            "      drag_weight: {start: 0.5, stop: 2, num: 3, spacing: log}\n      thrust_lag: [0, 3]\n")
+    at1 = {float(r["thrust_lag"]): r for r in rows if float(r["drag_weight"]) == 1.0}
+    cli = doc("--mass-ratio", 0.5, "--drag-weight", 1, "--thrust-lag", 3)["critical_length"]
+    assert float(at1[3.0]["critical_length"]) == pytest.approx(cli, rel=1e-9) == pytest.approx(16.97, abs=0.005)
+    assert float(at1[0.0]["critical_length"]) == pytest.approx(4.243, abs=5e-4)  # Eq. (13)
+
+
+def test_critical_length_charts_say_no_safe_length_with_zero(tmp_path):
+    rows = _chart(tmp_path, "  - name: heavy\n    kind: critical-length-lag\n    grid:\n      mass_ratio: 2\n"
+                            "      drag_weight: 1\n      thrust_lag: {start: 1e-6, stop: 1, num: 7, spacing: log}\n")
+    small = [r for r in rows if float(r["thrust_lag"]) <= 1e-4]
+    assert small and all(float(r["critical_length"]) == 0 and r["lost_by"] == "none" for r in small)
+    for r in rows:  # each value is the command's answer
+        tau = float(r["thrust_lag"])
+        assert float(r["critical_length"]) == pytest.approx(
+            critical.critical_length(2.0, 1.0, 1.0, tau, length_limit=1e6).critical_length, rel=1e-9)  # CSV: 10 digits
+
+
+def test_a_range_of_thrust_lags_is_refused_by_validate(tmp_path):
+    (tmp_path / "c.yaml").write_text("version: 1\ncharts:\n  - name: x\n    kind: critical-length\n    grid:\n"
+                                     "      mass_ratio: 0.5\n      drag_weight: {start: 0.5, stop: 2, num: 3}\n"
+                                     "      thrust_lag: {start: 0.1, stop: 2, num: 3}\n")
+    r = run("validate", tmp_path / "c.yaml", code=2)
+    assert "grid.thrust_lag" in r.stderr and "one curve per value" in r.stderr

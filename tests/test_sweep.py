@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from slingstab import analytic, stability, sweep, vehicle
+from slingstab import analytic, critical, stability, sweep, vehicle
 
 # values kept off the exact boundaries m̂ = 1, m̂ = 1 + cos²θe
 M = np.array([0.1, 0.45, 0.9, 1.2, 1.8, 2.6])
@@ -67,7 +67,7 @@ def test_longitudinal_static_boundary_is_eq13_for_b1(tmp_path, run_cli, m, dw):
 
 
 def test_fig3_value_and_ch54_numbers():
-    c = sweep.critical_length_curves(np.array([1.54]), 46.6 / 620.0, [1.0, 0.25])
+    c = critical.critical_length_vs_drag(np.array([1.54]), 46.6 / 620.0, [1.0, 0.25])
     assert c.lateral[0, 0] == pytest.approx(11.08, abs=0.01)  # paper: ℓ̂c = 11.1
     assert c.longitudinal[1, 0] < c.lateral[1, 0]  # b < 1: longitudinal divergence comes first
     s = sweep.critical_length_vs_speed(vehicle.ch54(), np.linspace(20, 200, 50) * vehicle.KNOT)

@@ -22,7 +22,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 from . import outputs  # noqa: E402
-from .sweep import PARAMETERS, CriticalLengthCurves, SpeedCurves, SweepResult  # noqa: E402
+from .sweep import PARAMETERS, SpeedCurves, SweepResult  # noqa: E402
 
 STYLE = Path(__file__).with_name("slingstab.mplstyle")
 
@@ -366,65 +366,137 @@ def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "comb
     return fig
 
 
-def critical_length_plot(curves: CriticalLengthCurves, subsystem: str = "combined", *,
+def _positive(y):
+    """``y`` with 0 (no safe length) and inf (no loss up to the limit) masked: neither is a point on a log axis."""
+    y = np.asarray(y, dtype=float)
+    return np.where((y > 0) & np.isfinite(y), y, np.nan)
+
+
+def _no_stable_length(ax, x, zero, color):
+    """Mark the x where a curve has no stable tether length (ℓ̂c = 0) along the bottom edge."""
+    if zero.any():
+        ax.plot(x[zero], np.full(int(zero.sum()), 0.015), ls="none", marker="x", ms=4, color=color,
+                transform=ax.get_xaxis_transform(), clip_on=False)
+
+
+def _curve_tag(curves, k):
+    """The label of curve ``k``: its m̂, and b and τ̂ when they vary or differ from the paper's."""
+    m, b, tau = curves.mass_ratio[k], curves.ballistic_ratio[k], curves.thrust_lag[k]
+    tag = rf"$\hat{{m}}$ = {_fmt(m)}"
+    if len(set(curves.ballistic_ratio.tolist())) > 1 or b != 1:
+        tag += f", b = {_fmt(b)}"
+    if len(set(curves.thrust_lag.tolist())) > 1 or tau != 0:
+        tag += rf", $\hat{{\tau}}$ = {'∞' if np.isinf(tau) else _fmt(tau)}"
+    return tag
+
+
+def critical_length_plot(curves, subsystem: str = "combined", *, overlay_analytic: bool = True,
                          title: str | None = None) -> Figure:
-    """ℓ̂c against D/W on log axes (Fig. 3); lateral solid, longitudinal dashed when b ≠ 1."""
+    """ℓ̂c against D/W on log axes (Fig. 3), one colour per (m̂, b, τ̂) curve.
+
+    ``curves`` is :class:`slingstab.critical.DragCurves`.  Each line is a critical length (every
+    shorter tether stable): lateral solid, longitudinal dashed when b ≠ 1 ("combined" draws both);
+    dots where stability is lost dynamically, × along the bottom where no tether length is
+    stable.  With ``overlay_analytic`` the closed-form static boundary is drawn thin and dotted
+    where it is not the critical length.
+    """
     with style():
         fig = Figure(figsize=(6.0, 4.6))
         ax = fig.subplots()
         colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
-        for k, (m, b) in enumerate(zip(curves.mass_ratio, curves.ballistic_ratio)):
+        t = curves.drag_weight
+        shown = {"dynamic": False, "zero": False, "static": False}
+        for k, b in enumerate(curves.ballistic_ratio):
             c = colors[k % len(colors)]
-            tag = rf"$\hat{{m}}$ = {_fmt(m)}" + (f", b = {_fmt(b)}" if len(set(curves.ballistic_ratio)) > 1 or b != 1
-                                                  else "")
-            if b == 1 or subsystem == "lateral":
-                what = "lateral = longitudinal (b = 1)" if b == 1 and subsystem != "lateral" else "lateral"
-                ax.plot(curves.drag_weight, curves.lateral[k], color=c, label=f"{tag}: {what}, Eq. (13)")
+            tag = _curve_tag(curves, k)
+            if subsystem != "combined":
+                subs = [(subsystem, subsystem, "-" if subsystem == "lateral" or b == 1 else (0, (5, 3)))]
+            elif b == 1:  # one static boundary (Eq. 13); the dynamic limits (Eqs. 12, 16) differ
+                same = np.allclose(curves.lateral[k], curves.longitudinal[k], rtol=1e-9, atol=0)
+                subs = [("governing", "lateral = longitudinal (b = 1)" if same else "governing (b = 1)", "-")]
             else:
-                if subsystem in ("lateral", "combined"):
-                    ax.plot(curves.drag_weight, curves.lateral[k], color=c, label=f"{tag}: lateral, Eq. (13)/(17)")
-                if subsystem in ("longitudinal", "combined"):
-                    ax.plot(curves.drag_weight, curves.longitudinal[k], color=c, ls=(0, (5, 3)),
-                            label=f"{tag}: longitudinal")
+                subs = [(s, s, ls) for s, ls in (("lateral", "-"), ("longitudinal", (0, (5, 3))))
+                        if subsystem in (s, "combined")]
+            for name, what, ls in subs:
+                y = curves.critical_length[k] if name == "governing" else getattr(curves, name)[k]
+                kind = (curves.lateral_kind if name != "longitudinal" else curves.longitudinal_kind)[k]
+                if name == "governing":
+                    kind = np.where(curves.governed_by[k] == "lateral", curves.lateral_kind[k],
+                                    curves.longitudinal_kind[k])
+                ax.plot(t, _positive(y), color=c, ls=ls, label=f"{tag}: {what}")
+                dyn = np.array(["dynamic" in str(x) for x in kind])
+                if dyn.any():
+                    ax.plot(t[dyn], _positive(y)[dyn], ls="none", marker="o", ms=3, color=c)
+                    shown["dynamic"] = True
+                zero = np.asarray(y) == 0
+                _no_stable_length(ax, t, zero, c)
+                shown["zero"] |= bool(zero.any())
+                static = getattr(curves, ("lateral" if name == "governing" else name) + "_static")[k]
+                differs = ~np.isclose(static, y, rtol=1e-9, atol=0)
+                if overlay_analytic and differs.any():
+                    ax.plot(t, np.where(differs, _positive(static), np.nan), color=c, lw=0.8, ls=":")
+                    shown["static"] = True
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlim(curves.drag_weight.min(), curves.drag_weight.max())
+        ax.set_xlim(t.min(), t.max())
         ax.set_xlabel(LABELS["drag_weight"])
         ax.set_ylabel(r"critical length $\hat{\ell}_c = \ell_c g/v^2$")
         ax.grid(True, which="both", lw=0.3, color="0.85")
-        ax.text(0.97, 0.95, "statically unstable above", transform=ax.transAxes, ha="right", va="top")
-        ax.text(0.03, 0.05, "stable below", transform=ax.transAxes, ha="left", va="bottom")
-        ax.legend(loc="lower left", bbox_to_anchor=(0.0, 0.1), frameon=False)
+        above = "statically unstable" if not shown["dynamic"] else "unstable"
+        ax.text(0.97, 0.95, f"each curve: {above} just above,\nevery shorter tether stable below",
+                transform=ax.transAxes, ha="right", va="top")
+        handles, _ = ax.get_legend_handles_labels()
+        handles += _critical_marks(shown)
+        ax.legend(handles=handles, loc="lower left", bbox_to_anchor=(0.0, 0.04), frameon=False)
         ms = sorted(set(curves.mass_ratio.tolist()))
         fig.suptitle(title or "Critical length vs drag-to-weight ratio" +
                      (rf", $\hat{{m}}$ = {_fmt(ms[0])}" if len(ms) == 1 else ""))
     return fig
 
 
+def _critical_marks(shown) -> list:
+    """Legend entries for the marks a critical-length chart drew (only those)."""
+    out = []
+    if shown.get("static"):
+        out.append(Line2D([], [], color="0.3", lw=0.8, ls=":", label="static boundary (closed form), not reached"))
+    if shown.get("dynamic"):
+        out.append(Line2D([], [], color="0.3", ls="none", marker="o", ms=3, label="lost dynamically"))
+    if shown.get("zero"):
+        out.append(Line2D([], [], color="0.3", ls="none", marker="x", ms=4, label="no stable tether length"))
+    return out
+
+
 def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
-    """Governing ℓ̂c against the thrust lag τ̂ (log-log), one curve per m̂, with the static law dashed.
+    """Governing ℓ̂c against the thrust lag τ̂ (log-log), one curve per m̂.
 
-    A point where stability is first lost dynamically is marked; the right
-    edge says what τ̂ → ∞ does (no critical length: thrust fixed in inertial axes).
+    ``curves`` is :class:`slingstab.critical.LagCurves`.  A point where stability is first lost
+    dynamically is marked; × along the bottom marks τ̂ with no stable tether length; the static
+    law (the closed-form static boundary) is drawn dashed only where it is not the critical
+    length; the right edge says what τ̂ → ∞ does (no critical length: thrust fixed in inertial axes).
     """
-    from .analytic import critical_length, critical_length_longitudinal, static_length_factor
-
     with style():
         fig = Figure(figsize=(6.4, 4.8))
         ax = fig.subplots()
         colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
         tau = curves.thrust_lag
+        shown = {"dynamic": False, "zero": False}
         for k, m in enumerate(curves.mass_ratio):
             c = colors[k % len(colors)]
-            y = np.where(np.isfinite(curves.critical_length[k]), curves.critical_length[k], np.nan)
+            crit = curves.critical_length[k]
+            y = _positive(crit)
             ax.plot(tau, y, color=c, lw=1.6, label=rf"$\hat{{m}}$ = {_fmt(m)}")
             dyn = np.array([("dynamic" in str(x)) for x in curves.kind[k]])
             if dyn.any():
                 ax.plot(tau[dyn], y[dyn], ls="none", marker="o", ms=3, color=c)
-            lc0 = min(float(critical_length(m, curves.drag_weight)),
-                      float(critical_length_longitudinal(m, curves.drag_weight, curves.ballistic_ratio)))
-            ax.plot(tau, lc0 * static_length_factor(m, curves.drag_weight, curves.ballistic_ratio, tau), color=c,
-                    lw=0.9, ls=(0, (4, 3)))
+                shown["dynamic"] = True
+            zero = crit == 0
+            _no_stable_length(ax, tau, zero, c)
+            shown["zero"] |= bool(zero.any())
+            differs = ~zero & ~np.isclose(curves.static_boundary[k], crit, rtol=1e-9, atol=0)
+            if differs.any():
+                ax.plot(tau, np.where(differs, _positive(curves.static_boundary[k]), np.nan), color=c, lw=0.9,
+                        ls=(0, (4, 3)))
+                shown["static"] = True
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlim(tau.min(), tau.max())
@@ -433,13 +505,15 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
         ax.grid(True, which="both", lw=0.3, color="0.85")
         ax.text(0.98, 0.04, r"$\hat{\tau} \to \infty$: no critical length" "\n(thrust fixed in inertial axes)",
                 transform=ax.transAxes, ha="right", va="bottom", fontsize="small")
-        ax.text(0.02, 0.96, "unstable above, stable below", transform=ax.transAxes, ha="left", va="top",
-                fontsize="small")
+        ax.text(0.02, 0.96, "each curve: unstable above, every shorter tether stable below", transform=ax.transAxes,
+                ha="left", va="top", fontsize="small")
         handles, _ = ax.get_legend_handles_labels()
-        handles += [Line2D([], [], color="0.3", lw=0.9, ls=(0, (4, 3)),
-                           label=r"static law $\hat{\ell}_c(0)(1+\hat{\tau}\tan\theta_e(b+\hat{m})/(1+\hat{m}))$"),
-                    Line2D([], [], color="0.3", ls="none", marker="o", ms=3, label="lost dynamically")]
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.0, 0.9), frameon=False, fontsize="small")
+        if shown.pop("static", False):
+            handles.append(Line2D([], [], color="0.3", lw=0.9, ls=(0, (4, 3)),
+                                  label=r"static law $\hat{\ell}_c(0)(1+\hat{\tau}\tan\theta_e(b+\hat{m})/(1+\hat{m}))$,"
+                                        "\nwhere it is not the critical length (not reached)"))
+        handles += _critical_marks(shown)
+        ax.legend(handles=handles, loc="lower right", bbox_to_anchor=(1.0, 0.14), frameon=False, fontsize="small")
         fig.suptitle(title or f"Critical length vs thrust lag, D/W = {_fmt(curves.drag_weight)}, "
                               f"b = {_fmt(curves.ballistic_ratio)}")
     return fig

@@ -365,7 +365,7 @@ class GrowthRateChart(GridChart):
 
 
 class CriticalLengthChart(ChartBase):
-    """ℓ̂c against D/W (Fig. 3); one curve per (m̂, b)."""
+    """ℓ̂c against D/W (Fig. 3); one curve per (m̂, b, τ̂) (:func:`slingstab.critical.critical_length_vs_drag`)."""
 
     kind: Literal["critical-length"]
     subsystem: Subsystem = "combined"
@@ -383,9 +383,10 @@ class CriticalLengthChart(ChartBase):
                                       {"loc": ("grid", "length")})
         if g.mass_ratio is None:
             raise PydanticCustomError("located", "missing (a number or a list)", {"loc": ("grid", "mass_ratio")})
-        for p in ("mass_ratio", "ballistic_ratio"):
+        for p in ("mass_ratio", "ballistic_ratio", "thrust_lag"):
             if isinstance(getattr(g, p), Range):
-                raise PydanticCustomError("located", "must be a number or a list here", {"loc": ("grid", p)})
+                raise PydanticCustomError("located", "must be a number or a list here (one curve per value)",
+                                          {"loc": ("grid", p)})
         return self
 
 

@@ -54,9 +54,12 @@ def compute(chart, progress=None):
         values = [axis_values(getattr(chart.grid, p)) for p in chart.grid.parameters()]
         return sweep.sweep_response(*values, fields=fields, progress=progress)
     if isinstance(chart, cfg.CriticalLengthChart):
+        from . import critical
+
         g = chart.grid
-        return sweep.critical_length_curves(axis_values(g.drag_weight), axis_values(g.mass_ratio),
-                                            axis_values(g.ballistic_ratio))
+        return critical.critical_length_vs_drag(axis_values(g.drag_weight), axis_values(g.mass_ratio),
+                                                axis_values(g.ballistic_ratio),
+                                                axis_values(0.0 if g.thrust_lag is None else g.thrust_lag))
     if isinstance(chart, cfg.CriticalLengthSpeedChart):
         return sweep.critical_length_vs_speed(chart.vehicle.build(), chart.speed.values())
     if isinstance(chart, cfg.CriticalLengthLagChart):
@@ -93,7 +96,8 @@ def figure(chart, data):
                                                 limit=_lag_limit(chart, x, y), **kw)
         return charts.growth_rate_plot(data, x, y, chart.subsystem, **kw)
     if isinstance(chart, cfg.CriticalLengthChart):
-        return charts.critical_length_plot(data, chart.subsystem, title=chart.title)
+        return charts.critical_length_plot(data, chart.subsystem, overlay_analytic=chart.overlay_analytic,
+                                           title=chart.title)
     if isinstance(chart, cfg.CriticalLengthLagChart):
         return charts.critical_length_lag_plot(data, title=chart.title)
     label = "CH-54" if chart.vehicle.preset == "ch54" else "vehicle"
@@ -103,8 +107,10 @@ def figure(chart, data):
 
 def governing(lateral, longitudinal) -> np.ndarray:
     """Which boundary is the shorter: "longitudinal" or "lateral" (the latter when equal, b = 1)."""
+    from .critical import GOVERNING_TOLERANCE
+
     lat, lon = np.asarray(lateral), np.asarray(longitudinal)
-    return np.where(lon < lat * (1 - 1e-12), "longitudinal", "lateral")
+    return np.where(lon < lat * (1 - GOVERNING_TOLERANCE), "longitudinal", "lateral")
 
 
 def write_csv(path, chart, data, fileset=None) -> Path:
@@ -124,15 +130,19 @@ def csv_to(fh, chart, data) -> None:
         sweep.write_grid_csv(fh, data, fields=extra)
     elif isinstance(chart, cfg.CriticalLengthChart):
         k, n = data.lateral.shape
-        lat, lon = data.lateral.ravel(), data.longitudinal.ravel()
         sweep.write_rows_csv(fh, {
             "drag_weight": np.tile(data.drag_weight, k),
             "mass_ratio": np.repeat(data.mass_ratio, n),
             "ballistic_ratio": np.repeat(data.ballistic_ratio, n),
-            "critical_length": np.minimum(lat, lon),  # the governing (shortest, safe) length
-            "governing": governing(lat, lon),
-            "critical_length_lateral": lat,
-            "critical_length_longitudinal": lon,
+            "thrust_lag": np.repeat(data.thrust_lag, n),
+            "critical_length": data.critical_length.ravel(),  # every shorter tether stable; 0: none is
+            "governing": data.governed_by.ravel().astype(str),
+            "critical_length_lateral": data.lateral.ravel(),
+            "critical_length_longitudinal": data.longitudinal.ravel(),
+            "lost_by_lateral": _kinds(data.lateral_kind),
+            "lost_by_longitudinal": _kinds(data.longitudinal_kind),
+            "static_boundary_lateral": data.lateral_static.ravel(),
+            "static_boundary_longitudinal": data.longitudinal_static.ravel(),
         })
     elif isinstance(chart, cfg.CriticalLengthLagChart):
         k, n = data.critical_length.shape
@@ -143,7 +153,8 @@ def csv_to(fh, chart, data) -> None:
             "ballistic_ratio": np.full(k * n, data.ballistic_ratio),
             "critical_length": data.critical_length.ravel(),
             "governed_by": data.governed_by.ravel().astype(str),
-            "lost_by": np.array([x or "none" for x in data.kind.ravel()], dtype=object),
+            "lost_by": _kinds(data.kind),
+            "static_boundary": data.static_boundary.ravel(),
         })
     else:
         from .vehicle import FOOT, KNOT
@@ -164,6 +175,11 @@ def csv_to(fh, chart, data) -> None:
             "critical_length_longitudinal_m": data.longitudinal,
             "asymptote_ft": np.full(n, data.asymptote / FOOT),
         })
+
+
+def _kinds(kind) -> np.ndarray:
+    """How stability is lost at each critical length, "none" where it is not (0: no safe length; inf)."""
+    return np.array([x or "none" for x in kind.ravel()], dtype=object)
 
 
 def check_sizes(config: cfg.Config) -> None:

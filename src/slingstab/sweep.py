@@ -389,48 +389,8 @@ def _tensor_grid(axes, shape, progress, classify):
 
 
 # --------------------------------------------------------------------------
-# Critical-length curves
+# Critical-length curves against airspeed (ℓ̂c against D/W and τ̂: slingstab.critical)
 # --------------------------------------------------------------------------
-@dataclass
-class CriticalLengthCurves:
-    """ℓ̂c against D/W, one curve per (m̂, b) pair.
-
-    Attributes
-    ----------
-    drag_weight : ndarray, shape (n,)
-    mass_ratio, ballistic_ratio : ndarray, shape (k,)
-        Parameters of each curve.
-    lateral : ndarray, shape (k, n)
-        Eq. (13)/(17): the lateral static boundary (and longitudinal for b = 1).
-    longitudinal : ndarray, shape (k, n)
-        The longitudinal static boundary for any b.
-    """
-
-    drag_weight: np.ndarray
-    mass_ratio: np.ndarray
-    ballistic_ratio: np.ndarray
-    lateral: np.ndarray
-    longitudinal: np.ndarray
-
-
-def critical_length_curves(drag_weight, mass_ratio=0.5, ballistic_ratio=1.0) -> CriticalLengthCurves:
-    """ℓ̂c(D/W) for every combination of the given m̂ and b values (Fig. 3).
-
-    Parameters
-    ----------
-    drag_weight : 1-D array_like
-        D/W > 0 [-].
-    mass_ratio, ballistic_ratio : float or 1-D array_like
-        One curve per (m̂, b) pair of the Cartesian product.
-    """
-    t = _axis(drag_weight, "drag_weight")
-    mm, bb = np.meshgrid(_axis(mass_ratio, "mass_ratio"), _axis(ballistic_ratio, "ballistic_ratio"), indexing="ij")
-    mm, bb = mm.ravel(), bb.ravel()
-    lat = analytic.critical_length(mm[:, None], t[None, :])
-    lon = analytic.critical_length_longitudinal(mm[:, None], t[None, :], bb[:, None])
-    return CriticalLengthCurves(t, mm, bb, np.asarray(lat, dtype=float), np.asarray(lon, dtype=float))
-
-
 @dataclass
 class SpeedCurves:
     """Dimensional critical lengths against airspeed for one vehicle (SI).
