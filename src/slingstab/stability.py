@@ -99,16 +99,109 @@ def classify_eigenvalues(eigenvalues, scale) -> np.ndarray:
     return (static * STATIC | dynamic * DYNAMIC | marginal * MARGINAL).astype(np.uint8)
 
 
+#: Newton steps that polish each eigenvalue on its subsystem's characteristic polynomial.
+POLISH_STEPS = 4
+
+
+def polish(eigenvalues, coefficients, steps=POLISH_STEPS):
+    """Eigenvalues refined by Newton's method on the monic polynomial whose roots they are.
+
+    Where the matrix entries span many decades (domain corners), LAPACK's
+    eigenvalues are accurate only relative to ‖A‖ and a small root can come
+    out with the wrong sign; the deflated polynomials' coefficients are
+    closed forms, accurate to round-off.  A step is kept only where it lowers
+    |P(λ)|, so an eigenvalue that already is a root is left as it is, and a
+    real eigenvalue stays real.
+
+    Parameters
+    ----------
+    eigenvalues : ndarray, shape (..., n), complex
+    coefficients : sequence of n array_like, shape (...)
+        c₁ … cₙ of sⁿ + c₁ sⁿ⁻¹ + … + cₙ (:func:`slingstab.model.longitudinal_coefficients` and the like).
+
+    Returns
+    -------
+    ndarray, shape (..., n), complex
+    """
+    z = np.asarray(eigenvalues, dtype=complex)
+    c = [np.asarray(a, dtype=float)[..., None] for a in coefficients]
+
+    def horner(x):
+        p, dp = np.ones_like(x), np.zeros_like(x)
+        for a in c:
+            dp = dp * x + p
+            p = p * x + a
+        return p, dp
+
+    p, dp = horner(z)
+    with np.errstate(all="ignore"):
+        for _ in range(steps):
+            step = np.where(dp != 0, p / dp, 0)
+            z_new = z - np.where(z.imag == 0, step.real, step)  # a real root's Newton step is real
+            p_new, dp_new = horner(z_new)
+            better = np.isfinite(z_new) & (np.abs(p_new) < np.abs(p))
+            z, p, dp = np.where(better, z_new, z), np.where(better, p_new, p), np.where(better, dp_new, dp)
+    return z
+
+
+def _residual_ok(z, c):
+    """|P(λ)| within the round-off of evaluating P at λ (Horner's bound), for each eigenvalue."""
+    p, bound = np.ones_like(z), np.ones(z.shape)
+    az = np.abs(z)
+    for a in c:
+        p = p * z + a
+        bound = bound * az + np.abs(a)
+    with np.errstate(invalid="ignore"):
+        return np.abs(p) <= _ROUNDOFF * (len(c) + 1) * bound
+
+
+def _companion(c):
+    """Companion matrices (..., n, n) of the monic polynomials sⁿ + c₁ sⁿ⁻¹ + … + cₙ."""
+    c = np.broadcast_arrays(*[np.asarray(a, dtype=float) for a in c])
+    n = len(c)
+    C = np.zeros(c[0].shape + (n, n))
+    C[..., 0, :] = -np.stack(c, axis=-1)
+    C[..., np.arange(1, n), np.arange(n - 1)] = 1.0
+    return C
+
+
+def accurate_eigenvalues(B, coefficients):
+    """Eigenvalues of the deflated matrices ``B`` (..., n, n), each a root of its polynomial to round-off.
+
+    LAPACK's eigenvalues of ``B`` are polished on the closed-form characteristic
+    polynomial (:func:`polish`); where one is still not a root to within the
+    round-off of evaluating the polynomial (a small root lost against entries
+    many decades larger, or a complex pair returned as two real values), the
+    subsystem's eigenvalues are taken from the polynomial's balanced companion
+    matrix instead, polished the same way.
+
+    Parameters
+    ----------
+    B : ndarray, shape (..., n, n)
+    coefficients : sequence of n array_like
+        The monic characteristic polynomial of ``B``, highest power omitted.
+    """
+    c = [np.asarray(a, dtype=float)[..., None] for a in coefficients]
+    z = polish(np.linalg.eigvals(B), coefficients)
+    bad = ~np.all(_residual_ok(z, c), axis=-1)
+    if bad.any():
+        cb = [np.broadcast_to(a[..., 0], bad.shape)[bad] for a in c]
+        z[bad] = polish(np.linalg.eigvals(_companion(cb)), cb)
+    return z
+
+
 def eig_verdicts(mass_ratio, length, drag_weight, ballistic_ratio=1.0):
-    """Verdicts by batched ``numpy.linalg.eigvals`` of the deflated matrices.
+    """Verdicts by batched eigenvalues of the deflated matrices (:func:`accurate_eigenvalues`).
 
     Returns
     -------
     longitudinal, lateral : ndarray of uint8
     """
     B_lon, B_lat = deflated_matrices(mass_ratio, length, drag_weight, ballistic_ratio)
-    lon = classify_eigenvalues(np.linalg.eigvals(B_lon), np.abs(B_lon).max(axis=(-2, -1)))
-    lat = classify_eigenvalues(np.linalg.eigvals(B_lat), np.abs(B_lat).max(axis=(-2, -1)))
+    c_lon = model.longitudinal_coefficients(mass_ratio, length, drag_weight, ballistic_ratio)
+    c_lat = model.lateral_coefficients(mass_ratio, length, drag_weight, ballistic_ratio)
+    lon = classify_eigenvalues(accurate_eigenvalues(B_lon, c_lon), np.abs(B_lon).max(axis=(-2, -1)))
+    lat = classify_eigenvalues(accurate_eigenvalues(B_lat, c_lat), np.abs(B_lat).max(axis=(-2, -1)))
     return lon, lat
 
 
@@ -593,8 +686,9 @@ def hurwitz_verdicts_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0, t
 def eig_verdicts_lag(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=np.inf):
     """Verdicts by eigenvalues of the deflated lag matrices (τ̂ > 0)."""
     B_lon, B_lat = deflated_matrices_lag(mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag)
-    lon = classify_eigenvalues(np.linalg.eigvals(B_lon), np.abs(B_lon).max(axis=(-2, -1)))
-    lat = classify_eigenvalues(np.linalg.eigvals(B_lat), np.abs(B_lat).max(axis=(-2, -1)))
+    c_lon, c_lat = model.lag_coefficients(mass_ratio, length, drag_weight, ballistic_ratio, thrust_lag)
+    lon = classify_eigenvalues(accurate_eigenvalues(B_lon, c_lon), np.abs(B_lon).max(axis=(-2, -1)))
+    lat = classify_eigenvalues(accurate_eigenvalues(B_lat, c_lat), np.abs(B_lat).max(axis=(-2, -1)))
     return lon, lat
 
 
@@ -778,8 +872,8 @@ def _name_modes(eigs, shapes, kind):
     return names
 
 
-def _subsystem_modes(A, B, v0, verdict, states, kind, rigid_name):
-    eigs = np.linalg.eigvals(B)
+def _subsystem_modes(A, B, coefficients, v0, verdict, states, kind, rigid_name):
+    eigs = accurate_eigenvalues(B, coefficients)
     eigs = eigs[np.lexsort((-eigs.imag, -eigs.real))]
     shapes = [_eigenvector(A, lam) for lam in eigs]
     names = _name_modes(eigs, shapes, kind)
@@ -806,6 +900,7 @@ def modes(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0):
         v_lon = model.longitudinal_rigid_mode(p[0], p[2], p[3])
         v_lat = model.lateral_rigid_mode()
         lon_v, lat_v = hurwitz_verdicts(*p)
+        c_lon, c_lat = model.longitudinal_coefficients(*p), model.lateral_coefficients(*p)
         lon_states, lat_states = ("u", "gamma", "q", "delta"), ("phi", "r", "epsilon")
     else:
         A = model.longitudinal_matrix_lag(*p, tau)
@@ -813,13 +908,14 @@ def modes(mass_ratio, length, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0):
         v_lon = model.longitudinal_rigid_mode_lag(p[0], p[2], p[3])
         v_lat = model.lateral_rigid_mode_lag()
         lon_v, lat_v = hurwitz_verdicts_lag(*p, tau)
+        c_lon, c_lat = model.lag_coefficients(*p, tau)
         lon_states, lat_states = ("u", "gamma", "q", "delta", "gamma_T"), ("phi", "r", "epsilon", "psi_T")
     lon = _subsystem_modes(
-        A, model.deflate(A, v_lon), v_lon, lon_v, lon_states, "longitudinal",
+        A, model.deflate(A, v_lon), c_lon, v_lon, lon_v, lon_states, "longitudinal",
         "rigid speed/descent mode",
     )
     lat = _subsystem_modes(
-        L, model.deflate(L, v_lat), v_lat, lat_v, lat_states, "lateral",
+        L, model.deflate(L, v_lat), c_lat, v_lat, lat_v, lat_states, "lateral",
         "heading (rigid rotation)",
     )
     return lon, lat
