@@ -420,7 +420,7 @@ def modes(
             print()
             print(report.modes_table(title, dataclasses.asdict(sub), unit))
             if matrices:
-                print(f"state matrix A [1/{unit}], x' = A x, x = [{', '.join(sub.states)}]:")
+                print(f"state matrix A [{report.per(unit)}], x' = A x, x = [{', '.join(sub.states)}]:")
                 for row in sub.matrix:
                     print("  " + "  ".join(f"{a:+12.6g}" for a in row))
         print()
@@ -867,16 +867,16 @@ def _simulate_text(doc, p, veh, res):
                  f"{doc.method}, rtol={doc.rtol:g}, atol={doc.atol:g}; ran {doc.duration:.4g} {unit}")
     for sub, f in doc.subsystems.items():
         pr = f.predicted
-        lines += [f"{sub}:", f"  predicted  ({f.predicted_mode}): rate {pr.real:+.6g} 1/{unit}, "
-                             f"frequency {pr.imag:.6g} rad/{unit}"]
+        lines += [f"{sub}:", f"  predicted  ({f.predicted_mode}): rate {pr.real:+.6g} {report.per(unit)}, "
+                             f"frequency {pr.imag:.6g} {report.per(unit, 'rad')}"]
         if f.fit_discarded:
             lines.append(f"  measured   : none ({f.fit_discarded})")
         elif f.measured is None:
             lines.append("  measured   : none (no non-structural motion)")
         else:
             me = f.measured
-            lines.append(f"  measured   (nonlinear sim.) : rate {me.real:+.6g} 1/{unit}, "
-                         f"frequency {me.imag:.6g} rad/{unit}")
+            lines.append(f"  measured   (nonlinear sim.) : rate {me.real:+.6g} {report.per(unit)}, "
+                         f"frequency {me.imag:.6g} {report.per(unit, 'rad')}")
             lines.append(f"  relative error |Δλ|/|λ| = {f.relative_error:.2g} "
                          f"(rate {f.rate_error:+.2g}, frequency {f.frequency_error:+.2g}); "
                          f"fit residual {f.fit_residual:.2g}")

@@ -27,6 +27,11 @@ def _fmt(x, width=10, prec=4):
     return f"{x:{width}.{prec}g}"
 
 
+def per(time_unit: str, quantity: str = "1") -> str:
+    """``quantity`` per ``time_unit``, bracketed when the unit is a ratio: ``1/(v/g)``, ``rad/(v/g)``, ``1/s``."""
+    return f"{quantity}/({time_unit})" if "/" in time_unit else f"{quantity}/{time_unit}"
+
+
 #: States that are rates: with a time unit of ``time_scale`` seconds they scale by 1/time_scale.
 RATE_STATES = {"q", "r"}
 
@@ -96,7 +101,7 @@ def _shape_text(states, shape):
 def modes_table(title: str, d: dict, time_unit: str) -> str:
     """A damp()-style table of one subsystem from :func:`modes_dict`."""
     hdr = (
-        f"{'eigenvalue [1/' + time_unit + ']':>24}  {'damping':>8}  {'ωn [rad/' + time_unit + ']':>12}  "
+        f"{'eigenvalue [' + per(time_unit) + ']':>24}  {'damping':>8}  {'ωn [' + per(time_unit, 'rad') + ']':>14}  "
         f"{'period':>9}  {'t×2':>9}  {'t½':>9}  mode / shape"
     )
     lines = [f"{title} ({', '.join(STATE_LABELS[s] for s in d['states'])})", hdr, "─" * len(hdr)]
@@ -105,11 +110,11 @@ def modes_table(title: str, d: dict, time_unit: str) -> str:
         eig = f"{re:+.5g}" if im == 0 else f"{re:+.5g} {'+' if im > 0 else '-'} {abs(im):.5g}i"
         shape = [complex(v["real"], v["imag"]) for v in e["shape"].values()]
         lines.append(
-            f"{eig:>24}  {_fmt(e['damping_ratio'], 8, 3)}  {_fmt(e['natural_frequency'], 12)}  "
+            f"{eig:>24}  {_fmt(e['damping_ratio'], 8, 3)}  {_fmt(e['natural_frequency'], 14)}  "
             f"{_fmt(e['period'], 9)}  {_fmt(e['time_to_double'], 9)}  {_fmt(e['time_to_half'], 9)}  "
             f"{e['mode']}{' (structural zero, not an instability)' if e['structural'] else ''}"
         )
-        lines.append(f"{'':>24}  {'':>8}  {'':>12}  {'':>9}  {'':>9}  {'':>9}    {_shape_text(d['states'], shape)}")
+        lines.append(f"{'':>24}  {'':>8}  {'':>14}  {'':>9}  {'':>9}  {'':>9}    {_shape_text(d['states'], shape)}")
     v = d["verdict"]
     explain = {
         "stable": "stable",

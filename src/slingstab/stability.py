@@ -848,35 +848,45 @@ def _eigenvector(A, lam):
     return _normalize(vh[-1].conj())
 
 
-def _name_modes(eigs, shapes, kind):
-    """Name the non-structural modes of a subsystem.
+#: The motions a mode shape can be made of, per subsystem: (state, what it moves).  Rates (q, r) follow
+#: their angles (q = dδ/dt, r = dε/dt) and are not compared.
+MODE_GROUPS = {
+    "longitudinal": (("u", "speed"), ("gamma", "flight-path"), ("delta", "pendulum"), ("gamma_T", "thrust")),
+    "lateral": (("phi", "heading"), ("epsilon", "lateral pendulum"), ("psi_T", "thrust")),
+}
+#: A motion at least this share of the largest one is named beside it (a coupled mode).
+COUPLED_SHARE = 0.6
+#: The name of a decaying real mode of one motion.
+DECAYING = {"speed": "speed mode", "flight-path": "flight-path mode", "heading": "heading mode",
+            "thrust": "thrust realignment", "pendulum": "pendulum subsidence",
+            "lateral pendulum": "lateral pendulum subsidence"}
 
-    A complex pair is the pendulum swing.  In the longitudinal set, the real
-    mode that moves speed the most is the speed mode (exactly -2 tan θe with
-    shape [1, 0, 0, 0] when b = 1); the other real roots are the pendulum
-    split into a divergence and/or a subsidence.
+
+def _mode_name(lam, shape, states, kind) -> str:
+    """A mode's name from its shape: the motions it moves most (u, γ, δ, γ_T; φ, ε, ψ_T) and its eigenvalue.
+
+    Every motion with at least :data:`COUPLED_SHARE` of the largest is named ("speed/pendulum
+    divergence"); a decaying real mode of one motion takes that motion's name ("speed mode", Eq. 11's
+    -2 tan θe for b = 1; "thrust realignment", ≈ -1/τ̂).
     """
-    prefix = "pendulum" if kind == "longitudinal" else "lateral pendulum"
-    real = [i for i, lam in enumerate(eigs) if lam.imag == 0]
-    speed = None
-    if kind == "longitudinal" and real:
-        speed = max(real, key=lambda i: abs(shapes[i][0]) / np.linalg.norm(shapes[i]))
-    names = []
-    for i, lam in enumerate(eigs):
-        if i == speed:
-            names.append("speed mode")
-        elif lam.imag != 0:
-            names.append(f"{prefix} oscillation")
-        else:
-            names.append(f"{prefix} {'divergence' if lam.real > 0 else 'subsidence'}")
-    return names
+    mags = [(abs(shape[states.index(st)]), label) for st, label in MODE_GROUPS[kind] if st in states]
+    top = max(m for m, _ in mags)
+    groups = [label for m, label in sorted(mags, key=lambda x: -x[0]) if m >= COUPLED_SHARE * top]
+    if lam.imag == 0 and lam.real <= 0:
+        return DECAYING[groups[0]] if len(groups) == 1 else f"{'/'.join(groups)} subsidence"
+    return f"{'/'.join(groups)} {'oscillation' if lam.imag != 0 else 'divergence'}"
+
+
+def _name_modes(eigs, shapes, states, kind):
+    """Name the non-structural modes of a subsystem from their shapes (:func:`_mode_name`)."""
+    return [_mode_name(lam, shape, states, kind) for lam, shape in zip(eigs, shapes)]
 
 
 def _subsystem_modes(A, B, coefficients, v0, verdict, states, kind, rigid_name):
     eigs = accurate_eigenvalues(B, coefficients)
     eigs = eigs[np.lexsort((-eigs.imag, -eigs.real))]
     shapes = [_eigenvector(A, lam) for lam in eigs]
-    names = _name_modes(eigs, shapes, kind)
+    names = _name_modes(eigs, shapes, states, kind)
     modes = [Mode(0j, rigid_name, _normalize(v0.astype(complex)), structural=True)]
     modes += [Mode(complex(lam), name, shape) for lam, name, shape in zip(eigs, names, shapes)]
     return SubsystemModes(states=states, modes=modes, verdict=int(verdict), matrix=A)
