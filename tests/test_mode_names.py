@@ -43,3 +43,36 @@ def test_paper_case1_names_stay():
     lon, lat = stability.modes(0.5, 2.0, 1.0, 1.0)
     assert sorted(n for n, _ in names(lon)) == ["pendulum oscillation", "pendulum oscillation", "speed mode"]
     assert [n for n, _ in names(lat)] == ["lateral pendulum oscillation"] * 2
+
+
+def run(*args):
+    r = subprocess.run([SCRIPT, *map(str, args)], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    return r.stdout
+
+
+@pytest.mark.parametrize("command", ["modes", "critical-length"])
+def test_help_defines_the_state_variables(command):
+    text = " ".join(run(command, "--help").split())
+    for phrase in ("q = dδ/dt, tether-angle rate (not a pitch rate)", "φ, flight-path heading (not a bank angle)",
+                   "r = dε/dt, tether-angle rate (not a yaw rate)"):
+        assert phrase in text
+
+
+def test_schema_describes_the_states():
+    schema = json.loads(run("schema", "modes"))
+    states = schema["$defs"]["SubsystemModes"]["properties"]["states"]["description"]
+    assert "q: q = dδ/dt, tether-angle rate (not a pitch rate)" in states and "phi: φ, flight-path heading" in states
+
+
+def test_units_per_time_are_bracketed():
+    text = run("modes", "--mass-ratio", 0.5, "--length", 2, "--drag-weight", 1)
+    assert "eigenvalue [1/(v/g)]" in text and "ωn [rad/(v/g)]" in text and "/v/g" not in text
+    assert "eigenvalue [1/s]" in run("modes", "--ch54", "--tether", "200ft")
+
+
+def test_modes_state_their_assumptions():
+    d = json.loads(run("modes", "--mass-ratio", 0.5, "--length", 2, "--drag-weight", 1, "--json"))
+    assert d["assumptions"][0].startswith("thrust law: the thrust components are fixed in flight-path axes")
+    assert any("no rotor downwash" in a for a in d["assumptions"])
+    assert "assumptions:\n  - thrust law" in run("modes", "--mass-ratio", 0.5, "--length", 2, "--drag-weight", 1)

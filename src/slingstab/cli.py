@@ -32,6 +32,7 @@ from typing import Annotated, Optional  # noqa: E402
 import typer  # noqa: E402
 
 from . import __version__  # noqa: E402
+from .schemas import STATES_HELP  # noqa: E402
 
 EXIT_UNSTABLE = 1
 COMPLETE_VAR = "_SLINGSTAB_COMPLETE"
@@ -204,8 +205,11 @@ def _lag_json(tau):
     return "inf" if math.isinf(tau) else tau
 
 
-def point_command(name=None, *, short_help):
-    """Register ``fn(point, **other)`` as a command taking every option of :data:`POINT_OPTIONS`."""
+def point_command(name=None, *, short_help, help_extra=""):
+    """Register ``fn(point, **other)`` as a command taking every option of :data:`POINT_OPTIONS`.
+
+    ``help_extra`` is appended to the command's help (its docstring).
+    """
 
     def register(fn):
         own = [p for n, p in inspect.signature(fn, eval_str=True).parameters.items() if n != "point"]
@@ -218,6 +222,8 @@ def point_command(name=None, *, short_help):
             return fn(point, **kwargs)
 
         del command.__wrapped__  # typer must see the combined signature below, not fn's
+        if help_extra:
+            command.__doc__ = f"{inspect.cleandoc(fn.__doc__ or '')}\n\n{help_extra}"
         params = shared + [p.replace(kind=inspect.Parameter.KEYWORD_ONLY) for p in own]
         command.__signature__ = inspect.Signature(params)
         command.__annotations__ = {p.name: p.annotation for p in params}
@@ -375,7 +381,7 @@ def _print_point_header(p, veh):
         print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
 
 
-@point_command(short_help="Eigenvalues, damping, mode shapes and verdicts at a point.")
+@point_command(short_help="Eigenvalues, damping, mode shapes and verdicts at a point.", help_extra=STATES_HELP)
 def modes(
     point,
     matrices: Annotated[bool, typer.Option("--matrices", help="Add the longitudinal and lateral state matrices "
@@ -392,7 +398,7 @@ def modes(
     tau = thrust_lag_value(thrust_lag, p, veh)
     import dataclasses
 
-    from . import report, schemas, stability
+    from . import assumptions, report, schemas, stability
 
     lon, lat = stability.modes(*p.params, thrust_lag=tau)
     scale, unit = _time_units(p, veh)
@@ -408,14 +414,14 @@ def modes(
         stable=bool(combined == stability.STABLE),
         instability=stability.instability_kinds(combined),
         verdict=stability.verdict_name(combined),
+        assumptions=assumptions.model_assumptions(tau),
     )
     if as_json:
         print(doc.dump())
     else:
         _print_point_header(p, veh)
         if tau != 0:
-            print(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
-                  + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
+            print(assumptions.thrust_lag_line(tau, p.unit_time if veh is not None else None))
         for title, sub in (("Longitudinal", doc.longitudinal), ("Lateral", doc.lateral)):
             print()
             print(report.modes_table(title, dataclasses.asdict(sub), unit))
@@ -426,11 +432,13 @@ def modes(
         print()
         kinds = " and ".join(doc.instability)
         print(f"vehicle: {'UNSTABLE (' + kinds + ')' if kinds else doc.verdict.upper()}")
+        print("assumptions:\n" + "\n".join(f"  - {a}" for a in doc.assumptions))
     if fail_if_unstable and doc.instability:
         raise typer.Exit(EXIT_UNSTABLE)
 
 
-@point_command("critical-length", short_help="Longest ℓ with every shorter tether stable; any b, τ̂.")
+@point_command("critical-length", short_help="Longest ℓ with every shorter tether stable; any b, τ̂.",
+               help_extra=STATES_HELP)
 def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annotated[Optional[float], typer.Option(
         "--length-limit", metavar="NUMBER", help="The longest ℓ̂ searched (default: 1e4 with --thrust-lag; "
                                                  "with the paper's thrust law the search is exact to ∞).")] = None,

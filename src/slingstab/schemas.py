@@ -32,6 +32,20 @@ Kind = Literal["static", "dynamic"]
 SubsystemName = Literal["longitudinal", "lateral"]
 TimeUnit = Literal["s", "v/g"]
 
+#: What each state variable is (the README's table, the --help texts and the JSON Schema say the same).
+STATE_MEANINGS = {
+    "u": "u, speed perturbation Δv/v",
+    "gamma": "γ, flight-path angle",
+    "q": "q = dδ/dt, tether-angle rate (not a pitch rate)",
+    "delta": "δ, tether polar angle from its trim θe (in the plane of flight)",
+    "phi": "φ, flight-path heading (not a bank angle)",
+    "r": "r = dε/dt, tether-angle rate (not a yaw rate)",
+    "epsilon": "ε, tether azimuth (swing out of the plane of flight)",
+    "gamma_T": "γ_T, pitch of the thrust axes (thrust lag)",
+    "psi_T": "ψ_T, heading of the thrust axes (thrust lag)",
+}
+STATES_HELP = "States: " + "; ".join(STATE_MEANINGS.values()) + ". Helicopter and load are point masses (no attitude)."
+
 #: pydantic configuration of every document class (no extra keys; in serialization mode every key is required).
 CONFIG = {"extra": "forbid", "json_schema_serialization_defaults_required": True}
 
@@ -169,12 +183,12 @@ class Eigenvalue(Complex):
     period: Optional[float] = described("2π/|Im λ| [time_unit]")
     time_to_double: Optional[float]
     time_to_half: Optional[float]
-    shape: dict[str, Complex] = described("eigenvector, largest component 1; q, r per time_unit")
+    shape: dict[str, Complex] = described("eigenvector, largest component 1; q, r per time_unit. " + STATES_HELP)
 
 
 @record
 class SubsystemModes:
-    states: list[str]
+    states: list[str] = described("the state vector: " + "; ".join(f"{k}: {v}" for k, v in STATE_MEANINGS.items()))
     eigenvalues: list[Eigenvalue]
     stable: bool
     instability: list[Kind]
@@ -196,6 +210,7 @@ class ModesDocument(Document):
     stable: bool
     instability: list[Kind]
     verdict: Verdict
+    assumptions: list[str] = described("the modelling assumptions these numbers rest on")
 
 
 # -- critical-length --------------------------------------------------------
