@@ -54,15 +54,15 @@ def run(*args):
 @pytest.mark.parametrize("command", ["modes", "critical-length"])
 def test_help_defines_the_state_variables(command):
     text = " ".join(run(command, "--help").split())
-    for phrase in ("q = dδ/dt, tether-angle rate (not a pitch rate)", "φ, flight-path heading (not a bank angle)",
-                   "r = dε/dt, tether-angle rate (not a yaw rate)"):
+    for phrase in ("q = dδ/dt, rate of the tether angle δ (not a pitch rate)", "φ, flight-path heading (not a bank angle)",
+                   "r = dε/dt, rate of the tether angle ε (not a yaw rate)"):
         assert phrase in text
 
 
 def test_schema_describes_the_states():
     schema = json.loads(run("schema", "modes"))
     states = schema["$defs"]["SubsystemModes"]["properties"]["states"]["description"]
-    assert "q: q = dδ/dt, tether-angle rate (not a pitch rate)" in states and "phi: φ, flight-path heading" in states
+    assert "q: q = dδ/dt, rate of the tether angle δ (not a pitch rate)" in states and "phi: φ, flight-path heading" in states
 
 
 def test_units_per_time_are_bracketed():

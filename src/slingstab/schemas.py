@@ -36,10 +36,10 @@ TimeUnit = Literal["s", "v/g"]
 STATE_MEANINGS = {
     "u": "u, speed perturbation Δv/v",
     "gamma": "γ, flight-path angle",
-    "q": "q = dδ/dt, tether-angle rate (not a pitch rate)",
+    "q": "q = dδ/dt, rate of the tether angle δ (not a pitch rate)",
     "delta": "δ, tether polar angle from its trim θe (in the plane of flight)",
     "phi": "φ, flight-path heading (not a bank angle)",
-    "r": "r = dε/dt, tether-angle rate (not a yaw rate)",
+    "r": "r = dε/dt, rate of the tether angle ε (not a yaw rate)",
     "epsilon": "ε, tether azimuth (swing out of the plane of flight)",
     "gamma_T": "γ_T, pitch of the thrust axes (thrust lag)",
     "psi_T": "ψ_T, heading of the thrust axes (thrust lag)",
