@@ -12,7 +12,7 @@ def test_zero_lag_equals_eq13_and_b_closed_form(rng):
     keep = (m < 0.95) & (t > 0.02)
     checked_lon = 0
     for mi, ti, bi in zip(m[keep], t[keep], b[keep]):
-        r = critical.critical_lengths(mi, ti, bi, length_limit=1e7)
+        r = critical.critical_length(mi, ti, bi, length_limit=1e7)
         sub = {s.subsystem: s for s in r.subsystems}
         assert sub["lateral"].critical_length == pytest.approx(float(analytic.critical_length(mi, ti)), rel=1e-10)
         assert sub["lateral"].losses[0][1] == "static"
@@ -27,9 +27,9 @@ def test_zero_lag_equals_eq13_and_b_closed_form(rng):
 
 
 def test_ch54_paper_value_and_governing_order():
-    r = critical.critical_lengths(46.6 / 620.0, 1.54)
+    r = critical.critical_length(46.6 / 620.0, 1.54)
     assert r.critical_length == pytest.approx(11.08, abs=0.01)  # the paper's ℓ̂c = 11.1
-    r = critical.critical_lengths(0.3, 0.8, 0.25)  # b < 1: the longitudinal divergence comes first
+    r = critical.critical_length(0.3, 0.8, 0.25)  # b < 1: the longitudinal divergence comes first
     assert r.governing.subsystem == "longitudinal"
     assert r.critical_length == pytest.approx(float(analytic.critical_length_longitudinal(0.3, 0.8, 0.25)), rel=1e-10)
 
@@ -40,7 +40,7 @@ def test_lag_lengthens_static_boundaries_by_the_closed_form(rng):
     tau = np.exp(rng.uniform(np.log(1e-3), np.log(1e2), m.size))
     n = 0
     for mi, ti, bi, ki in zip(m[keep], t[keep], b[keep], tau[keep]):
-        r = critical.critical_lengths(mi, ti, bi, ki, length_limit=1e9)
+        r = critical.critical_length(mi, ti, bi, ki, length_limit=1e9)
         f = float(analytic.static_length_factor(mi, ti, bi, ki))
         for s in r.subsystems:
             if s.losses and s.losses[0][1] == "static" and len(s.stable_intervals) == 1:
@@ -54,7 +54,7 @@ def test_lag_lengthens_static_boundaries_by_the_closed_form(rng):
 def test_inertial_thrust_has_no_critical_length(rng):
     m, _, t, b = random_parameters(rng, 30)
     for p in zip(m, t, b):
-        r = critical.critical_lengths(*p, np.inf)
+        r = critical.critical_length(*p, np.inf)
         assert r.critical_length == np.inf
         assert all(s.stable_intervals == [(critical.LENGTH_MIN, critical.LENGTH_LIMIT)] for s in r.subsystems)
 
@@ -64,7 +64,7 @@ def test_intervals_agree_with_a_dense_verdict_scan(rng):
     tau = np.exp(rng.uniform(np.log(1e-3), np.log(1e2), 25))
     lengths = np.geomspace(critical.LENGTH_MIN, critical.LENGTH_LIMIT, 4000)
     for p in zip(m, t, b, tau):
-        r = critical.critical_lengths(*p)
+        r = critical.critical_length(*p)
         for s in r.subsystems:
             lon, lat, _ = stability.verdicts(p[0], lengths, p[1], p[2], thrust_lag=p[3])
             v = lon if s.subsystem == "longitudinal" else lat
@@ -79,9 +79,9 @@ def test_intervals_agree_with_a_dense_verdict_scan(rng):
 
 def test_small_lag_stabilizes_short_tethers_beyond_eq16():
     # m̂ = 1.5 > 1: the paper's lateral pendulum is undamped at every ℓ̂ (Eq. 16) ...
-    assert critical.critical_lengths(1.5, 1.0).critical_length == 0.0
+    assert critical.critical_length(1.5, 1.0).critical_length == 0.0
     # ... with τ̂ = 0.01 short tethers are stable, lost dynamically at a finite ℓ̂
-    r = critical.critical_lengths(1.5, 1.0, 1.0, 0.01)
+    r = critical.critical_length(1.5, 1.0, 1.0, 0.01)
     lat = next(s for s in r.subsystems if s.subsystem == "lateral")
     assert r.governing is lat and 1e-4 < lat.critical_length < 1e-2
     assert lat.losses[0][1] == "dynamic"
@@ -92,7 +92,7 @@ def test_small_lag_stabilizes_short_tethers_beyond_eq16():
 def test_stability_lost_and_regained_along_length():
     # m̂ = 3.26, D/W = 0.0467, b = 1.81, τ̂ = 0.00455: the longitudinal set is stable on short tethers,
     # oscillates, is stable again from ℓ̂ ≈ 60 and diverges beyond ℓ̂ ≈ 700
-    r = critical.critical_lengths(3.26, 0.0467, 1.81, 0.00455)
+    r = critical.critical_length(3.26, 0.0467, 1.81, 0.00455)
     lon = next(s for s in r.subsystems if s.subsystem == "longitudinal")
     assert len(lon.stable_intervals) == 2
     assert [k for _, k in lon.losses] == ["dynamic", "static"]

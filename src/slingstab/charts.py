@@ -22,6 +22,7 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 from . import outputs  # noqa: E402
+from .critical import longitudinal_governs  # noqa: E402
 from .sweep import PARAMETERS, SpeedCurves, SweepResult  # noqa: E402
 
 STYLE = Path(__file__).with_name("slingstab.mplstyle")
@@ -551,7 +552,7 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
             ax.axhline(curves.asymptote / FT, color="0.35", ls=(0, (4, 3)), lw=1.0,
                        label=f"asymptote (M+m)/$K_L$ = {curves.asymptote / FT:.0f} ft")
         ref_v = curves.reference_speed / KT
-        governs = "longitudinal" if curves.reference_longitudinal < curves.reference_lateral * (1 - 1e-12) \
+        governs = "longitudinal" if longitudinal_governs(curves.reference_lateral, curves.reference_longitudinal) \
             else "lateral"
         points = [(curves.reference_lateral, curves.lateral, "C0", "lateral")]
         if not b1 and subsystem in ("longitudinal", "combined"):

@@ -44,6 +44,11 @@ LENGTH_LIMIT = 1.0e4
 GOVERNING_TOLERANCE = 1e-12
 _SCAN = 1200  # log-spaced scan points with a lag (brackets only; boundaries come from brentq)
 
+def longitudinal_governs(lateral, longitudinal):
+    """Is the longitudinal critical length the shorter (floats or arrays)?  A tie (b = 1) goes to the lateral set."""
+    return longitudinal < lateral * (1 - GOVERNING_TOLERANCE)
+
+
 EQ_LATERAL = "Eq. (13) = Eq. (17); dimensional Eq. (18)"
 EQ_LON_B1 = "Eq. (13) (b = 1: the longitudinal and lateral static boundaries coincide)"
 EQ_LON = "b ≠ 1 longitudinal static boundary (1+m̂)(b+m̂)/(m̂ sinθe tanθe (m̂ + cos²θe + b sin²θe))"
@@ -297,7 +302,7 @@ class CriticalLength:
     def governing(self) -> SubsystemCriticalLength:
         """The subsystem with the shorter critical length (the lateral one on a tie, b = 1)."""
         lon, lat = self.longitudinal, self.lateral
-        return lon if lon.critical_length < lat.critical_length * (1 - GOVERNING_TOLERANCE) else lat
+        return lon if longitudinal_governs(lat.critical_length, lon.critical_length) else lat
 
     @property
     def subsystems(self) -> list:
@@ -416,11 +421,6 @@ def critical_length(mass_ratio, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0
             for s in SUBSYSTEMS}
     return CriticalLength(float(mass_ratio), float(drag_weight), float(ballistic_ratio), tau, LENGTH_MIN, hi,
                           subs["longitudinal"], subs["lateral"])
-
-
-def critical_lengths(mass_ratio, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0, *, length_limit=None):
-    """Alias of :func:`critical_length` (the older name)."""
-    return critical_length(mass_ratio, drag_weight, ballistic_ratio, thrust_lag, length_limit=length_limit)
 
 
 @dataclass

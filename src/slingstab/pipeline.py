@@ -107,10 +107,9 @@ def figure(chart, data):
 
 def governing(lateral, longitudinal) -> np.ndarray:
     """Which boundary is the shorter: "longitudinal" or "lateral" (the latter when equal, b = 1)."""
-    from .critical import GOVERNING_TOLERANCE
+    from .critical import longitudinal_governs
 
-    lat, lon = np.asarray(lateral), np.asarray(longitudinal)
-    return np.where(lon < lat * (1 - GOVERNING_TOLERANCE), "longitudinal", "lateral")
+    return np.where(longitudinal_governs(np.asarray(lateral), np.asarray(longitudinal)), "longitudinal", "lateral")
 
 
 def write_csv(path, chart, data, fileset=None) -> Path:
