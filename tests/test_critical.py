@@ -190,3 +190,17 @@ def test_exported_from_the_package():
 
     assert slingstab.critical_length is critical.critical_length
     assert slingstab.model_assumptions()[0].startswith("thrust law")
+
+
+def test_speed_curves_follow_the_definition():
+    import slingstab.sweep as sweep
+    from slingstab import vehicle
+
+    heavy = vehicle.Vehicle(helicopter_mass=10000.0, load_mass=12000.0, speed=60 * vehicle.KNOT, load_drag_area=6.0,
+                            helicopter_drag_area=3.0)
+    s = sweep.critical_length_vs_speed(heavy, np.linspace(20, 120, 6) * vehicle.KNOT)
+    assert np.all(s.lateral == 0) and s.reference_lateral == 0  # m̂ = 1.2 > 1: Eq. (16) at every length
+    ch54 = sweep.critical_length_vs_speed(vehicle.ch54(), np.linspace(20, 200, 10) * vehicle.KNOT)
+    np.testing.assert_allclose(ch54.lateral, analytic.critical_length_dimensional(
+        *(getattr(vehicle.ch54(), k) for k in ("helicopter_mass", "load_mass", "load_drag_constant")), ch54.speed,
+        vehicle.ch54().gravity), rtol=1e-12)  # Eq. (18) where m̂ < 1

@@ -401,10 +401,11 @@ class SpeedCurves:
         v [m/s].
     drag_weight : ndarray
         Load D/W at each speed [-].
-    lateral : ndarray
-        Eq. (18) ℓc [m] (lateral; longitudinal too when b = 1).
-    longitudinal : ndarray
-        Longitudinal static boundary [m] (b from the helicopter drag area, else b = 1).
+    lateral, longitudinal : ndarray
+        Each subsystem's critical length [m] (:func:`slingstab.critical.critical_length`: every shorter
+        tether stable; 0 where none is); the lateral one is Eq. (18) wherever m̂ < 1, the longitudinal
+        one the b ≠ 1 static boundary where nothing is lost before it (b from the helicopter drag
+        area, else b = 1).
     asymptote : float
         (M+m)/K_L [m], the high-speed limit of Eq. (18).
     ballistic_ratio : float
@@ -425,11 +426,14 @@ class SpeedCurves:
 
 
 def critical_length_vs_speed(veh, speeds) -> SpeedCurves:
-    """ℓc(v) of Eq. (18) for a :class:`~slingstab.vehicle.Vehicle`, K_L held fixed.
+    """ℓc(v) for a :class:`~slingstab.vehicle.Vehicle`, K_L held fixed (Eq. 18 for the lateral static boundary).
 
-    With a helicopter drag area, b = (K_H/M)/(K_L/m) is fixed too and the
-    longitudinal curve is ℓ̂c,lon(m̂, D/W(v), b) v²/g.
+    With a helicopter drag area, b = (K_H/M)/(K_L/m) is fixed too.  Each
+    subsystem's value is its critical length, ℓ̂c(m̂, D/W(v), b) v²/g
+    (:func:`slingstab.critical.critical_length`).
     """
+    from . import critical
+
     v = _axis(speeds, "speed")
     M, m, g, kl = veh.helicopter_mass, veh.load_mass, veh.gravity, veh.load_drag_constant
     kh = veh.helicopter_drag_constant
@@ -437,9 +441,11 @@ def critical_length_vs_speed(veh, speeds) -> SpeedCurves:
 
     def curves(speed):
         dw = kl * speed**2 / (m * g)
-        lat = analytic.critical_length_dimensional(M, m, kl, speed, g)
-        lon = analytic.critical_length_longitudinal(m / M, dw, b) * speed**2 / g
-        return dw, np.asarray(lat, dtype=float), np.asarray(lon, dtype=float)
+        res = [critical.critical_length(m / M, float(d), b) for d in dw]
+        unit = speed**2 / g
+        lat = np.array([r.lateral.critical_length for r in res]) * unit
+        lon = np.array([r.longitudinal.critical_length for r in res]) * unit
+        return dw, lat, lon
 
     dw, lat, lon = curves(v)
     _, rlat, rlon = curves(np.array([veh.speed]))
