@@ -559,7 +559,14 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
             points.append((curves.reference_longitudinal, curves.longitudinal, "C1", "longitudinal"))
         if subsystem == "longitudinal" and not b1:
             points = points[1:]
+        zeros = 0
         for value, curve, color, which in points:
+            _no_stable_length(ax, v, curve == 0, color)
+            if value == 0:  # no stable tether at this speed: say so, no point on a log axis
+                ax.text(0.03, 0.06 + 0.06 * zeros, f"{label}, {ref_v:.0f} kt: no stable tether length ({which})",
+                        transform=ax.transAxes, fontsize=8, color=color)
+                zeros += 1
+                continue
             ax.plot([ref_v], [value / FT], "o", color=color, ms=6, mec="k", mew=0.6)
             tag = "" if b1 else (f" ({which}, governs)" if which == governs and len(points) > 1 else f" ({which})")
             offset, va = _label_offset(v, curve / FT, ref_v, value / FT)
@@ -570,7 +577,9 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
         ax.set_xlabel("airspeed v [kt]")
         ax.set_ylabel(r"critical tether length $\ell_c$ [ft]")
         ax.grid(True, which="both", lw=0.3, color="0.85")
-        ax.legend(loc="upper right", frameon=False)
+        handles, _ = ax.get_legend_handles_labels()
+        handles += _critical_marks({"zero": any(np.any(c == 0) for _, c, _, _ in points)})
+        ax.legend(handles=handles, loc="upper right", frameon=False)
         fig.suptitle(title or f"Critical length vs airspeed, {label}")
     return fig
 
