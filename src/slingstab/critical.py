@@ -210,7 +210,7 @@ def _static_boundary(subsystem, p, tau):
     if tau == 0:
         return float(base), eq
     if math.isinf(tau):
-        return math.inf, "none: thrust fixed in inertial axes (τ̂ = ∞) has no static boundary"
+        return math.inf, "thrust fixed in inertial axes, τ̂ = ∞: no divergence at any length"
     return float(base) * float(analytic.static_length_factor(m, t, b, tau)), eq + EQ_LAG_FACTOR
 
 

@@ -279,9 +279,12 @@ def _subsystem_lines(br, limit):
     extra = [f"stable ℓ̂ intervals: {ivs}"]
     extra += [f"stability lost at ℓ̂ = {x.length:.6g} ({x.kind})" for x in br.losses[1:]]
     extra += [f"stability regained at ℓ̂ = {x.length:.6g} ({x.kind} below)" for x in br.gains]
-    extra.append("static boundary (closed form, a real eigenvalue through 0): "
-                 + _length_text(br.static_boundary, br.static_boundary_ft, br.static_boundary_m)
-                 + f"; {br.static_equation}")
+    if br.static_boundary is None:
+        extra.append(f"static boundary: none ({br.static_equation})")
+    else:
+        extra.append("static boundary (closed form, a real eigenvalue through 0): "
+                     + _length_text(br.static_boundary, br.static_boundary_ft, br.static_boundary_m)
+                     + f"; {br.static_equation}")
     return crit, extra
 
 
