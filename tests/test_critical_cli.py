@@ -117,3 +117,10 @@ def test_a_range_of_thrust_lags_is_refused_by_validate(tmp_path):
                                      "      thrust_lag: {start: 0.1, stop: 2, num: 3}\n")
     r = run("validate", tmp_path / "c.yaml", code=2)
     assert "grid.thrust_lag" in r.stderr and "one curve per value" in r.stderr
+
+
+def test_inertial_thrust_curve_in_a_critical_length_chart(tmp_path):
+    rows = _chart(tmp_path, "  - name: inf\n    kind: critical-length\n    grid:\n      mass_ratio: 0.5\n"
+                            "      drag_weight: {start: 0.5, stop: 2, num: 2, spacing: log}\n      thrust_lag: [0, .inf]\n")
+    inf = [r for r in rows if r["thrust_lag"] == "inf"]
+    assert len(inf) == 2 and all(r["critical_length"] == "" and r["lost_by_lateral"] == "none" for r in inf)

@@ -498,10 +498,14 @@ def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_
     return total
 
 
-def write_rows_csv(fh, columns: dict) -> int:
-    """Columns of equal length (numbers or strings) as CSV; returns the row count."""
+def write_rows_csv(fh, columns: dict, parameters=("thrust_lag",)) -> int:
+    """Columns of equal length (numbers or strings) as CSV; returns the row count.
+
+    The ``parameters`` columns keep ``inf`` (τ̂ = ∞ is a value); elsewhere a non-finite number is an empty cell.
+    """
     names = list(columns)
-    cols = [c if np.asarray(c).dtype.kind in "OUS" else _fmt(c) for c in columns.values()]
+    cols = [c if np.asarray(c).dtype.kind in "OUS" else _fmt(c, parameter=name in parameters)
+            for name, c in columns.items()]
     fh.write(",".join(names) + "\n")
     n = 0
     for row in zip(*cols):
