@@ -42,7 +42,7 @@ LENGTH_MIN = domain.DOMAINS["length"][0]
 LENGTH_LIMIT = 1.0e4
 #: Relative tie of the two subsystems' critical lengths (b = 1: the same Eq. 13); a tie goes to the lateral set.
 GOVERNING_TOLERANCE = 1e-12
-_SCAN = 1200  # log-spaced scan points with a lag (brackets only; boundaries come from brentq)
+_SCAN = 1500  # log-spaced scan points with a lag, 150 a decade from the floor to 1e4 (brackets; brentq solves)
 
 def longitudinal_governs(lateral, longitudinal):
     """Is the longitudinal critical length the shorter (floats or arrays)?  A tie (b = 1) goes to the lateral set."""
