@@ -65,14 +65,6 @@ def model_assumptions(thrust_lag: float = 0.0) -> list[str]:
     return [thrust_law(thrust_lag), CONSTANT_THRUST, POINT_MASSES, NO_DOWNWASH, DRAG_ONLY, TETHER]
 
 
-def thrust_lag_line(thrust_lag: float, unit_time: float | None = None) -> str:
-    """The one-line statement of a thrust lag τ̂ [-] for text output, in seconds too when ``unit_time`` [s] is known."""
-    text = f"thrust lag τ̂ = {thrust_lag:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(thrust_lag) else "")
-    if unit_time is not None and math.isfinite(thrust_lag):
-        text += f" = {thrust_lag * unit_time:.4g} s"
-    return text
-
-
 def length_caveats(*lengths_m) -> list[str]:
     """The tether caveat for the longest of ``lengths_m`` [m] when it reaches :data:`LONG_TETHER_M` (else none)."""
     finite = [x for x in lengths_m if x is not None and math.isfinite(x)]
