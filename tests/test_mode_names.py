@@ -35,8 +35,9 @@ def test_static_divergence_beyond_the_critical_length_is_named_by_its_shape():
                        capture_output=True, text=True, timeout=120)
     lon = json.loads(r.stdout)["longitudinal"]["eigenvalues"]
     grow = [e for e in lon if e["real"] > 0 and not e["structural"]]
-    assert len(grow) == 1 and grow[0]["mode"] == "speed/pendulum divergence"  # u and δ alike, not "speed mode"
+    assert len(grow) == 1 and grow[0]["mode"] == "pendulum divergence"  # the tether trails away: not "speed mode"
     assert abs(grow[0]["shape"]["delta"]["real"]) > 0.6
+    assert sum(e["mode"] == "speed mode" for e in lon) == 1
 
 
 def test_paper_case1_names_stay():

@@ -961,34 +961,44 @@ def _eigenvector(A, lam):
 #: their angles (q = dδ/dt, r = dε/dt) and are not compared.
 MODE_GROUPS = {
     "longitudinal": (("u", "speed"), ("gamma", "flight-path"), ("delta", "pendulum"), ("gamma_T", "thrust")),
-    "lateral": (("phi", "heading"), ("epsilon", "lateral pendulum"), ("psi_T", "thrust")),
+    "lateral": (("phi", "heading"), ("epsilon", "pendulum"), ("psi_T", "thrust")),
 }
-#: A motion at least this share of the largest one is named beside it (a coupled mode).
-COUPLED_SHARE = 0.6
-#: The name of a decaying real mode of one motion.
-DECAYING = {"speed": "speed mode", "flight-path": "flight-path mode", "heading": "heading mode",
-            "thrust": "thrust realignment", "pendulum": "pendulum subsidence",
-            "lateral pendulum": "lateral pendulum subsidence"}
 
 
-def _mode_name(lam, shape, states, kind) -> str:
-    """A mode's name from its shape: the motions it moves most (u, γ, δ, γ_T; φ, ε, ψ_T) and its eigenvalue.
-
-    Every motion with at least :data:`COUPLED_SHARE` of the largest is named ("speed/pendulum
-    divergence"); a decaying real mode of one motion takes that motion's name ("speed mode", Eq. 11's
-    -2 tan θe for b = 1; "thrust realignment", ≈ -1/τ̂).
-    """
-    mags = [(abs(shape[states.index(st)]), label) for st, label in MODE_GROUPS[kind] if st in states]
-    top = max(m for m, _ in mags)
-    groups = [label for m, label in sorted(mags, key=lambda x: -x[0]) if m >= COUPLED_SHARE * top]
-    if lam.imag == 0 and lam.real <= 0:
-        return DECAYING[groups[0]] if len(groups) == 1 else f"{'/'.join(groups)} subsidence"
-    return f"{'/'.join(groups)} {'oscillation' if lam.imag != 0 else 'divergence'}"
+def _dominant(shape, states, kind) -> str:
+    """The motion a mode shape moves most (:data:`MODE_GROUPS`)."""
+    return max(((abs(shape[states.index(st)]), label) for st, label in MODE_GROUPS[kind] if st in states))[1]
 
 
 def _name_modes(eigs, shapes, states, kind):
-    """Name the non-structural modes of a subsystem from their shapes (:func:`_mode_name`)."""
-    return [_mode_name(lam, shape, states, kind) for lam, shape in zip(eigs, shapes)]
+    """Name the non-structural modes of a subsystem from their eigenvalues and shapes.
+
+    A complex pair is the pendulum swing, a growing real mode the pendulum's static divergence
+    (beyond a static boundary the tether trails away) unless the thrust axes dominate it.  A decaying
+    real mode dominated by the thrust axes (γ_T, ψ_T) is the thrust realignment (≈ -1/τ̂), one
+    dominated by γ or φ alone the flight-path or heading mode (τ̂ = ∞: both at -1); of the other
+    longitudinal ones the most speed-like is the speed mode (exactly -2 tan θe with shape
+    [1, 0, 0, 0] when b = 1); the rest are pendulum subsidences.
+    """
+    prefix = "pendulum" if kind == "longitudinal" else "lateral pendulum"
+    dominant = [_dominant(shape, states, kind) for shape in shapes]
+    names = [None] * len(eigs)
+    for i, lam in enumerate(eigs):
+        if lam.imag != 0:
+            names[i] = f"{prefix} oscillation"
+        elif dominant[i] == "thrust":
+            names[i] = "thrust realignment" if lam.real <= 0 else "thrust-axis divergence"
+        elif lam.real > 0:
+            names[i] = f"{prefix} divergence"
+        elif dominant[i] in ("flight-path", "heading"):
+            names[i] = f"{dominant[i]} mode"
+    rest = [i for i, n in enumerate(names) if n is None]
+    speed = None
+    if kind == "longitudinal" and rest:
+        speed = max(rest, key=lambda i: abs(shapes[i][states.index("u")]) / np.linalg.norm(shapes[i]))
+    for i in rest:
+        names[i] = "speed mode" if i == speed else f"{prefix} subsidence"
+    return names
 
 
 def _subsystem_modes(A, B, coefficients, v0, verdict, states, kind, rigid_name):
