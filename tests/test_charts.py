@@ -8,7 +8,7 @@ import pytest
 
 from matplotlib.collections import QuadMesh
 
-from slingstab import analytic, charts, dimensional, refine, stability, sweep, vehicle
+from slingstab import analytic, charts, critical, dimensional, refine, stability, sweep, vehicle
 from slingstab.pipeline import REGION_FIELDS
 
 # the baselines fix their own resolution, so they stay comparable whatever the default dpi
@@ -110,17 +110,34 @@ def test_growth_rate():
 @pytest.mark.mpl_image_compare(filename="critical_length.png", **COMPARE)
 def test_critical_length():
     dw = np.geomspace(0.01, 10, 60)
-    c = sweep.critical_length_curves(dw, 0.5, [1.0, 0.25])
+    c = critical.critical_length_vs_drag(dw, 0.5, [1.0, 0.25], [0.0, 0.3])
     fig = charts.critical_length_plot(c)
-    lines = {ln.get_label(): ln.get_ydata() for ln in fig.axes[0].get_lines()}
-    b1 = [y for k, y in lines.items() if "b = 1" in k and "lateral = longitudinal" in k]
-    lon = [y for k, y in lines.items() if "b = 0.25" in k and "longitudinal" in k]
-    lat = [y for k, y in lines.items() if "b = 0.25" in k and "lateral" in k]
-    assert len(b1) == len(lon) == len(lat) == 1
-    assert np.allclose(b1[0], analytic.critical_length(0.5, dw), rtol=1e-12)  # Eq. (13)
-    assert np.allclose(lat[0], analytic.critical_length(0.5, dw), rtol=1e-12)  # Eq. (17): b-independent
-    assert np.allclose(lon[0], analytic.critical_length_longitudinal(0.5, dw, 0.25), rtol=1e-12)
-    assert np.all(lon[0] < lat[0])  # b < 1: the longitudinal divergence comes first
+    lines = {ln.get_label(): ln.get_ydata() for ln in fig.axes[0].get_lines() if not ln.get_label().startswith("_")}
+    for tau in (0.0, 0.3):  # every curve is a static boundary here: Eq. (13)/(17), the b ≠ 1 one, the lag factor
+        mine = {k: y for k, y in lines.items() if f"= {tau:g}:" in k}
+        b1 = [y for k, y in mine.items() if "b = 1," in k and "lateral = longitudinal" in k]
+        lon = [y for k, y in mine.items() if "b = 0.25" in k and "longitudinal" in k]
+        lat = [y for k, y in mine.items() if "b = 0.25" in k and k.endswith("lateral")]
+        assert len(b1) == len(lon) == len(lat) == 1
+        for b, y in ((1.0, b1[0]), (0.25, lat[0])):
+            assert np.allclose(y, analytic.critical_length(0.5, dw) * analytic.static_length_factor(0.5, dw, b, tau),
+                               rtol=1e-9)
+        f = analytic.static_length_factor(0.5, dw, 0.25, tau)
+        assert np.allclose(lon[0], analytic.critical_length_longitudinal(0.5, dw, 0.25) * f, rtol=1e-9)
+        assert np.all(lon[0] < lat[0])  # b < 1: the longitudinal divergence comes first
+    return fig
+
+
+@pytest.mark.mpl_image_compare(filename="critical_length_heavy.png", **COMPARE)
+def test_critical_length_heavy_loads():
+    # m̂ = 1.2 > 1: no stable tether length with the paper's law (Eq. 16), × marks; a small lag
+    # stabilizes short tethers, lost dynamically (dots), the closed-form static boundary dotted
+    c = critical.critical_length_vs_drag(np.geomspace(0.05, 5, 40), [0.5, 1.2], 1.0, [0.0, 0.01])
+    fig = charts.critical_length_plot(c)
+    lines = {ln.get_label(): ln.get_ydata() for ln in fig.axes[0].get_lines() if not ln.get_label().startswith("_")}
+    heavy = [y for k, y in lines.items() if "= 1.2" in k and "= 0:" in k]
+    assert len(heavy) == 1 and np.all(np.isnan(heavy[0]))  # no curve where nothing is stable
+    assert "no stable tether length" in [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     return fig
 
 
@@ -151,7 +168,7 @@ def _pixels(png: bytes):
 
 
 @pytest.mark.parametrize("make", [
-    lambda: charts.critical_length_plot(sweep.critical_length_curves(np.geomspace(0.01, 10, 40), 0.5, [1.0, 0.25])),
+    lambda: charts.critical_length_plot(critical.critical_length_vs_drag(np.geomspace(0.01, 10, 40), 0.5, [1.0, 0.25])),
     lambda: charts.stability_region_plot(
         sweep.sweep_response(np.linspace(0.05, 3, 21), np.linspace(0.2, 20, 21), 1.0, [0.25, 1.0],
                              fields=REGION_FIELDS["longitudinal"]), "length", "mass_ratio", "longitudinal"),

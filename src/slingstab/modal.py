@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass, replace
 
 from . import domain, report, schemas, scaling, stability
+from .assumptions import model_assumptions
 from .units import to_si
 from .vehicle import Vehicle
 
@@ -83,6 +84,7 @@ class ModesResult:
             stable=self.stable,
             instability=self.instability,
             verdict=self.verdict,
+            assumptions=model_assumptions(self.thrust_lag),
         )
 
     def to_dict(self, matrices: bool = False) -> dict:
@@ -99,10 +101,11 @@ class ModesResult:
         for name, sub in (("longitudinal", doc.longitudinal), ("lateral", doc.lateral)):
             lines += ["", report.modes_table(TITLES[name], schemas.to_dict(sub), unit)]
             if matrices:
-                lines.append(f"state matrix A [1/{unit}], x' = A x, x = [{', '.join(sub.states)}]:")
+                lines.append(f"state matrix A [{report.per(unit)}], x' = A x, x = [{', '.join(sub.states)}]:")
                 lines += ["  " + "  ".join(f"{a:+12.6g}" for a in row) for row in sub.matrix]
         kinds = " and ".join(self.instability)
-        lines += ["", f"vehicle: {'UNSTABLE (' + kinds + ')' if kinds else self.verdict.upper()}"]
+        lines += ["", f"vehicle: {'UNSTABLE (' + kinds + ')' if kinds else self.verdict.upper()}", "assumptions:"]
+        lines += [f"  - {a}" for a in doc.assumptions]
         return "\n".join(lines)
 
     def __str__(self) -> str:
@@ -111,7 +114,8 @@ class ModesResult:
     def _repr_html_(self) -> str:
         """Notebook display: one table of both subsystems' modes and the verdict."""
         unit = html.escape(self.time_unit)
-        head = "".join(f"<th>{h}</th>" for h in ("subsystem", f"eigenvalue [1/{unit}]", "ζ", f"ωn [rad/{unit}]",
+        head = "".join(f"<th>{h}</th>" for h in ("subsystem", f"eigenvalue [{report.per(unit)}]", "ζ",
+                                                 f"ωn [{report.per(unit, 'rad')}]",
                                                  f"period [{unit}]", "mode"))
         rows = []
         for name in TITLES:
