@@ -5,6 +5,7 @@ own output; bad arguments against the command line's refusal messages.
 """
 import doctest
 import importlib
+import importlib.util
 import json
 import math
 import os
@@ -274,6 +275,7 @@ def state():
             "filters": repr(warnings.filters), "signals": handlers, "gc": [gc.isenabled(), gc.get_threshold(),
             gc.get_freeze_count()], "recursion": sys.getrecursionlimit()}
 import importlib
+import importlib.util
 ours = sys.argv[1:]
 if ours[0] == "--dependencies":  # the other libraries these modules import, to be loaded first
     for name in ours[1:]:
@@ -297,6 +299,8 @@ print(json.dumps({k: [before[k], after[k]] for k in before if before[k] != after
 def test_importing_any_module_changes_no_global_state():
     names = ["slingstab." + m.name for m in pkgutil.iter_modules(slingstab.__path__) if m.name != "__main__"]
     assert "slingstab.charts" in names and "slingstab.cli" in names
+    if importlib.util.find_spec("bokeh") is None:  # the explore extra is not installed (the floors run)
+        names.remove("slingstab.explore_app")
     env = {**os.environ, "MPLBACKEND": "svg"}  # a user's backend, not Agg
     deps = subprocess.run([sys.executable, "-c", STATE, "--dependencies", *names], capture_output=True, text=True,
                           env=env, check=True).stdout
