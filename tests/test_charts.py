@@ -276,7 +276,8 @@ def test_region_speed_chart_axes_and_critical_length():
     fig = charts.stability_region_speed_plot(grid, fine=fine, label="CH-54", log_tether=True)
     ax = fig.axes[0]
     assert ax.get_xlabel() == "airspeed v [kt]" and ax.get_ylabel().endswith("[ft]")
-    assert "b = 0.0551" in fig.get_suptitle() and "D/W = 1.54 at 100 kt" in fig.get_suptitle()
+    title = " ".join(t.get_text() for t in fig.texts)  # the suptitle (Figure.get_suptitle is matplotlib >= 3.8)
+    assert "b = 0.0551" in title and "D/W = 1.54 at 100 kt" in title
     labels = _legend(fig)
     assert labels[:2] == ["stable", "static"] and "dynamic" not in labels
     assert charts.LINE_STYLES["ours"][3] in labels
