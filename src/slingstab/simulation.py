@@ -524,8 +524,8 @@ def excited(perturbation) -> list:
 
 
 def _start(params, tau, perturb, time_scale):
-    """(perturbation, initial state, predictions, warnings); the default perturbation is kept inside the
-    linear range, which is small near a static boundary."""
+    """(system, perturbation, initial state, predictions, warnings); the default perturbation is kept
+    inside the linear range, which is small near a static boundary."""
     sys = nonlinear.SlungLoad.from_parameters(*params, tau)
     perturbation = dict(perturb or {"delta": DEFAULT_PERTURBATION})
     for name, x in perturbation.items():
