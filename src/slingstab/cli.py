@@ -18,10 +18,8 @@ import sys
 
 from .errors import InputError, install_signal_handlers
 
-# Run as the console script or with -m: catch Ctrl-C/SIGTERM/SIGHUP before the heavy imports below
-# (typer, then numpy), so that a signal at any moment is one line, not a traceback.
-if __name__ == "__main__" or os.path.basename(sys.argv[0] if sys.argv else "") == "slingstab":
-    install_signal_handlers()
+# The signal handlers are installed by the entry points (slingstab.entry, slingstab.__main__, main below)
+# before the heavy imports; importing this module (a library user, a test) changes nothing.
 
 import functools  # noqa: E402
 import inspect  # noqa: E402
@@ -239,12 +237,7 @@ def _check_point(p, dimensional):
     """The nondimensional point, however it was given, inside the domain (one line naming its source)."""
     from . import domain
 
-    for name, value in zip(domain.DOMAINS, p.params):
-        if name == "length" and math.isnan(value):
-            continue
-        where = (f"the {name.replace('_', ' ')} {domain.SYMBOLS[name]} from the dimensional inputs" if dimensional
-                 else f"--{name.replace('_', '-')}")
-        domain.check(name, value, where)
+    domain.check_point(p.params, dimensional)
 
 
 def _freeze_imports() -> None:
@@ -362,19 +355,6 @@ def check_stem(name, option):
                          f"'_', '-', '.' (got {name[:40]!r})")
 
 
-def _time_units(p, veh):
-    """(time scale [s] of one output unit, its name): seconds with dimensional inputs, else v/g."""
-    return (p.unit_time, "s") if veh is not None else (1.0, "v/g")
-
-
-def _print_point_header(p, veh):
-    from . import report
-
-    print(report.parameters_text(p))
-    if veh is not None:
-        print(f"time unit: s (v/g = {p.unit_time:.4g} s), length unit v²/g = {p.unit_length:.4g} m")
-
-
 @point_command(short_help="Eigenvalues, damping, mode shapes and verdicts at a point.")
 def modes(
     point,
@@ -390,43 +370,11 @@ def modes(
     """
     p, veh = resolve_point(**point)
     tau = thrust_lag_value(thrust_lag, p, veh)
-    import dataclasses
+    from . import modal
 
-    from . import report, schemas, stability
-
-    lon, lat = stability.modes(*p.params, thrust_lag=tau)
-    scale, unit = _time_units(p, veh)
-    combined = stability.combine(lon.verdict, lat.verdict)
-    doc = schemas.ModesDocument(
-        parameters=report.parameters_dict(p),
-        time_unit=unit,
-        v_over_g_s=p.unit_time if veh is not None else None,
-        inputs=report.inputs_dict(veh, p),
-        thrust_lag=_lag_json(tau),
-        longitudinal=report.modes_dict(lon, scale, matrix=matrices),
-        lateral=report.modes_dict(lat, scale, matrix=matrices),
-        stable=bool(combined == stability.STABLE),
-        instability=stability.instability_kinds(combined),
-        verdict=stability.verdict_name(combined),
-    )
-    if as_json:
-        print(doc.dump())
-    else:
-        _print_point_header(p, veh)
-        if tau != 0:
-            print(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
-                  + (f" = {tau * p.unit_time:.4g} s" if veh is not None and math.isfinite(tau) else ""))
-        for title, sub in (("Longitudinal", doc.longitudinal), ("Lateral", doc.lateral)):
-            print()
-            print(report.modes_table(title, dataclasses.asdict(sub), unit))
-            if matrices:
-                print(f"state matrix A [1/{unit}], x' = A x, x = [{', '.join(sub.states)}]:")
-                for row in sub.matrix:
-                    print("  " + "  ".join(f"{a:+12.6g}" for a in row))
-        print()
-        kinds = " and ".join(doc.instability)
-        print(f"vehicle: {'UNSTABLE (' + kinds + ')' if kinds else doc.verdict.upper()}")
-    if fail_if_unstable and doc.instability:
+    result = modal.point_modes(p, veh, tau)
+    print(result.document(matrices).dump() if as_json else result.to_text(matrices))
+    if fail_if_unstable and result.instability:
         raise typer.Exit(EXIT_UNSTABLE)
 
 
@@ -648,6 +596,11 @@ def chart(
     out_dir: OutDirOpt = "outputs",
     formats: FormatOpt = None,
     dpi: DpiOpt = None,
+    jobs: Annotated[Optional[int], typer.Option(
+        "--jobs", "-j", min=1, metavar="N",
+        help="Processes drawing charts side by side (default: one per CPU this process may use, at most "
+             "one per chart; 1: all in this process). A config with a large grid (whose sweep uses every "
+             "core already) is drawn in this process.")] = None,
     quiet: QuietOpt = False,
 ):
     """Draw every chart of a config: its figures, a CSV of the plotted data and a copy of its config.
@@ -670,7 +623,7 @@ def chart(
             base = [sum(sizes[:i]) for i in range(len(sizes))]
             progress = lambda i, done, n: update(base[i] + done)  # noqa: E731
         pipeline.run(conf, raw, out_dir, progress=progress, log=print, protected=(config,), formats=fmts,
-                     dpi=dpi)
+                     dpi=dpi, jobs=jobs)
 
 
 RangeHelp = "a number (fixed) or START:STOP:NUM[:log]"
@@ -954,6 +907,40 @@ def example(
     _status(quiet, f"next: slingstab validate {path} && slingstab chart {path}")
 
 
+# --------------------------------------------------------------------------
+# explore
+# --------------------------------------------------------------------------
+@app.command(short_help="The stability map in the browser (extra: explore).")
+def explore(
+    port: Annotated[int, typer.Option("--port", min=0, max=65535, metavar="PORT",
+                                      help="Port to serve on; 0 (default): a free one.")] = 0,
+    host: Annotated[str, typer.Option("--host", metavar="ADDRESS", help="Address to bind (default 127.0.0.1, this "
+                                      "machine only); another one serves the explorer to the network.")] = "127.0.0.1",
+    no_browser: Annotated[bool, typer.Option("--no-browser",
+                                             help="Print the URL only; do not open a browser.")] = False,
+    view: Annotated[Optional[str], typer.Option("--view", metavar="QUERY", help="Start view as a link's query, e.g. "
+                                                "'x=length&y=mass_ratio&drag_weight=1'.")] = None,
+):
+    """Serve an interactive stability map (Bokeh) and open it in the browser; Ctrl-C stops it.
+
+    Needs the optional extra: pip install 'slingstab[explore]'. Prints the page's URL on stdout.
+    """
+    from . import explore_server
+
+    why = explore_server.missing_extra()
+    if why is not None:
+        raise InputError(why)
+    if view is not None:
+        from urllib.parse import parse_qsl
+
+        from . import explore as ex
+
+        ex.parse_query(dict(parse_qsl(view.lstrip("?"), keep_blank_values=True)))
+    if host != explore_server.LOOPBACK:
+        _say(f"warning: serving on {host}: anyone who can reach this address can use the explorer")
+    explore_server.serve(host, port, open_browser=not no_browser, query=(view or "").lstrip("?"))
+
+
 def _names(exc) -> set:
     """Class names along the MRO: click's exceptions are matched by name, whichever click typer vendors."""
     return {c.__name__ for c in type(exc).__mro__}
@@ -984,6 +971,7 @@ def _exit_code(exc: BaseException) -> int:
     """Report ``exc`` in (at most) one line and return the exit code (see :mod:`slingstab.errors`)."""
     from . import errors
     from .errors import Interrupted, OutputError
+    from .workers import WorkerDied
 
     names = _names(exc)
     if isinstance(exc, SystemExit):
@@ -994,6 +982,9 @@ def _exit_code(exc: BaseException) -> int:
     if isinstance(exc, KeyboardInterrupt):
         _say("interrupted")
         return 130
+    if isinstance(exc, WorkerDied):  # e.g. killed by the OOM killer: the signal is named, not a bug
+        _say(str(exc))
+        return exc.exit_code
     if isinstance(exc, InputError):
         _say(f"error: {exc}")
         return 2
