@@ -321,7 +321,7 @@ class Explorer:
             return
         p = self._clicked
         try:
-            res = simulation.simulate_response(p[:4], {}, thrust_lag=p[4])
+            res = simulation.simulate_response(*p[:4], thrust_lag=p[4])
         except InputError as exc:
             self.message.text = f"error: {exc}"
             return
