@@ -650,22 +650,48 @@ def sweep(
     thrust_lag: Annotated[Optional[str], typer.Option(
         "--thrust-lag", metavar=RANGE, help=f"τ̂ = τ g/v: {RangeHelp}, or inf; adds a thrust_lag column. "
                                             "Default 0 (the paper).")] = None,
+    ch54: Ch54Opt = False,
+    helicopter_mass: HeliMassOpt = None,
+    load_mass: LoadMassOpt = None,
+    load_drag_area: LoadAreaOpt = None,
+    helicopter_drag_area: HeliAreaOpt = None,
+    air_density: DensityOpt = None,
+    speed: Annotated[Optional[str], typer.Option(
+        "--speed", metavar="QUANTITY[:QUANTITY:NUM[:log]]",
+        help="With a vehicle: airspeeds, e.g. 20kt:120kt:51 (default: the vehicle's own).")] = None,
+    tether: Annotated[Optional[str], typer.Option(
+        "--tether", metavar="QUANTITY[:QUANTITY:NUM[:log]]",
+        help="With a vehicle: tether lengths, e.g. 50ft:5000ft:60:log.")] = None,
     quiet: QuietOpt = False,
 ):
     """Verdicts on a grid as CSV, one row per point, without a figure.
 
-    The grid comes from a config's grid chart or from the parameter flags. The engine that ran is said on stderr.
+    The grid comes from a config's grid chart, from the parameter flags, or from a vehicle (--ch54 or
+    --helicopter-mass, --load-mass, ...) over --speed × --tether in your units (columns speed_kt,
+    speed_m_s, tether_ft, tether_m, then the nondimensional point). The engine that ran is said on stderr.
     """
-    from . import outputs
     from . import sweep as sw
 
     flags = {"mass_ratio": mass_ratio, "length": length, "drag_weight": drag_weight,
              "ballistic_ratio": ballistic_ratio}
+    vehicle_options = {"helicopter_mass": helicopter_mass, "load_mass": load_mass, "load_drag_area": load_drag_area,
+                       "helicopter_drag_area": helicopter_drag_area, "air_density": air_density}
+    if ch54 or any(v is not None for v in (*vehicle_options.values(), speed, tether)):
+        vehicle_options["ch54"] = ch54
+        if config is not None or thrust_lag is not None or any(v is not None for v in flags.values()):
+            raise InputError("a vehicle sweep (--ch54 or --helicopter-mass ..., --speed, --tether) takes no config, "
+                             "--mass-ratio, --length, --drag-weight, --ballistic-ratio or --thrust-lag")
+        return _vehicle_sweep(vehicle_options, speed, tether, output, growth, quiet)
     if config is not None:
         if any(v is not None for v in flags.values()):
             raise InputError("give a config or the parameter flags, not both")
         _refuse_overwriting_input(output, config)
         values = _config_grid(config, chart_name, growth)
+        if not isinstance(values, list):  # a stability-region-speed chart: its vehicle over speed × tether
+            if thrust_lag is not None:
+                raise InputError("a vehicle sweep takes no --thrust-lag")
+            return _write_vehicle_sweep(values.vehicle.build(), values.speed.values(), values.tether.values(),
+                                        output, growth, quiet)
     else:
         values = _sweep_axes(flags, growth)
     if thrust_lag is not None:
@@ -673,12 +699,25 @@ def sweep(
             raise InputError("give the thrust lag in the config's grid (thrust_lag), not as a flag with a config")
         values.append(_lag_axis(thrust_lag))
         sw.check_size(math.prod(len(v) for v in values), 1 if growth else 0)  # five axes, not the four checked
-    if output != "-" and os.path.isdir(output):  # checked before the work, as the rename would fail
+    _check_csv_output(output)
+    _grid_sweep(values, output, growth, engine, quiet)
+
+
+def _check_csv_output(output: str) -> None:
+    """Refuse, before the work, an ``--output`` that is a directory (the rename would fail)."""
+    if output != "-" and os.path.isdir(output):
         from .errors import OutputError
 
         raise OutputError(output, IsADirectoryError(21, "Is a directory"))
     if output != "-" and output.endswith(("/", os.sep)):
         raise InputError(f"--output {output!r} ends in '/', a directory path; give a CSV file name")
+
+
+def _grid_sweep(values, output, growth, engine, quiet):
+    """Sweep the nondimensional axes ``values`` and write the CSV (stdout for ``-``)."""
+    from . import outputs
+    from . import sweep as sw
+
     total = math.prod(len(v) for v in values)
     fields = ("growth_rate",) if growth else ()
     ran = sw.engine_for(engine.value, total, fields)
@@ -702,6 +741,42 @@ def sweep(
         rows = sw.write_grid_csv(fh, result, fields=fields)
     print(output)
     _status(quiet, f"{output}: {rows} rows, {why}")
+
+
+def _vehicle_sweep(options, speed, tether, output, growth, quiet):
+    """``sweep`` over airspeed × tether length of one vehicle, written as CSV in the user's units."""
+    from . import dimensional
+
+    if tether is None:
+        raise InputError("--tether is needed with a vehicle (lengths, e.g. 50ft:5000ft:60:log)")
+    speeds = None if speed is None else dimensional.quantity_range(speed, "speed", "--speed")
+    tethers = dimensional.quantity_range(tether, "length", "--tether")
+    if speeds is None and not options["ch54"]:
+        raise InputError("dimensional inputs need --speed (airspeeds, e.g. 20kt:120kt:51)")
+    first = None if options["ch54"] else speed.split(":")[0]
+    _, veh = resolve_point(**options, speed=first, need_length=False)
+    _write_vehicle_sweep(veh, [veh.speed] if speeds is None else speeds, tethers, output, growth, quiet)
+
+
+def _write_vehicle_sweep(veh, speeds, tethers, output, growth, quiet):
+    """The vehicle's verdicts at every speed × tether [SI] as CSV (stdout for ``-``)."""
+    from . import dimensional, outputs
+    from . import sweep as sw
+
+    sw.check_size(len(speeds) * len(tethers), 1 if growth else 0)
+    _check_csv_output(output)
+    fields = ("growth_rate",) if growth else ()
+    grid = dimensional.vehicle_sweep(veh, speeds, tethers, fields=fields)
+    if output == "-":
+        dimensional.write_csv(sys.stdout, grid, fields)
+        return
+    from pathlib import Path
+
+    outputs.ensure_directory(Path(output).parent if str(Path(output).parent) else ".")
+    with outputs.atomic_path(Path(output)) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
+        rows = dimensional.write_csv(fh, grid, fields)
+    print(output)
+    _status(quiet, f"{output}: {rows} rows, engine hurwitz")
 
 
 def _refuse_overwriting_input(output: str, config: str) -> None:
@@ -730,6 +805,7 @@ def _have_numba():
 
 
 def _config_grid(config, chart_name, growth):
+    """The axes of the config's grid chart, or the stability-region-speed chart named by ``--chart``."""
     from . import config as cfg
     from . import pipeline
     from . import sweep as sw
@@ -737,6 +813,10 @@ def _config_grid(config, chart_name, growth):
     conf, _ = _load_config(config)
     grids = [c for c in conf.charts if isinstance(c, cfg.GridChart)]
     if chart_name is not None:
+        named = [c for c in conf.charts if c.name == chart_name and isinstance(c, cfg.StabilityRegionSpeedChart)]
+        if named:
+            sw.check_size(named[0].speed.num * named[0].tether.num, 1 if growth else 0)
+            return named[0]
         grids = [c for c in grids if c.name == chart_name]
         if not grids:
             raise InputError(f"{config}: no grid chart named {chart_name!r}")

@@ -67,6 +67,7 @@ class Axis:
     spacing: str = "linear"
 
     def values(self, num: int | None = None) -> np.ndarray:
+        """The axis' points [-]: ``num`` of them (default: the axis' own number)."""
         n = self.num if num is None else num
         if self.spacing == "log":
             return np.geomspace(self.start, self.stop, n)
@@ -100,12 +101,6 @@ class View:
     subsystem: str = "combined"
     vehicle: Vehicle | None = None
 
-    def value(self, name: str) -> float:
-        return self.fixed[name]
-
-    def with_fixed(self, name: str, value: float) -> View:
-        return dataclasses.replace(self, fixed={**self.fixed, name: float(value)})
-
 
 def _number(key: str, text: str) -> float:
     try:
@@ -118,6 +113,7 @@ def _number(key: str, text: str) -> float:
 
 
 def check_value(key: str, x: float) -> float:
+    """``x`` when inside the domain of parameter ``key`` (:mod:`slingstab.domain`), else InputError."""
     why = domain.problem(key, x)
     if why is not None:
         raise InputError(f"{key} {why}")

@@ -43,6 +43,8 @@ def grid_size(chart) -> int:
     """Number of grid points a chart evaluates (Python integers: no overflow, nothing allocated)."""
     if isinstance(chart, cfg.GridChart):
         return math.prod(_count(getattr(chart.grid, p)) for p in chart.grid.parameters())
+    if isinstance(chart, cfg.StabilityRegionSpeedChart):
+        return chart.speed.num * chart.tether.num
     return 0
 
 
@@ -58,6 +60,11 @@ def compute(chart, progress=None):
                                             axis_values(g.ballistic_ratio))
     if isinstance(chart, cfg.CriticalLengthSpeedChart):
         return sweep.critical_length_vs_speed(chart.vehicle.build(), chart.speed.values())
+    if isinstance(chart, cfg.StabilityRegionSpeedChart):
+        from . import dimensional
+
+        return dimensional.vehicle_sweep(chart.vehicle.build(), chart.speed.values(), chart.tether.values(),
+                                         fields=region_fields(chart.subsystem, chart.overlay_analytic))
     if isinstance(chart, cfg.CriticalLengthLagChart):
         from . import critical
 
@@ -81,23 +88,42 @@ def _scale(spec):
 
 
 def figure(chart, data):
-    """The matplotlib Figure of one chart."""
+    """The matplotlib Figure of one chart, at the size and text size of its ``figure`` settings."""
+    from . import charts
+
+    spec = chart.figure
+    with charts.layout(spec.inches("width"), spec.inches("height"), spec.font_size):
+        return _draw(chart, data)
+
+
+def _draw(chart, data):
+    """The chart kind's figure at its own size."""
     from . import charts
 
     if isinstance(chart, cfg.GridChart):
         x, y = chart.axes()
         kw = dict(title=chart.title, xscale=_scale(getattr(chart.grid, x)), yscale=_scale(getattr(chart.grid, y)))
         if chart.kind == "stability-region":
+            from .refine import refine_panels
+
             return charts.stability_region_plot(data, x, y, chart.subsystem, overlay_analytic=chart.overlay_analytic,
-                                                limit=_lag_limit(chart, x, y), **kw)
+                                                limit=_lag_limit(chart, x, y),
+                                                fine=refine_panels(data, chart.subsystem, x, y), **kw)
         return charts.growth_rate_plot(data, x, y, chart.subsystem, **kw)
     if isinstance(chart, cfg.CriticalLengthChart):
         return charts.critical_length_plot(data, chart.subsystem, title=chart.title)
     if isinstance(chart, cfg.CriticalLengthLagChart):
         return charts.critical_length_lag_plot(data, title=chart.title)
     label = "CH-54" if chart.vehicle.preset == "ch54" else "vehicle"
-    return charts.critical_length_speed_plot(data, label=label, subsystem=chart.subsystem,
-                                             overlay_analytic=chart.overlay_analytic, title=chart.title)
+    kw = dict(label=label, subsystem=chart.subsystem, overlay_analytic=chart.overlay_analytic, title=chart.title,
+              length_unit=chart.unit())
+    if isinstance(chart, cfg.StabilityRegionSpeedChart):
+        from . import dimensional, refine
+
+        fine = refine.refine_codes(data.verdict(chart.subsystem).T, data.speed, data.tether,
+                                   dimensional.verdicts_at(chart.vehicle.build(), chart.subsystem))
+        return charts.stability_region_speed_plot(data, fine=fine, log_tether=chart.tether.spacing == "log", **kw)
+    return charts.critical_length_speed_plot(data, **kw)
 
 
 def governing(lateral, longitudinal) -> np.ndarray:
@@ -121,6 +147,10 @@ def csv_to(fh, chart, data) -> None:
     if isinstance(chart, cfg.GridChart):
         extra = () if chart.kind == "stability-region" else (GROWTH_FIELD[chart.subsystem],)
         sweep.write_grid_csv(fh, data, fields=extra)
+    elif isinstance(chart, cfg.StabilityRegionSpeedChart):
+        from . import dimensional
+
+        dimensional.write_csv(fh, data)
     elif isinstance(chart, cfg.CriticalLengthChart):
         k, n = data.lateral.shape
         lat, lon = data.lateral.ravel(), data.longitudinal.ravel()
@@ -173,8 +203,18 @@ def check_sizes(config: cfg.Config) -> None:
             sweep.check_size(total, len(chart_fields(chart)))
 
 
+def region_fields(subsystem: str, overlay_analytic: bool) -> tuple[str, ...]:
+    """The continuous fields a stability-region chart at τ̂ = 0 contours."""
+    fields = REGION_FIELDS[subsystem]
+    if not overlay_analytic:
+        fields = tuple(f for f in fields if f in ("a0", "hurwitz", "c0", "c1", "lon_split", "lat_split"))
+    return fields
+
+
 def chart_fields(chart) -> tuple[str, ...]:
     """The continuous fields a grid chart's sweep computes."""
+    if chart.kind == "stability-region-speed":
+        return region_fields(chart.subsystem, chart.overlay_analytic)
     if chart.kind != "stability-region":
         return (GROWTH_FIELD[chart.subsystem],)
     fields = REGION_FIELDS[chart.subsystem]
