@@ -276,9 +276,14 @@ def state():
 import importlib
 ours = sys.argv[1:]
 if ours[0] == "--dependencies":  # the other libraries these modules import, to be loaded first
+    missing = {}
     for name in ours[1:]:
-        importlib.import_module(name)
-    print(json.dumps(sorted(m for m in list(sys.modules) if m.split(".")[0] not in ("slingstab", "__main__"))))
+        try:
+            importlib.import_module(name)
+        except ModuleNotFoundError as exc:  # an optional extra that is not installed
+            missing[name] = exc.name
+    print(json.dumps({"theirs": sorted(m for m in list(sys.modules) if m.split(".")[0] not in ("slingstab", "__main__")),
+                      "missing": missing}))
     sys.exit()
 theirs = json.loads(sys.stdin.read())
 for name in theirs:  # numpy, scipy, ... set their own warnings filters: not slingstab's doing
@@ -298,10 +303,15 @@ def test_importing_any_module_changes_no_global_state():
     names = ["slingstab." + m.name for m in pkgutil.iter_modules(slingstab.__path__) if m.name != "__main__"]
     assert "slingstab.charts" in names and "slingstab.cli" in names
     env = {**os.environ, "MPLBACKEND": "svg"}  # a user's backend, not Agg
-    deps = subprocess.run([sys.executable, "-c", STATE, "--dependencies", *names], capture_output=True, text=True,
-                          env=env, check=True).stdout
-    assert "matplotlib.figure" in deps and "numpy" in deps
-    r = subprocess.run([sys.executable, "-c", STATE, *names], input=deps, capture_output=True, text=True, env=env)
+    deps = json.loads(subprocess.run([sys.executable, "-c", STATE, "--dependencies", *names], capture_output=True,
+                                     text=True, env=env, check=True).stdout)
+    assert "matplotlib.figure" in deps["theirs"] and "numpy" in deps["theirs"]
+    # only modules of an optional extra may be left out, and only for want of a package outside slingstab
+    assert all(not pkg.startswith("slingstab") for pkg in deps["missing"].values()), deps["missing"]
+    names = [n for n in names if n not in deps["missing"]]
+    assert "slingstab.charts" in names and "slingstab.cli" in names
+    r = subprocess.run([sys.executable, "-c", STATE, *names], input=json.dumps(deps["theirs"]), capture_output=True,
+                       text=True, env=env)
     assert r.returncode == 0, r.stderr
     assert json.loads(r.stdout) == {}
 
