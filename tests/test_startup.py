@@ -90,7 +90,7 @@ def test_an_unknown_unit_still_goes_to_pint():
 def test_help_and_the_package_namespace_import_nothing_heavy():
     assert imported("--help") == set()
     r = subprocess.run([sys.executable, "-c", "import sys, slingstab; names = dir(slingstab); "
-                        "assert 'modes' in names and 'sweep_response' in names and 'Vehicle' in names; "
+                        "assert {'modes', 'sweep_response', 'simulate_response', 'Vehicle'} <= set(names); "
                         "print(sorted({m.split('.')[0] for m in sys.modules} & {'numpy', 'matplotlib', 'pint'}))"],
                        capture_output=True, text=True, check=True)
     assert r.stdout.strip() == "[]"

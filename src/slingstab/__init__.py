@@ -37,6 +37,7 @@ _EXPORTS = {
     "ModesResult": "modal",
     "sweep_response": "grid",
     "SweepResponse": "grid",
+    "simulate_response": "simulation",
     "Vehicle": "vehicle",
     "ch54": "vehicle",
     "Nondimensional": "scaling",
