@@ -14,12 +14,16 @@ command line prints; each returns data (``*_response``, ``modes``) that a
     's'
     >>> slingstab.sweep_response(0.5, [1.0, 20.0], 1.0).names()
     array(['stable', 'static'], dtype=object)
+    >>> slingstab.critical_length(0.5, 1.0).critical_length      # Eq. (13): every shorter tether is stable
+    4.242640687119286
 """
 __version__ = "1.0.0"
 
 # Exports resolve on first use (PEP 562) so that the command line starts
 # without importing numpy.
 _EXPORTS = {
+    "model_assumptions": "assumptions",
+    "critical_length": "critical",
     "equilibrium": "model",
     "lateral_coefficients": "model",
     "lateral_matrix": "model",

@@ -8,6 +8,7 @@ gives byte-identical PNG and SVG.
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import io
 from pathlib import Path
 
@@ -19,7 +20,9 @@ from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
 from . import outputs  # noqa: E402
-from .sweep import PARAMETERS, CriticalLengthCurves, SpeedCurves, SweepResult  # noqa: E402
+from .critical import longitudinal_governs  # noqa: E402
+from .vehicle import FOOT, KNOT  # noqa: E402
+from .sweep import PARAMETERS, SpeedCurves, SweepResult  # noqa: E402
 
 STYLE = Path(__file__).with_name("slingstab.mplstyle")
 
@@ -45,6 +48,8 @@ DYNAMIC_COLOR = "#08519c"
 ANALYTIC_COLOR = "#d62728"
 SPLIT_COLOR = "#636363"
 
+OURS_COLOR = "#7b3294"
+
 # boundary fields per subsystem: (field, kind)
 BOUNDARIES = {
     "longitudinal": (("a0", "static"), ("hurwitz", "dynamic"), ("lon_split", "split")),
@@ -53,9 +58,51 @@ BOUNDARIES = {
 BOUNDARIES["combined"] = BOUNDARIES["longitudinal"] + BOUNDARIES["lateral"]
 
 
-def style():
-    """Context manager applying the slingstab style file."""
-    return matplotlib.rc_context(fname=str(STYLE))
+#: (width [in], height [in], base text size [pt]) of the figures being made; None: the chart's own.
+_LAYOUT = contextvars.ContextVar("slingstab_layout", default=(None, None, None))
+#: The style file's text sizes, scaled together when a chart sets its ``font_size``.
+_SIZE_KEYS = ("font.size", "axes.titlesize", "axes.labelsize", "legend.fontsize", "xtick.labelsize",
+              "ytick.labelsize")
+
+
+def _font_rc(points):
+    """rc settings giving base text size ``points`` [pt], the style's other sizes in proportion."""
+    if points is None:
+        return {}
+    own = matplotlib.rc_params_from_file(str(STYLE), use_default_template=False)
+    base = float(own["font.size"])
+    return {k: float(own[k]) * points / base for k in _SIZE_KEYS}
+
+
+def style(points: float | None = None):
+    """Context manager applying the slingstab style file, with base text size ``points`` [pt] when given
+    (else the one :func:`layout` set, else the style's 9 pt)."""
+    return matplotlib.rc_context(fname=str(STYLE), rc=_font_rc(points if points is not None else _LAYOUT.get()[2]))
+
+
+@contextlib.contextmanager
+def layout(width: float | None = None, height: float | None = None, points: float | None = None):
+    """Make the figures inside ``width`` × ``height`` [in] with base text size ``points`` [pt].
+
+    A missing height keeps each chart's own aspect ratio, a missing width its own width.
+    Titles, axis labels, legends and ticks keep the style's proportions to ``points``;
+    the figure remembers it for :func:`render`.
+    """
+    token = _LAYOUT.set((width, height, points))
+    try:
+        yield
+    finally:
+        _LAYOUT.reset(token)
+
+
+def _make_figure(figsize) -> Figure:
+    """A Figure of the chart's own ``figsize`` [in], or of the size :func:`layout` asks for."""
+    width, height, points = _LAYOUT.get()
+    w0, h0 = figsize
+    w = w0 if width is None else width
+    fig = Figure(figsize=(w, height if height is not None else h0 * w / w0))
+    fig.slingstab_font_size = points  # render() lays ticks out with it again at draw time
+    return fig
 
 
 #: Default raster resolution of saved figures [dpi]: sharp enough for a paper.
@@ -89,7 +136,7 @@ def save(fig: Figure, path, fileset=None, dpi: int | None = None) -> Path:
     if fmt == "png":  # bytes first, then written like any other file (atomic; devices, FIFOs)
         content = render(fig, fmt, dpi)
         return (fileset or outputs).write_bytes(path, content)
-    with style():
+    with style(getattr(fig, "slingstab_font_size", None)):
         if fileset is not None:
             return fileset.save_figure(fig, path, metadata=_metadata(fmt), dpi=dpi or DPI)
         return outputs.save_figure(fig, path, metadata=_metadata(fmt), dpi=dpi or DPI)
@@ -103,7 +150,7 @@ PNG_COMPRESSION = 3
 def render(fig: Figure, fmt: str, dpi: int | None = None) -> bytes:
     """The bytes :func:`save` writes for format ``fmt`` (also used by the drawing worker processes)."""
     dpi = dpi or DPI
-    with style():
+    with style(getattr(fig, "slingstab_font_size", None)):
         if fmt == "png":
             return _png(fig, dpi)
         buf = io.BytesIO()
@@ -182,41 +229,133 @@ def _grid2d(arr, idx, x, y):
 
 
 def _new_figure(rows, cols, panel=(4.4, 3.6), extra_height=0.9):
-    fig = Figure(figsize=(max(6.4, panel[0] * cols), panel[1] * rows + extra_height))
+    fig = _make_figure((max(6.4, panel[0] * cols), panel[1] * rows + extra_height))
     axes = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True)
     return fig, axes.ravel()
 
 
-def _zero_contour(ax, X, Y, Z, **kw):
-    """Contour Z = 0 when Z changes sign on the panel (smooth, interpolated)."""
-    Z = np.asarray(Z, dtype=float)
-    finite = np.isfinite(Z)
-    if not finite.any() or Z[finite].min() >= 0 or Z[finite].max() <= 0:
+def _separating(codes, reach: int = 1) -> np.ndarray:
+    """True at the grid points within ``reach`` cells of a point with another verdict.
+
+    A boundary line is drawn only there: where it separates regions of differing
+    verdicts, not where it runs through one region (Eq. (16)'s m̂ = 1 across the
+    static region, a dynamic boundary inside a region that is unstable anyway).
+    """
+    from scipy.ndimage import maximum_filter, minimum_filter
+
+    c = np.asarray(codes)
+    size = 2 * reach + 1
+    return maximum_filter(c, size=size, mode="nearest") != minimum_filter(c, size=size, mode="nearest")
+
+
+def _crosses(Z) -> bool:
+    """Whether the masked field changes sign between two neighbouring unmasked points."""
+    s = np.ma.filled(np.sign(Z), 0.0)
+    return bool((s[:, 1:] * s[:, :-1] < 0).any() or (s[1:, :] * s[:-1, :] < 0).any())
+
+
+def _zero_contour(ax, X, Y, Z, where=None, **kw):
+    """Contour Z = 0 (smooth, interpolated) where it changes sign, inside ``where`` when given."""
+    Z = np.ma.masked_invalid(np.asarray(Z, dtype=float))
+    if where is not None:
+        Z = np.ma.masked_where(~where, Z)
+    if not _crosses(Z):
         return False
-    ax.contour(X, Y, np.ma.masked_invalid(Z), levels=[0.0], **kw)
+    ax.contour(X, Y, Z, levels=[0.0], **kw)
     return True
 
 
+#: Closed forms of the paper itself (b = 1, τ̂ = 0): the only ones labelled "paper".
+PAPER_FORMS = ("eq13", "eq12", "eq16")
+LINE_STYLES = {  # kind -> (colour, width, dashes, legend label)
+    "static": (STATIC_COLOR, 1.5, None, "static boundary (computed)"),
+    "dynamic": (DYNAMIC_COLOR, 1.5, None, "dynamic boundary (computed)"),
+    "split": (SPLIT_COLOR, 0.8, None, "divergence / oscillation divide"),
+    "paper": (ANALYTIC_COLOR, 1.2, (0, (4, 3)), "paper (analytic, b = 1)"),
+    "ours": (OURS_COLOR, 1.2, (0, (1.5, 1.5)), "closed form, b ≠ 1 (not in the paper)"),
+    "lag": (ANALYTIC_COLOR, 1.2, (0, (4, 3)), "closed form (static, with lag)"),
+    "eq18": (ANALYTIC_COLOR, 1.2, (0, (4, 3)), r"critical length $\ell_c(v)$, Eq. (18) (paper)"),
+}
+
+
 def _analytic_fields(subsystem, b, lagged=False):
-    """Analytic boundary fields (sweep field names) and their labels."""
+    """[(sweep field, line kind)] of the closed-form boundaries a panel can show."""
     if lagged:  # with a thrust lag only the static boundaries have closed forms
-        law = r" $\times(1+\hat{\tau}\,\tan\theta_e\,(b+\hat{m})/(1+\hat{m}))$"
-        lat = [("eq13_lag", r"Eq. (13) $\hat{\ell}_c$" + law)]
-        lon = lat if b == 1 else [("lon_static_lag", r"$\hat{\ell}_{c,lon}$" + law)]
-        return {"longitudinal": lon, "lateral": lat}.get(subsystem, lat + ([] if b == 1 else lon))
-    lon = [("eq13", r"Eq. (13) $\hat{\ell}_c$"), ("eq12", r"Eq. (12) $\hat{m} = 1+\cos^2\theta_e$")] if b == 1 \
-        else [("lon_static", r"$\hat{\ell}_{c,lon}$ (b ≠ 1)")]
-    lat = [("eq13", r"Eq. (13)/(17) $\hat{\ell}_c$"), ("eq16", r"Eq. (16) $\hat{m} = 1$")]
-    if subsystem == "longitudinal":
-        return lon
-    if subsystem == "lateral":
-        return lat
-    seen, out = set(), []
-    for name, label in lon + lat:
-        if name not in seen:
-            seen.add(name)
-            out.append((name, label))
-    return out
+        lon = [("eq13_lag", "lag")] if b == 1 else [("lon_static_lag", "lag")]
+        lat = [("eq13_lag", "lag")]
+    else:
+        lon = [("eq13", "paper"), ("eq12", "paper")] if b == 1 else [("lon_static", "ours")]
+        lat = [("eq13", "paper"), ("eq16", "paper")]
+    chosen = {"longitudinal": lon, "lateral": lat}.get(subsystem, lon + lat)
+    return list(dict.fromkeys(chosen))
+
+
+def _to_fine(Z, shape):
+    """Bilinear interpolation (in index space) of a [y, x] field onto a grid refined by integer factors.
+
+    The refined axes (:func:`slingstab.refine.fine_axis`) insert their points at equal index
+    fractions, so this is the field the contour of the coarse grid interpolates anyway; a NaN
+    (an undefined field) spreads to the cells beside it.
+    """
+    Z = np.asarray(Z, dtype=float)
+    for axis, n in enumerate(shape):
+        m = Z.shape[axis]
+        if m == n or m < 2:
+            continue
+        pos = np.arange(n) * (m - 1) / (n - 1)
+        i0 = np.minimum(np.floor(pos).astype(int), m - 2)
+        w = pos - i0
+        a, b = np.take(Z, i0, axis=axis), np.take(Z, i0 + 1, axis=axis)
+        w = w[:, None] if axis == 0 else w[None, :]
+        with np.errstate(invalid="ignore"):
+            Z = np.where(w == 0, a, a * (1 - w) + b * w)
+    return Z
+
+
+#: Fine cells on either side of a boundary line within which the verdicts must differ for it to be drawn
+#: (at least; and at least half a grid cell, the error of a contour interpolated on the grid).
+SEPARATION_REACH = 2
+
+
+def _draw_boundaries(ax, grids, fields, names, lines):
+    """Zero contours of ``fields[name]`` ([y, x] on the coarse grid) where they separate differing verdicts.
+
+    ``grids``: (X, Y, codes) of the coarse grid and, when refined, of the fine one; the lines are
+    then traced on the fine grid, so that a line beside a thin region is judged by the region's
+    refined verdicts.  Legend handles go into ``lines``.
+    """
+    X, Y, codes = grids[-1]
+    factor = min((n - 1) // max(m - 1, 1) for n, m in zip(codes.shape, grids[0][2].shape))
+    near = _separating(codes, max(SEPARATION_REACH, factor // 2) if len(grids) > 1 else 1)
+    for name, kind in names:
+        if name not in fields:
+            continue
+        color, lw, dashes, label = LINE_STYLES[kind]
+        style_kw = {"linestyles": [dashes]} if dashes else {}
+        Z = _to_fine(fields[name], codes.shape)
+        if _zero_contour(ax, X, Y, Z, near, colors=color, linewidths=lw, **style_kw):
+            lines.setdefault(kind, Line2D([], [], color=color, lw=lw, ls=dashes or "-", label=label))
+
+
+def _fill(ax, X, Y, codes, cmap, norm):
+    ax.pcolormesh(X, Y, codes, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+
+
+#: Width of a legend column [em of the legend's text]: the longest label and its handle.
+LEGEND_COLUMN_EM = 17
+
+
+def _region_legend(fig, present, lines):
+    """Patches of the verdicts that appear and the lines that were drawn, nothing else.
+
+    As many columns (at most 3) as fit across the figure at the legend's text size.
+    """
+    em = matplotlib.font_manager.FontProperties(size=matplotlib.rcParams["legend.fontsize"]).get_size_in_points()
+    ncol = int(max(1, min(3, fig.get_figwidth() * 72 // (LEGEND_COLUMN_EM * em))))
+    handles = [Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
+               for i in range(len(REGION_NAMES)) if i in present]
+    handles += [lines[k] for k in LINE_STYLES if k in lines]
+    fig.legend(handles=handles, loc="outside lower center", ncol=ncol, frameon=False)
 
 
 def _set_scales(ax, xscale, yscale):
@@ -224,57 +363,53 @@ def _set_scales(ax, xscale, yscale):
     ax.set_yscale(yscale)
 
 
+REGION_CMAP = ListedColormap(REGION_COLORS)
+REGION_NORM = BoundaryNorm(np.arange(-0.5, len(REGION_COLORS) + 0.5), len(REGION_COLORS))
+
+
 def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = "combined", *,
                           overlay_analytic: bool = True, title: str | None = None,
-                          xscale: str = "linear", yscale: str = "linear", limit=None) -> Figure:
+                          xscale: str = "linear", yscale: str = "linear", limit=None,
+                          fine: SweepResult | None = None) -> Figure:
     """Stable / static / dynamic / static+dynamic regions on the (x, y) plane.
 
     ``limit``: optional (label, result) of a sweep at a limiting value of the
     y parameter (e.g. τ̂ = inf) over the same x axis, drawn as a strip above
     each panel, so that a limit a log axis cannot reach is still shown.
+    ``fine``: the same verdicts refined near the boundaries
+    (:func:`slingstab.refine.refine_panels`), drawn instead of the grid's own.
 
     The fill comes from the verdicts; the boundaries are zero contours of
     continuous fields of ``result`` (``a0``, ``hurwitz``, ``c0``, ``c1``, and
     the analytic ``eq13``, ``eq12``, ``eq16``, ``lon_static`` when
-    ``overlay_analytic``), so they are smooth curves, not pixel edges.
+    ``overlay_analytic``), so they are smooth curves, not pixel edges, drawn
+    only where they separate differing verdicts.  The legend lists only the
+    regions and lines that appear.
     """
     with style():
         panels, rows, cols, fixed = _panels(result, x, y)
         fig, axes = _new_figure(rows, cols)
         X, Y = np.meshgrid(result.axes[x], result.axes[y])
-        cmap = ListedColormap(REGION_COLORS)
-        norm = BoundaryNorm(np.arange(-0.5, 5.5), cmap.N)
-        present = set()
-        handles_lines = {}
+        fine_mesh = None if fine is None else np.meshgrid(fine.axes[x], fine.axes[y])
+        present, lines = set(), {}
+        lagged = "thrust_lag" in result.parameters
         for ax, (ptitle, idx) in zip(axes, panels):
-            codes = _grid2d(region_codes(result.verdict(subsystem)), idx, x, y)
-            present |= set(np.unique(codes).tolist())
-            ax.pcolormesh(X, Y, codes, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
-            for name, kind in BOUNDARIES[subsystem]:
-                color, lw, label = {"static": (STATIC_COLOR, 1.5, "static boundary (computed)"),
-                                    "dynamic": (DYNAMIC_COLOR, 1.5, "dynamic boundary (computed)"),
-                                    "split": (SPLIT_COLOR, 0.8, "divergence / oscillation divide")}[kind]
-                if name in result.fields and _zero_contour(ax, X, Y, _grid2d(result.fields[name], idx, x, y),
-                                                           colors=color, linewidths=lw):
-                    handles_lines.setdefault(kind, Line2D([], [], color=color, lw=lw, label=label))
+            grids = [(X, Y, _grid2d(region_codes(result.verdict(subsystem)), idx, x, y))]
+            if fine is not None:
+                grids.append((*fine_mesh, _grid2d(region_codes(fine.verdict(subsystem)), idx, x, y)))
+            present |= set(np.unique(grids[-1][2]).tolist())
+            _fill(ax, *grids[-1], REGION_CMAP, REGION_NORM)
+            names = list(BOUNDARIES[subsystem])
             if overlay_analytic:
                 b = float(result.axes["ballistic_ratio"][idx[3]]) if not isinstance(idx[3], slice) else None
-                for name, label in _analytic_fields(subsystem, b, "thrust_lag" in result.parameters):
-                    if name in result.fields and _zero_contour(
-                            ax, X, Y, _grid2d(result.fields[name], idx, x, y),
-                            colors=ANALYTIC_COLOR, linewidths=1.2, linestyles=[(0, (4, 3))]):
-                        handles_lines.setdefault("analytic", Line2D(
-                            [], [], color=ANALYTIC_COLOR, lw=1.2, ls=(0, (4, 3)),
-                            label="closed form (static, with lag)" if "thrust_lag" in result.parameters
-                            else "paper (analytic)"))
+                names += _analytic_fields(subsystem, b, lagged)
+            fields = {n: _grid2d(result.fields[n], idx, x, y) for n, _ in names if n in result.fields}
+            _draw_boundaries(ax, grids, fields, names, lines)
             if limit is not None:
-                _limit_strip(ax, limit, subsystem, idx, x, y, cmap, norm, present)
+                _limit_strip(ax, limit, subsystem, idx, x, y, REGION_CMAP, REGION_NORM, present)
             _finish_panel(ax, result, x, y, xscale, yscale, ptitle)
         _label_edges(axes, rows, cols, x, y)
-        handles = [Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
-                   for i in range(5) if i < 4 or i in present]
-        handles += [handles_lines[k] for k in ("static", "dynamic", "split", "analytic") if k in handles_lines]
-        fig.legend(handles=handles, loc="outside lower center", ncol=3, frameon=False)
+        _region_legend(fig, present, lines)
         fig.suptitle(title or f"{subsystem.capitalize()} stability" + (f", {fixed}" if fixed else ""))
     return fig
 
@@ -337,65 +472,137 @@ def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "comb
     return fig
 
 
-def critical_length_plot(curves: CriticalLengthCurves, subsystem: str = "combined", *,
+def _positive(y):
+    """``y`` with 0 (no safe length) and inf (no loss up to the limit) masked: neither is a point on a log axis."""
+    y = np.asarray(y, dtype=float)
+    return np.where((y > 0) & np.isfinite(y), y, np.nan)
+
+
+def _no_stable_length(ax, x, zero, color):
+    """Mark the x where a curve has no stable tether length (ℓ̂c = 0) along the bottom edge."""
+    if zero.any():
+        ax.plot(x[zero], np.full(int(zero.sum()), 0.015), ls="none", marker="x", ms=4, color=color,
+                transform=ax.get_xaxis_transform(), clip_on=False)
+
+
+def _curve_tag(curves, k):
+    """The label of curve ``k``: its m̂, and b and τ̂ when they vary or differ from the paper's."""
+    m, b, tau = curves.mass_ratio[k], curves.ballistic_ratio[k], curves.thrust_lag[k]
+    tag = rf"$\hat{{m}}$ = {_fmt(m)}"
+    if len(set(curves.ballistic_ratio.tolist())) > 1 or b != 1:
+        tag += f", b = {_fmt(b)}"
+    if len(set(curves.thrust_lag.tolist())) > 1 or tau != 0:
+        tag += rf", $\hat{{\tau}}$ = {'∞' if np.isinf(tau) else _fmt(tau)}"
+    return tag
+
+
+def critical_length_plot(curves, subsystem: str = "combined", *, overlay_analytic: bool = True,
                          title: str | None = None) -> Figure:
-    """ℓ̂c against D/W on log axes (Fig. 3); lateral solid, longitudinal dashed when b ≠ 1."""
+    """ℓ̂c against D/W on log axes (Fig. 3), one colour per (m̂, b, τ̂) curve.
+
+    ``curves`` is :class:`slingstab.critical.DragCurves`.  Each line is a critical length (every
+    shorter tether stable): lateral solid, longitudinal dashed when b ≠ 1 ("combined" draws both);
+    dots where stability is lost dynamically, × along the bottom where no tether length is
+    stable.  With ``overlay_analytic`` the closed-form static boundary is drawn thin and dotted
+    where it is not the critical length.
+    """
     with style():
-        fig = Figure(figsize=(6.0, 4.6))
+        fig = _make_figure((6.0, 4.6))
         ax = fig.subplots()
         colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
-        for k, (m, b) in enumerate(zip(curves.mass_ratio, curves.ballistic_ratio)):
+        t = curves.drag_weight
+        shown = {"dynamic": False, "zero": False, "static": False}
+        for k, b in enumerate(curves.ballistic_ratio):
             c = colors[k % len(colors)]
-            tag = rf"$\hat{{m}}$ = {_fmt(m)}" + (f", b = {_fmt(b)}" if len(set(curves.ballistic_ratio)) > 1 or b != 1
-                                                  else "")
-            if b == 1 or subsystem == "lateral":
-                what = "lateral = longitudinal (b = 1)" if b == 1 and subsystem != "lateral" else "lateral"
-                ax.plot(curves.drag_weight, curves.lateral[k], color=c, label=f"{tag}: {what}, Eq. (13)")
+            tag = _curve_tag(curves, k)
+            if subsystem != "combined":
+                subs = [(subsystem, subsystem, "-" if subsystem == "lateral" or b == 1 else (0, (5, 3)))]
+            elif b == 1:  # one static boundary (Eq. 13); the dynamic limits (Eqs. 12, 16) differ
+                same = np.allclose(curves.lateral[k], curves.longitudinal[k], rtol=1e-9, atol=0)
+                subs = [("governing", "lateral = longitudinal (b = 1)" if same else "governing (b = 1)", "-")]
             else:
-                if subsystem in ("lateral", "combined"):
-                    ax.plot(curves.drag_weight, curves.lateral[k], color=c, label=f"{tag}: lateral, Eq. (13)/(17)")
-                if subsystem in ("longitudinal", "combined"):
-                    ax.plot(curves.drag_weight, curves.longitudinal[k], color=c, ls=(0, (5, 3)),
-                            label=f"{tag}: longitudinal")
+                subs = [(s, s, ls) for s, ls in (("lateral", "-"), ("longitudinal", (0, (5, 3))))
+                        if subsystem in (s, "combined")]
+            for name, what, ls in subs:
+                y = curves.critical_length[k] if name == "governing" else getattr(curves, name)[k]
+                kind = (curves.lateral_kind if name != "longitudinal" else curves.longitudinal_kind)[k]
+                if name == "governing":
+                    kind = np.where(curves.governed_by[k] == "lateral", curves.lateral_kind[k],
+                                    curves.longitudinal_kind[k])
+                ax.plot(t, _positive(y), color=c, ls=ls, label=f"{tag}: {what}")
+                dyn = np.array(["dynamic" in str(x) for x in kind])
+                if dyn.any():
+                    ax.plot(t[dyn], _positive(y)[dyn], ls="none", marker="o", ms=3, color=c)
+                    shown["dynamic"] = True
+                zero = np.asarray(y) == 0
+                _no_stable_length(ax, t, zero, c)
+                shown["zero"] |= bool(zero.any())
+                static = getattr(curves, ("lateral" if name == "governing" else name) + "_static")[k]
+                differs = ~np.isclose(static, y, rtol=1e-9, atol=0)
+                if overlay_analytic and differs.any():
+                    ax.plot(t, np.where(differs, _positive(static), np.nan), color=c, lw=0.8, ls=":")
+                    shown["static"] = True
         ax.set_xscale("log")
         ax.set_yscale("log")
-        ax.set_xlim(curves.drag_weight.min(), curves.drag_weight.max())
+        ax.set_xlim(t.min(), t.max())
         ax.set_xlabel(LABELS["drag_weight"])
         ax.set_ylabel(r"critical length $\hat{\ell}_c = \ell_c g/v^2$")
         ax.grid(True, which="both", lw=0.3, color="0.85")
-        ax.text(0.97, 0.95, "statically unstable above", transform=ax.transAxes, ha="right", va="top")
-        ax.text(0.03, 0.05, "stable below", transform=ax.transAxes, ha="left", va="bottom")
-        ax.legend(loc="lower left", bbox_to_anchor=(0.0, 0.1), frameon=False)
+        above = "statically unstable" if not shown["dynamic"] else "unstable"
+        ax.text(0.97, 0.95, f"each curve: {above} just above,\nevery shorter tether stable below",
+                transform=ax.transAxes, ha="right", va="top")
+        handles, _ = ax.get_legend_handles_labels()
+        handles += _critical_marks(shown)
+        ax.legend(handles=handles, loc="lower left", bbox_to_anchor=(0.0, 0.04), frameon=False)
         ms = sorted(set(curves.mass_ratio.tolist()))
         fig.suptitle(title or "Critical length vs drag-to-weight ratio" +
                      (rf", $\hat{{m}}$ = {_fmt(ms[0])}" if len(ms) == 1 else ""))
     return fig
 
 
+def _critical_marks(shown) -> list:
+    """Legend entries for the marks a critical-length chart drew (only those)."""
+    out = []
+    if shown.get("static"):
+        out.append(Line2D([], [], color="0.3", lw=0.8, ls=":", label="static boundary (closed form), not reached"))
+    if shown.get("dynamic"):
+        out.append(Line2D([], [], color="0.3", ls="none", marker="o", ms=3, label="lost dynamically"))
+    if shown.get("zero"):
+        out.append(Line2D([], [], color="0.3", ls="none", marker="x", ms=4, label="no stable tether length"))
+    return out
+
+
 def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
-    """Governing ℓ̂c against the thrust lag τ̂ (log-log), one curve per m̂, with the static law dashed.
+    """Governing ℓ̂c against the thrust lag τ̂ (log-log), one curve per m̂.
 
-    A point where stability is first lost dynamically is marked; the right
-    edge says what τ̂ → ∞ does (no critical length: thrust fixed in inertial axes).
+    ``curves`` is :class:`slingstab.critical.LagCurves`.  A point where stability is first lost
+    dynamically is marked; × along the bottom marks τ̂ with no stable tether length; the static
+    law (the closed-form static boundary) is drawn dashed only where it is not the critical
+    length; the right edge says what τ̂ → ∞ does (no critical length: thrust fixed in inertial axes).
     """
-    from .analytic import critical_length, critical_length_longitudinal, static_length_factor
-
     with style():
-        fig = Figure(figsize=(6.4, 4.8))
+        fig = _make_figure((6.4, 4.8))
         ax = fig.subplots()
         colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
         tau = curves.thrust_lag
+        shown = {"dynamic": False, "zero": False}
         for k, m in enumerate(curves.mass_ratio):
             c = colors[k % len(colors)]
-            y = np.where(np.isfinite(curves.critical_length[k]), curves.critical_length[k], np.nan)
+            crit = curves.critical_length[k]
+            y = _positive(crit)
             ax.plot(tau, y, color=c, lw=1.6, label=rf"$\hat{{m}}$ = {_fmt(m)}")
             dyn = np.array([("dynamic" in str(x)) for x in curves.kind[k]])
             if dyn.any():
                 ax.plot(tau[dyn], y[dyn], ls="none", marker="o", ms=3, color=c)
-            lc0 = min(float(critical_length(m, curves.drag_weight)),
-                      float(critical_length_longitudinal(m, curves.drag_weight, curves.ballistic_ratio)))
-            ax.plot(tau, lc0 * static_length_factor(m, curves.drag_weight, curves.ballistic_ratio, tau), color=c,
-                    lw=0.9, ls=(0, (4, 3)))
+                shown["dynamic"] = True
+            zero = crit == 0
+            _no_stable_length(ax, tau, zero, c)
+            shown["zero"] |= bool(zero.any())
+            differs = ~zero & ~np.isclose(curves.static_boundary[k], crit, rtol=1e-9, atol=0)
+            if differs.any():
+                ax.plot(tau, np.where(differs, _positive(curves.static_boundary[k]), np.nan), color=c, lw=0.9,
+                        ls=(0, (4, 3)))
+                shown["static"] = True
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlim(tau.min(), tau.max())
@@ -404,19 +611,22 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
         ax.grid(True, which="both", lw=0.3, color="0.85")
         ax.text(0.98, 0.04, r"$\hat{\tau} \to \infty$: no critical length" "\n(thrust fixed in inertial axes)",
                 transform=ax.transAxes, ha="right", va="bottom", fontsize="small")
-        ax.text(0.02, 0.96, "unstable above, stable below", transform=ax.transAxes, ha="left", va="top",
-                fontsize="small")
+        ax.text(0.02, 0.96, "each curve: unstable above, every shorter tether stable below", transform=ax.transAxes,
+                ha="left", va="top", fontsize="small")
         handles, _ = ax.get_legend_handles_labels()
-        handles += [Line2D([], [], color="0.3", lw=0.9, ls=(0, (4, 3)),
-                           label=r"static law $\hat{\ell}_c(0)(1+\hat{\tau}\tan\theta_e(b+\hat{m})/(1+\hat{m}))$"),
-                    Line2D([], [], color="0.3", ls="none", marker="o", ms=3, label="lost dynamically")]
-        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(0.0, 0.9), frameon=False, fontsize="small")
+        if shown.pop("static", False):
+            handles.append(Line2D([], [], color="0.3", lw=0.9, ls=(0, (4, 3)),
+                                  label=r"static law $\hat{\ell}_c(0)(1+\hat{\tau}\tan\theta_e(b+\hat{m})/(1+\hat{m}))$,"
+                                        "\nwhere it is not the critical length (not reached)"))
+        handles += _critical_marks(shown)
+        ax.legend(handles=handles, loc="lower right", bbox_to_anchor=(1.0, 0.14), frameon=False, fontsize="small")
         fig.suptitle(title or f"Critical length vs thrust lag, D/W = {_fmt(curves.drag_weight)}, "
                               f"b = {_fmt(curves.ballistic_ratio)}")
     return fig
 
 
-from .vehicle import FOOT as FT, KNOT as KT  # noqa: E402  (pint's factors, units.TABLE: one source)
+#: Metres per unit of the lengths a vehicle chart can show.
+LENGTH_UNITS = {"ft": FOOT, "m": 1.0}
 
 
 def _label_offset(x, y, x0, y0):
@@ -429,44 +639,111 @@ def _label_offset(x, y, x0, y0):
     return ((8, -8), "top") if ahead > y0 else ((8, 6), "bottom")
 
 
+def _readable_log_axis(axis):
+    """Labels at 1, 2 and 5 of every decade of a log axis, written out (20,000, not 2×10⁴)."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    axis.set_minor_locator(LogLocator(base=10, subs=(3.0, 4.0, 6.0, 7.0, 8.0, 9.0)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}" if v >= 1 else f"{v:.3g}"))
+    axis.set_minor_formatter(NullFormatter())
+
+
 def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", subsystem: str = "combined",
-                               overlay_analytic: bool = True, title: str | None = None) -> Figure:
-    """Dimensional ℓc [ft] against airspeed [kt], Eq. (18), with its asymptote and the vehicle's point."""
+                               overlay_analytic: bool = True, title: str | None = None,
+                               length_unit: str = "ft") -> Figure:
+    """Dimensional ℓc [ft or m] against airspeed [kt], Eq. (18), with its asymptote and the vehicle's point."""
+    unit = LENGTH_UNITS[length_unit]
     with style():
-        fig = Figure(figsize=(6.0, 4.6))
+        fig = _make_figure((6.0, 4.6))
         ax = fig.subplots()
-        v = curves.speed / KT
+        v = curves.speed / KNOT
         b1 = curves.ballistic_ratio == 1.0
         if subsystem in ("lateral", "combined") or b1:
-            ax.plot(v, curves.lateral / FT, color="C0",
+            ax.plot(v, curves.lateral / unit, color="C0",
                     label="Eq. (18): lateral" + (" = longitudinal (b = 1)" if b1 and subsystem != "lateral" else ""))
         if not b1 and subsystem in ("longitudinal", "combined"):
-            ax.plot(v, curves.longitudinal / FT, color="C1", ls=(0, (5, 3)),
+            ax.plot(v, curves.longitudinal / unit, color="C1", ls=(0, (5, 3)),
                     label=f"longitudinal, b = {_fmt(curves.ballistic_ratio)}")
         if overlay_analytic:
-            ax.axhline(curves.asymptote / FT, color="0.35", ls=(0, (4, 3)), lw=1.0,
-                       label=f"asymptote (M+m)/$K_L$ = {curves.asymptote / FT:.0f} ft")
-        ref_v = curves.reference_speed / KT
-        governs = "longitudinal" if curves.reference_longitudinal < curves.reference_lateral * (1 - 1e-12) \
+            ax.axhline(curves.asymptote / unit, color="0.35", ls=(0, (4, 3)), lw=1.0,
+                       label=f"asymptote (M+m)/$K_L$ = {curves.asymptote / unit:,.0f} {length_unit}")
+        ref_v = curves.reference_speed / KNOT
+        governs = "longitudinal" if longitudinal_governs(curves.reference_lateral, curves.reference_longitudinal) \
             else "lateral"
         points = [(curves.reference_lateral, curves.lateral, "C0", "lateral")]
         if not b1 and subsystem in ("longitudinal", "combined"):
             points.append((curves.reference_longitudinal, curves.longitudinal, "C1", "longitudinal"))
         if subsystem == "longitudinal" and not b1:
             points = points[1:]
+        zeros = 0
         for value, curve, color, which in points:
-            ax.plot([ref_v], [value / FT], "o", color=color, ms=6, mec="k", mew=0.6)
+            _no_stable_length(ax, v, curve == 0, color)
+            if value == 0:  # no stable tether at this speed: say so, no point on a log axis
+                ax.text(0.03, 0.06 + 0.06 * zeros, f"{label}, {ref_v:.0f} kt: no stable tether length ({which})",
+                        transform=ax.transAxes, fontsize="small", color=color)
+                zeros += 1
+                continue
+            ax.plot([ref_v], [value / unit], "o", color=color, ms=6, mec="k", mew=0.6)
             tag = "" if b1 else (f" ({which}, governs)" if which == governs and len(points) > 1 else f" ({which})")
-            offset, va = _label_offset(v, curve / FT, ref_v, value / FT)
-            ax.annotate(f"{label}, {ref_v:.0f} kt: {value / FT:.0f} ft{tag}", (ref_v, value / FT), xytext=offset,
-                        textcoords="offset points", fontsize=8, va=va)
+            offset, va = _label_offset(v, curve / unit, ref_v, value / unit)
+            ax.annotate(f"{label}, {ref_v:.0f} kt: {value / unit:,.0f} {length_unit}{tag}", (ref_v, value / unit),
+                        xytext=offset, textcoords="offset points", fontsize="small", va=va)
         ax.set_yscale("log")
+        _readable_log_axis(ax.yaxis)
         ax.set_xlim(v.min(), v.max())
         ax.set_xlabel("airspeed v [kt]")
-        ax.set_ylabel(r"critical tether length $\ell_c$ [ft]")
+        ax.set_ylabel(rf"critical tether length $\ell_c$ [{length_unit}]")
         ax.grid(True, which="both", lw=0.3, color="0.85")
-        ax.legend(loc="upper right", frameon=False)
-        fig.suptitle(title or f"Critical length vs airspeed, {label}")
+        handles, _ = ax.get_legend_handles_labels()
+        handles += _critical_marks({"zero": any(np.any(c == 0) for _, c, _, _ in points)})
+        ax.legend(handles=handles, loc="upper right", frameon=False)
+        fig.suptitle(title or f"Critical length vs airspeed, {label}, b = {_fmt(curves.ballistic_ratio)}")
+    return fig
+
+
+def stability_region_speed_plot(grid, *, fine=None, label: str = "vehicle", subsystem: str = "combined",
+                                overlay_analytic: bool = True, title: str | None = None, length_unit: str = "ft",
+                                log_tether: bool = False) -> Figure:
+    """Stable / static / dynamic regions of one vehicle over airspeed [kt] × tether length [ft or m].
+
+    ``grid``: a :class:`slingstab.dimensional.VehicleGrid`; ``fine``: (speeds [m/s], tethers [m],
+    codes [tether, speed]) refined near the boundaries (:func:`slingstab.refine.refine_codes`).
+    The critical length, Eq. (18) (the zero of ``eq13``; ``lon_static`` for b ≠ 1), and the
+    computed boundaries are drawn where they separate differing verdicts.
+    """
+    unit = LENGTH_UNITS[length_unit]
+    with style():
+        fig, axes = _new_figure(1, 1, panel=(6.0, 4.4))
+        ax = axes[0]
+        X, Y = np.meshgrid(grid.speed / KNOT, grid.tether / unit)
+        grids = [(X, Y, region_codes(grid.verdict(subsystem)).T)]
+        if fine is not None:
+            fv, fl, fcodes = fine
+            grids.append((*np.meshgrid(fv / KNOT, fl / unit), region_codes(fcodes)))
+        _fill(ax, *grids[-1], REGION_CMAP, REGION_NORM)
+        b = grid.ballistic_ratio
+        names = list(BOUNDARIES[subsystem])
+        if overlay_analytic:
+            names += [("eq18", "eq18") if n == "eq13" else (n, k) for n, k in _analytic_fields(subsystem, b)]
+        fields = {("eq18" if n == "eq13" else n): f.T for n, f in grid.fields.items()}
+        lines = {}
+        _draw_boundaries(ax, grids, fields, names, lines)
+        ax.set_xlim(X.min(), X.max())
+        ax.set_ylim(Y.min(), Y.max())
+        if log_tether:
+            ax.set_yscale("log")
+            _readable_log_axis(ax.yaxis)
+        ax.set_xlabel("airspeed v [kt]")
+        ax.set_ylabel(rf"tether length $\ell$ [{length_unit}]")
+        _region_legend(fig, set(np.unique(grids[-1][2]).tolist()), lines)
+        ref = grid.reference_speed / KNOT
+        dw = float(np.interp(grid.reference_speed, grid.speed, grid.drag_weight)) if X.min() <= ref <= X.max() \
+            else None
+        where = f"D/W = {_fmt(dw)} at {ref:.0f} kt" if dw is not None else \
+            f"D/W = {_fmt(grid.drag_weight[0])} … {_fmt(grid.drag_weight[-1])}"
+        fig.suptitle(title or f"{label}: {subsystem} stability, $\\hat{{m}}$ = {_fmt(grid.mass_ratio)}, "
+                              f"b = {_fmt(b)}, {where}")
     return fig
 
 

@@ -8,7 +8,7 @@ back to one (:func:`to_query`) and exported as the YAML config that
 numbers behind the page come from the library: :func:`region_map` (verdicts
 by :func:`slingstab.sweep.sweep_response`, boundary lines as zero contours of
 its continuous fields), :func:`point_report` (:func:`slingstab.stability.modes`)
-and :func:`critical_curve` (:func:`slingstab.critical.critical_lengths`).
+and :func:`critical_curve` (:func:`slingstab.critical.critical_length`).
 No Bokeh here: the page is :mod:`slingstab.explore_app`.
 """
 from __future__ import annotations
@@ -410,8 +410,8 @@ def point_report(params) -> tuple[str, str]:
 def critical_curve(view: View, num: int | None = None):
     """ℓ̂c along the view's other axis when one axis is ℓ̂ (else None): (other values, ℓ̂c) [-].
 
-    ℓ̂c of :func:`slingstab.critical.critical_lengths` (the subsystem's, or the governing one for
-    "combined"); NaN where it is not finite or the point has no critical length (D/W = 0).  In
+    ℓ̂c of :func:`slingstab.critical.critical_length` (the subsystem's, or the governing one for
+    "combined"; 0: no stable tether length); NaN where it is not finite or undefined (D/W = 0).  In
     dimensional mode: (airspeed [kt], ℓc of Eq. (18) [ft or m]).  ``num``: points (default
     :data:`CURVE_POINTS`; dimensional: the map's airspeeds).
     """
@@ -429,7 +429,7 @@ def critical_curve(view: View, num: int | None = None):
         p = {**view.fixed, other.name: float(v)}
         if p["drag_weight"] == 0:
             continue
-        res = critical.critical_lengths(p["mass_ratio"], p["drag_weight"], p["ballistic_ratio"], p["thrust_lag"])
+        res = critical.critical_length(p["mass_ratio"], p["drag_weight"], p["ballistic_ratio"], p["thrust_lag"])
         sub = res.governing if view.subsystem == "combined" else next(
             s for s in res.subsystems if s.subsystem == view.subsystem)
         out[i] = sub.critical_length if math.isfinite(sub.critical_length) else np.nan

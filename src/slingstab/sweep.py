@@ -391,48 +391,8 @@ def _tensor_grid(axes, shape, progress, classify):
 
 
 # --------------------------------------------------------------------------
-# Critical-length curves
+# Critical-length curves against airspeed (ℓ̂c against D/W and τ̂: slingstab.critical)
 # --------------------------------------------------------------------------
-@dataclass
-class CriticalLengthCurves:
-    """ℓ̂c against D/W, one curve per (m̂, b) pair.
-
-    Attributes
-    ----------
-    drag_weight : ndarray, shape (n,)
-    mass_ratio, ballistic_ratio : ndarray, shape (k,)
-        Parameters of each curve.
-    lateral : ndarray, shape (k, n)
-        Eq. (13)/(17): the lateral static boundary (and longitudinal for b = 1).
-    longitudinal : ndarray, shape (k, n)
-        The longitudinal static boundary for any b.
-    """
-
-    drag_weight: np.ndarray
-    mass_ratio: np.ndarray
-    ballistic_ratio: np.ndarray
-    lateral: np.ndarray
-    longitudinal: np.ndarray
-
-
-def critical_length_curves(drag_weight, mass_ratio=0.5, ballistic_ratio=1.0) -> CriticalLengthCurves:
-    """ℓ̂c(D/W) for every combination of the given m̂ and b values (Fig. 3).
-
-    Parameters
-    ----------
-    drag_weight : 1-D array_like
-        D/W > 0 [-].
-    mass_ratio, ballistic_ratio : float or 1-D array_like
-        One curve per (m̂, b) pair of the Cartesian product.
-    """
-    t = _axis(drag_weight, "drag_weight")
-    mm, bb = np.meshgrid(_axis(mass_ratio, "mass_ratio"), _axis(ballistic_ratio, "ballistic_ratio"), indexing="ij")
-    mm, bb = mm.ravel(), bb.ravel()
-    lat = analytic.critical_length(mm[:, None], t[None, :])
-    lon = analytic.critical_length_longitudinal(mm[:, None], t[None, :], bb[:, None])
-    return CriticalLengthCurves(t, mm, bb, np.asarray(lat, dtype=float), np.asarray(lon, dtype=float))
-
-
 @dataclass
 class SpeedCurves:
     """Dimensional critical lengths against airspeed for one vehicle (SI).
@@ -443,10 +403,11 @@ class SpeedCurves:
         v [m/s].
     drag_weight : ndarray
         Load D/W at each speed [-].
-    lateral : ndarray
-        Eq. (18) ℓc [m] (lateral; longitudinal too when b = 1).
-    longitudinal : ndarray
-        Longitudinal static boundary [m] (b from the helicopter drag area, else b = 1).
+    lateral, longitudinal : ndarray
+        Each subsystem's critical length [m] (:func:`slingstab.critical.critical_length`: every shorter
+        tether stable; 0 where none is); the lateral one is Eq. (18) wherever m̂ < 1, the longitudinal
+        one the b ≠ 1 static boundary where nothing is lost before it (b from the helicopter drag
+        area, else b = 1).
     asymptote : float
         (M+m)/K_L [m], the high-speed limit of Eq. (18).
     ballistic_ratio : float
@@ -467,11 +428,14 @@ class SpeedCurves:
 
 
 def critical_length_vs_speed(veh, speeds) -> SpeedCurves:
-    """ℓc(v) of Eq. (18) for a :class:`~slingstab.vehicle.Vehicle`, K_L held fixed.
+    """ℓc(v) for a :class:`~slingstab.vehicle.Vehicle`, K_L held fixed (Eq. 18 for the lateral static boundary).
 
-    With a helicopter drag area, b = (K_H/M)/(K_L/m) is fixed too and the
-    longitudinal curve is ℓ̂c,lon(m̂, D/W(v), b) v²/g.
+    With a helicopter drag area, b = (K_H/M)/(K_L/m) is fixed too.  Each
+    subsystem's value is its critical length, ℓ̂c(m̂, D/W(v), b) v²/g
+    (:func:`slingstab.critical.critical_length`).
     """
+    from . import critical
+
     v = _axis(speeds, "speed")
     M, m, g, kl = veh.helicopter_mass, veh.load_mass, veh.gravity, veh.load_drag_constant
     kh = veh.helicopter_drag_constant
@@ -479,9 +443,11 @@ def critical_length_vs_speed(veh, speeds) -> SpeedCurves:
 
     def curves(speed):
         dw = kl * speed**2 / (m * g)
-        lat = analytic.critical_length_dimensional(M, m, kl, speed, g)
-        lon = analytic.critical_length_longitudinal(m / M, dw, b) * speed**2 / g
-        return dw, np.asarray(lat, dtype=float), np.asarray(lon, dtype=float)
+        res = [critical.critical_length(m / M, float(d), b) for d in dw]
+        unit = speed**2 / g
+        lat = np.array([r.lateral.critical_length for r in res]) * unit
+        lon = np.array([r.longitudinal.critical_length for r in res]) * unit
+        return dw, lat, lon
 
     dw, lat, lon = curves(v)
     _, rlat, rlon = curves(np.array([veh.speed]))
@@ -534,10 +500,14 @@ def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_
     return total
 
 
-def write_rows_csv(fh, columns: dict) -> int:
-    """Columns of equal length (numbers or strings) as CSV; returns the row count."""
+def write_rows_csv(fh, columns: dict, parameters=("thrust_lag",)) -> int:
+    """Columns of equal length (numbers or strings) as CSV; returns the row count.
+
+    The ``parameters`` columns keep ``inf`` (τ̂ = ∞ is a value); elsewhere a non-finite number is an empty cell.
+    """
     names = list(columns)
-    cols = [c if np.asarray(c).dtype.kind in "OUS" else _fmt(c) for c in columns.values()]
+    cols = [c if np.asarray(c).dtype.kind in "OUS" else _fmt(c, parameter=name in parameters)
+            for name, c in columns.items()]
     fh.write(",".join(names) + "\n")
     n = 0
     for row in zip(*cols):
