@@ -87,13 +87,9 @@ def text(res) -> str:
     """The measured-vs-predicted comparison ``slingstab simulate`` prints on stderr."""
     doc = document(res)
     unit = doc.time_unit
-    lines = [report.parameters_text(point(res))]
-    if res.dimensional:
-        lines.append(f"time unit: s (v/g = {res.time_scale:.4g} s), length unit v²/g = {res.length_scale:.4g} m")
+    lines = report.point_header(point(res), res.dimensional)
     if res.thrust_lag != 0:
-        tau = res.thrust_lag
-        lines.append(f"thrust lag τ̂ = {tau:.4g}" + (" (thrust fixed in inertial axes)" if math.isinf(tau) else "")
-                     + (f" = {tau * res.time_scale:.4g} s" if res.dimensional and math.isfinite(tau) else ""))
+        lines.append(report.thrust_lag_text(res.thrust_lag, res.time_scale if res.dimensional else None))
     lines.append(f"perturbation: {', '.join(f'{k}={v:g}' for k, v in doc.perturbation.items())}; "
                  f"{doc.method}, rtol={doc.rtol:g}, atol={doc.atol:g}; ran {doc.duration:.4g} {unit}")
     for sub, f in doc.subsystems.items():
