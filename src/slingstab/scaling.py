@@ -60,6 +60,22 @@ def drag_constant(drag_area, air_density=SEA_LEVEL_DENSITY):
     return 0.5 * air_density * drag_area
 
 
+def _check_positive_si(**values) -> None:
+    """Each value a finite number > 0 in SI units, else TypeError/InputError in the CLI's words."""
+    for name, value in values.items():
+        if not (isinstance(value, (int, float)) and not isinstance(value, bool)):
+            raise TypeError(f"{name} must be a number in SI units (got {type(value).__name__})")
+        if not (math.isfinite(value) and value > 0):
+            raise InputError(f"{name} must be a finite number > 0 (got {value:g})")
+
+
+def _drag_constant_of(name, area, constant, air_density):
+    """K [kg/m] from a drag area [m^2] or as given (None when neither is); both is refused."""
+    if area is not None and constant is not None:
+        raise InputError(f"give the {name} drag as an area or as a constant, not both")
+    return drag_constant(area, air_density) if area is not None else constant
+
+
 def nondimensionalize(
     helicopter_mass,
     load_mass,
@@ -123,20 +139,10 @@ def nondimensionalize(
     >>> round(p.drag_weight, 3), round(p.ballistic_ratio, 4)
     (1.445, 0.0587)
     """
-    for name, value in (("helicopter_mass", helicopter_mass), ("load_mass", load_mass), ("speed", speed),
-                        ("gravity", gravity)):
-        if not (isinstance(value, (int, float)) and not isinstance(value, bool)):
-            raise TypeError(f"{name} must be a number in SI units (got {type(value).__name__})")
-        if not (math.isfinite(value) and value > 0):
-            raise InputError(f"{name} must be a finite number > 0 (got {value:g})")
-    for area, constant, name in ((load_drag_area, load_drag_constant, "load"),
-                                 (helicopter_drag_area, helicopter_drag_constant, "helicopter")):
-        if area is not None and constant is not None:
-            raise InputError(f"give the {name} drag as an area or as a constant, not both")
-    if load_drag_area is not None:
-        load_drag_constant = drag_constant(load_drag_area, air_density)
-    if helicopter_drag_area is not None:
-        helicopter_drag_constant = drag_constant(helicopter_drag_area, air_density)
+    _check_positive_si(helicopter_mass=helicopter_mass, load_mass=load_mass, speed=speed, gravity=gravity)
+    load_drag_constant = _drag_constant_of("load", load_drag_area, load_drag_constant, air_density)
+    helicopter_drag_constant = _drag_constant_of("helicopter", helicopter_drag_area, helicopter_drag_constant,
+                                                 air_density)
     if drag_weight is None:
         if load_drag_constant is None:
             raise InputError("give the load drag (drag area) or its drag-to-weight ratio")
