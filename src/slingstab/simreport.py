@@ -63,10 +63,10 @@ def document(res, files=()) -> schemas.SimulateDocument:
 
 def _subsystem_lines(sub, f, unit) -> list:
     """The comparison of one subsystem (``unit`` the plain time unit, "v/g" or "s")."""
-    per = simverdict.per(unit)
+    rate, freq = report.per(unit), report.per(unit, "rad")
     pr = f.predicted
-    lines = [f"{sub}:", f"  predicted  ({f.predicted_mode}): rate {pr.real:+.6g} 1/{per}, "
-                        f"frequency {pr.imag:.6g} rad/{per}"]
+    lines = [f"{sub}:", f"  predicted  ({f.predicted_mode}): rate {pr.real:+.6g} {rate}, "
+                        f"frequency {pr.imag:.6g} {freq}"]
     if f.fit_discarded:
         return lines + [f"  measured   : none ({f.fit_discarded})"]
     if f.measured is None:
@@ -75,8 +75,8 @@ def _subsystem_lines(sub, f, unit) -> list:
     roots = ", ".join(f"{simverdict.fmt_rate(complex(r.real, r.imag), unit)} ({100 * r.share:.3g} %, "
                       f"{r.matched_mode or 'no linear mode'})" for r in f.identified)
     return lines + [
-        f"  measured   (nonlinear sim., t ≤ {f.window:.4g} {unit}): rate {me.real:+.6g} 1/{per}, "
-        f"frequency {me.imag:.6g} rad/{per}",
+        f"  measured   (nonlinear sim., t ≤ {f.window:.4g} {unit}): rate {me.real:+.6g} {rate}, "
+        f"frequency {me.imag:.6g} {freq}",
         f"  relative error |Δλ|/|λ| = {f.relative_error:.2g} (rate {f.rate_error:+.2g}, "
         f"frequency {f.frequency_error:+.2g}); fit residual {f.fit_residual:.2g}",
         f"  identified (share of the signal, linear mode): {roots}",

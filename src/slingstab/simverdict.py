@@ -18,6 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .report import per
+
 #: Deviation [rad, or fraction of speed] beyond which the response has left the
 #: linear range for good.
 DEPARTURE_LIMIT = 0.1
@@ -142,17 +144,12 @@ def _left_linear_range(res) -> bool:
     return any(np.max(np.abs(dev[:n])) > DEPARTURE_LIMIT for dev in deviations(res).values() if n)
 
 
-def per(unit) -> str:
-    """A time unit as a divisor: ``(v/g)`` (never 1/v/g) or ``s``."""
-    return f"({unit})" if "/" in unit else unit
-
-
 def fmt_rate(z, unit) -> str:
     """An eigenvalue as ``+0.233 1/(v/g)`` or ``-0.5 ± 0.557i 1/(v/g)``; "—" for None."""
     if z is None:
         return "—"
     pair = f" ± {abs(z.imag):.4g}i" if z.imag else ""
-    return f"{z.real:+.4g}{pair} 1/{per(unit)}"
+    return f"{z.real:+.4g}{pair} {per(unit)}"
 
 
 def judge(res) -> Verdict:
@@ -245,7 +242,7 @@ class Drift:
         """One line for the report (``unit`` the time unit, "v/g" or "s")."""
         return (f"flight-path drift (the neutral rigid motion, not a mode): γ − γe = "
                 f"{math.degrees(self.after_window):+.3g}° after the window, {math.degrees(self.end):+.3g}° at "
-                f"t = {self.time:.4g} {unit} (dγ/dt = {self.rate:+.3g} rad/{per(unit)})")
+                f"t = {self.time:.4g} {unit} (dγ/dt = {self.rate:+.3g} {per(unit, 'rad')})")
 
 
 def flight_path_drift(res) -> Drift | None:
