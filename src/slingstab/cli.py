@@ -110,13 +110,26 @@ Q = "QUANTITY"
 
 
 def _number(text: str) -> float:
-    """A number option: as ``float()``, but without ``1_0`` or non-ASCII digits (as sweep and configs)."""
+    """A number option, by the one number grammar (:data:`slingstab.units.NUMBER`)."""
+    from . import units
+
+    if isinstance(text, float):  # a default, converted by click like a typed value
+        return text
     try:
-        if isinstance(text, str) and ("_" in text or not text.isascii()):
-            raise ValueError
-        return float(text)
-    except ValueError:
-        raise typer.BadParameter(f"{text!r} is not a valid float (digits 0-9, e.g. 0.5 or 1e-3).") from None
+        return units.parse_number(text)
+    except ValueError as exc:
+        raise typer.BadParameter(str(exc)) from None
+
+
+def _length_limit(text) -> float:
+    """``--length-limit``: a number of the grammar, and an ℓ̂ inside ℓ̂'s domain."""
+    from . import domain
+
+    value = _number(text)
+    why = domain.problem("length", value)
+    if why is not None:
+        raise typer.BadParameter(why)
+    return value
 
 
 MassRatioOpt = Annotated[Optional[float], typer.Option("--mass-ratio", metavar="NUMBER", parser=_number,
@@ -159,9 +172,11 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON document (
 FailOpt = Annotated[bool, typer.Option("--fail-if-unstable", help="Exit with code 1 when the verdict is unstable.")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No status on stderr (errors and warnings remain).")]
 OutDirOpt = Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="Directory for the files written.")]
+FORMAT_HELP = "Figure formats, comma-separated: png, svg, pdf (default: {})."
 FormatOpt = Annotated[Optional[str], typer.Option(
-    "--format", metavar="FMT[,FMT]",
-    help="Figure formats, comma-separated: png, svg, pdf (default: a chart config's formats, else png).")]
+    "--format", metavar="FMT[,FMT]", help=FORMAT_HELP.format("a chart config's formats, else png"))]
+SimulateFormatOpt = Annotated[Optional[str], typer.Option(
+    "--format", metavar="FMT[,FMT]", help=FORMAT_HELP.format("png"))]
 # below 10 dpi an 8-point label is under one pixel per em, which FreeType refuses to render
 DpiOpt = Annotated[Optional[int], typer.Option("--dpi", min=10, max=2400, metavar="DPI",
                                                help="Raster resolution of PNG figures (default 200).")]
@@ -179,11 +194,12 @@ def thrust_lag_value(text, p, veh) -> float:
     t = str(text).strip()
     if t.lower() in ("inf", "+inf"):
         return math.inf
-    from . import sweep as sw
     from . import units
 
     try:
-        value = sw.parse_number(t)
+        value = units.parse_number(t)
+    except units.OutOfRange as exc:
+        raise InputError(f"--thrust-lag: {exc}") from None
     except ValueError:
         value = None
     if value is not None:
@@ -193,7 +209,11 @@ def thrust_lag_value(text, p, veh) -> float:
         raise InputError(f"--thrust-lag: give a number >= 0 or inf (got {t!r}); a time with a unit needs "
                          "dimensional inputs")
     else:
-        value = units.parse(t, "time", "--thrust-lag") / p.unit_time
+        seconds = units.parse(t, "time", "--thrust-lag")
+        value = seconds / p.unit_time
+        if (value == 0) != (seconds == 0) or not math.isfinite(value):  # τ̂ under- or overflowed: not what was given
+            raise InputError(f"--thrust-lag {t}: τ̂ = τ g/v = {units.shown(seconds)} s / {p.unit_time:.4g} s "
+                             f"is not a representable number")
     from . import domain
 
     domain.check("thrust_lag", value, "--thrust-lag" if veh is None else f"--thrust-lag {t} (τ̂ = τ g/v)")
@@ -437,7 +457,8 @@ EQ_LON = "b ≠ 1 longitudinal static boundary (1+m̂)(b+m̂)/(m̂ sinθe tanθe
 
 @point_command("critical-length", short_help="Longest statically stable tether, Eqs. (13)-(18), any b.")
 def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annotated[float, typer.Option(
-        "--length-limit", metavar="NUMBER", help="With --thrust-lag: the longest ℓ̂ searched (default 1e4).")] = 1e4,
+        "--length-limit", metavar="NUMBER", parser=_length_limit,
+        help="With --thrust-lag: the longest ℓ̂ searched.")] = 1e4,
         as_json: JsonOpt = False, fail_if_unstable: Annotated[bool, typer.Option(
         "--fail-if-unstable", help="With --tether or --length: exit with code 1 when that tether is unstable "
                                    "(static or dynamic verdict at that length).")] = False):
@@ -856,18 +877,18 @@ def simulate(
         help="Repeatable or comma-separated: u (Δv/v), gamma, phi, delta (θ−θe), epsilon (λ−π) [rad], "
              "q, r [rad per v/g, or rad/s with dimensional inputs]. Default delta=0.001.")] = None,
     duration: Annotated[Optional[float], typer.Option(
-        "--duration", metavar="TIME",
+        "--duration", metavar="TIME", parser=_number,
         help="Length of the run [v/g, or s with dimensional inputs]; default from the modes.")] = None,
     method: Annotated[Method, typer.Option("--method", help=(
         "Integration method: DOP853 by slingstab.ode (SciPy's steps, without importing scipy.integrate), "
         "the others by scipy.integrate.solve_ivp."))] = Method.DOP853,
-    rtol: Annotated[float, typer.Option("--rtol", metavar="NUMBER", help="Relative tolerance of the integrator.")
+    rtol: Annotated[float, typer.Option("--rtol", metavar="NUMBER", parser=_number, help="Relative tolerance of the integrator.")
                     ] = 1e-10,
-    atol: Annotated[float, typer.Option("--atol", metavar="NUMBER", help="Absolute tolerance of the integrator.")
+    atol: Annotated[float, typer.Option("--atol", metavar="NUMBER", parser=_number, help="Absolute tolerance of the integrator.")
                     ] = 1e-12,
     out_dir: OutDirOpt = "outputs",
     name: Annotated[str, typer.Option("--name", metavar="STEM", help="File stem of the outputs.")] = "simulate",
-    formats: FormatOpt = None,
+    formats: SimulateFormatOpt = None,
     dpi: DpiOpt = None,
     as_json: JsonOpt = False,
     fail_if_unstable: Annotated[bool, typer.Option(

@@ -33,6 +33,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
+from . import units
 from .errors import InputError
 from .stems import MAX_NAME_LENGTH, NAME_RE  # noqa: F401  (public names re-exported)
 
@@ -76,9 +77,7 @@ LineLoader.yaml_implicit_resolvers = {
 LineLoader.add_implicit_resolver(_INT_TAG, re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$"),
                                  list("-+0123456789"))
 LineLoader.add_implicit_resolver(
-    _FLOAT_TAG,
-    re.compile(r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)"
-               r"|\.(?:nan|NaN|NAN))$"),
+    _FLOAT_TAG, re.compile(rf"^(?:{units.NUMBER}|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"),
     list("-+0123456789."))
 #: Longest integer literal read (Python refuses to convert more than 4300 digits anyway).
 MAX_INT_DIGITS = 30
@@ -93,6 +92,17 @@ def _construct_int(loader, node):
     if digits[:2] in ("0o", "0x"):
         return int(text, 0)
     return int(text, 10)
+
+
+def _construct_float(loader, node):
+    """A YAML 1.2 float; a literal a double cannot hold (``1e999``, ``1e-999``) is refused, not read as inf or 0."""
+    text = loader.construct_scalar(node)
+    if re.fullmatch(units.NUMBER, text):
+        try:
+            return units.number_value(text)
+        except units.OutOfRange as exc:
+            raise yaml.constructor.ConstructorError(None, None, str(exc), node.start_mark) from None
+    return yaml.SafeLoader.construct_yaml_float(loader, node)
 
 
 def _construct_mapping(loader, node):
@@ -127,6 +137,7 @@ def _construct_sequence(loader, node):
 LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
 LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_SEQUENCE_TAG, _construct_sequence)
 LineLoader.add_constructor(_INT_TAG, _construct_int)
+LineLoader.add_constructor(_FLOAT_TAG, _construct_float)
 
 
 def plain(obj):

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import nonlinear, simverdict, stability
+from . import nonlinear, simverdict, stability, units
 from .errors import InputError
 from .history import history_csv, history_table  # noqa: F401  (public names re-exported)
 from .rates import (  # noqa: F401  (public names re-exported)
@@ -74,11 +74,9 @@ def parse_perturbations(items) -> dict[str, float]:
             if name not in PERTURBATIONS:
                 raise InputError(f"unknown perturbation {name!r}; use one of {', '.join(PERTURBATIONS)}")
             try:
-                x = float(value)
-            except ValueError:
-                raise InputError(f"--perturb {name}: {value.strip()!r} is not a number") from None
-            if not math.isfinite(x):
-                raise InputError(f"--perturb {name}: value must be finite (got {value.strip()})")
+                x = units.parse_number(value)
+            except ValueError as exc:
+                raise InputError(f"--perturb {name}: {exc}") from None
             if name in out:
                 raise InputError(f"--perturb {name} given twice")
             out[name] = x

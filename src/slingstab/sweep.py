@@ -19,6 +19,7 @@ import numpy as np
 
 from . import analytic, model, stability
 from .errors import InputError
+from .units import OutOfRange, parse_number  # noqa: F401  (the one number grammar)
 
 PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag")
 #: Value of each parameter when a sweep does not give it (τ̂ = 0: the paper's thrust law).
@@ -544,17 +545,7 @@ def write_rows_csv(fh, columns: dict) -> int:
     return n
 
 
-#: A number as the command line accepts it: ASCII digits only (``float()`` would also take ``٣``,
-#: ``1_000`` and ``infinity``).
-_NUMBER = re.compile(r"\s*[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\s*\Z")
 _INTEGER = re.compile(r"\s*[0-9]{1,12}\s*\Z")
-
-
-def parse_number(text: str) -> float:
-    """A decimal or scientific number in ASCII digits; ValueError otherwise (NaN, inf, ``٣``)."""
-    if not _NUMBER.match(text):
-        raise ValueError(text)
-    return float(text)
 
 
 def parse_range_spec(text: str, name: str):
@@ -576,6 +567,8 @@ def parse_range_spec(text: str, name: str):
             if not _INTEGER.match(parts[2]):
                 raise ValueError
             num, spacing = int(parts[2]), (parts[3] if len(parts) == 4 else "linear")
+    except OutOfRange as exc:
+        raise ValueError(f"--{name}: {exc}") from None
     except ValueError:
         raise ValueError(f"--{name}: cannot read {text!r}; give a number or start:stop:num[:log] "
                          f"in digits 0-9, e.g. 0.05:3:60") from None

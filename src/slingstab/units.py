@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 from functools import lru_cache
 
 from .errors import InputError
@@ -79,7 +80,54 @@ TABLE = {
     "h": (3600.0, "time"),
 }
 
-_NUMBER = re.compile(r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+#: The one number grammar of every option, range and YAML value: decimal or scientific, ASCII digits
+#: (no ``1_0``, no ``٣``, no NaN or inf spelled out: ``inf`` is a word where a parameter allows it).
+NUMBER = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
+_NUMBER = re.compile(NUMBER)
+_WHOLE_NUMBER = re.compile(rf"\s*{NUMBER}\s*\Z")
+_NONZERO_DIGIT = re.compile(r"[1-9]")
+
+
+class OutOfRange(ValueError):
+    """A number of the grammar that a double cannot hold (it would be read as infinity or zero)."""
+
+
+def number_value(text: str) -> float:
+    """The float of ``text``, a match of :data:`NUMBER`, refusing what a double cannot hold.
+
+    Raises
+    ------
+    OutOfRange
+        The number overflows to infinity (``1e999``) or underflows to zero or to a subnormal
+        (``1e-999``, ``5e-324``), where it keeps fewer than 53 bits: not the number written.
+    """
+    value = float(text)
+    if math.isinf(value):
+        raise OutOfRange(f"{text.strip()} is too large for a double (overflows to infinity)")
+    mantissa = text.strip().lower().split("e")[0]
+    if abs(value) < sys.float_info.min and _NONZERO_DIGIT.search(mantissa):
+        raise OutOfRange(f"{text.strip()} is too small for a double (underflows to "
+                         f"{'zero' if value == 0 else 'a subnormal'})")
+    return value + 0.0  # -0 is 0
+
+
+def parse_number(text: str) -> float:
+    """A whole-text number by :data:`NUMBER` (spaces around allowed), as :func:`number_value`.
+
+    Raises
+    ------
+    ValueError
+        Not a number of the grammar (``1_0e-4``, ``٣e-4``, ``nan``), or out of a double's range.
+    """
+    if not isinstance(text, str) or not _WHOLE_NUMBER.match(text):
+        raise ValueError(f"{text!r} is not a number (digits 0-9, e.g. 0.5 or 1e-3)")
+    return number_value(text)
+
+
+def shown(x: float) -> str:
+    """``x`` as its shortest round-trip decimal, so a message prints the number as given (1000001, 1e-07)."""
+    text = repr(float(x))
+    return text[:-2] if text.endswith(".0") else text
 _TOKEN = re.compile(r"\s*(?:(?P<name>[A-Za-z][A-Za-z_]*)|(?P<pow>\*\*|\^)|(?P<op>[*/])|(?P<open>\()|(?P<close>\))"
                     r"|(?P<int>[+-]?[0-9]+))")
 
@@ -188,10 +236,7 @@ def split(text: str):
     m = _NUMBER.match(s)
     if m is None:
         raise ValueError("it does not start with a number (digits 0-9)")
-    value = float(m.group())
-    if not math.isfinite(value):
-        raise ValueError("the number is out of range")
-    return value, s[m.end():].strip()
+    return number_value(m.group()), s[m.end():].strip()
 
 
 def parse(text: str, kind: str, field: str) -> float:
