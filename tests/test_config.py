@@ -40,7 +40,7 @@ def replace_nth(text, old, new, n):
         (1, "drag_weight: 1.0", "drag_wieght: 1.0",
          "bad.yaml:16: charts[1].grid.drag_wieght: unknown key, did you mean 'drag_weight'?"),
         (0, "num: 11}", "num: eleven}", "bad.yaml:7: charts[0].grid.mass_ratio.num: input should be a valid integer"),
-        (1, "length: {start: 0.5", "length: {start: -1", "bad.yaml:15: charts[1].grid.length: must be > 0 (got -1)"),
+        (1, "length: {start: 0.5", "length: {start: -1", "bad.yaml:15: charts[1].grid.length.start: must be > 0 (got -1)"),
         (0, "version: 1", "version: 2", "bad.yaml:1: version: 2 is newer than this slingstab supports"),
         (1, "kind: stability-region", "kind: stabilty-region",
          "bad.yaml:11: charts[1].kind: unknown chart kind 'stabilty-region', did you mean 'stability-region'?"),

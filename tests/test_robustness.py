@@ -145,7 +145,8 @@ def test_arbitrary_bytes_never_trace_back(tmp_path, run_cli, blob):
     path = tmp_path / "gen.yaml"
     path.write_bytes(blob if isinstance(blob, bytes) else blob.encode("utf-8", "surrogatepass"))
     code, out, err = run_cli("validate", path)
-    assert code == 2 and err.count("\n") == 1 and "Traceback" not in err and "internal error" not in err, err
+    assert code == 2 and err.endswith("\n") and "Traceback" not in err and "internal error" not in err, err
+    assert all(line.startswith("slingstab: error: ") for line in err.splitlines()), err  # every error, a line each
 
 
 # --------------------------------------------------------------------------

@@ -377,7 +377,7 @@ def check_stem(name, option):
     """A plain file stem: no directory part, no leading dot, no control characters, fits NAME_MAX."""
     from .stems import NAME_RE, MAX_NAME_LENGTH
 
-    if not NAME_RE.match(name or "") or len(name) > MAX_NAME_LENGTH:
+    if not NAME_RE.fullmatch(name or "") or len(name) > MAX_NAME_LENGTH:
         raise InputError(f"{option} must be a plain file stem of at most {MAX_NAME_LENGTH} letters, digits, "
                          f"'_', '-', '.' (got {name[:40]!r})")
 
@@ -857,7 +857,7 @@ def _sweep_axes(flags, growth):
             specs[name] = sw.parse_range_spec(text, name.replace("_", "-"))
         except ValueError as exc:
             raise InputError(str(exc)) from None
-        for v in specs[name][:2]:  # both ends inside the domain: every point between them is too
+        for v in specs[name][:2]:  # the ends first: refused before any allocation
             domain.check(name, v, option)
     sw.check_size(math.prod(spec[2] for spec in specs.values()), 1 if growth else 0)  # Python ints
     values = []
@@ -866,6 +866,7 @@ def _sweep_axes(flags, growth):
             values.append(np.atleast_1d(sw.range_values(spec)))
         except ValueError as exc:
             raise InputError(f"--{name.replace('_', '-')}: {exc}") from None
+        domain.check_values(name, values[-1], f"--{name.replace('_', '-')}")  # a range from 0 can step into a gap
     return values
 
 

@@ -17,11 +17,13 @@ import math
 import os
 import re
 import stat
+import types
 from pathlib import Path
-from typing import Annotated, Any, Literal, Optional, Union
+from typing import Annotated, Any, ClassVar, Literal, Optional, Union, get_args, get_origin
 
 import yaml
 from pydantic import (
+    AfterValidator,
     BaseModel,
     ConfigDict,
     Discriminator,
@@ -31,11 +33,12 @@ from pydantic import (
     field_validator,
     model_validator,
 )
+from pydantic.json_schema import SkipJsonSchema
 from pydantic_core import PydanticCustomError
 
 from . import units
 from .errors import InputError
-from .stems import MAX_NAME_LENGTH, NAME_RE  # noqa: F401  (public names re-exported)
+from .stems import MAX_NAME_LENGTH, NAME_PATTERN, NAME_RE  # noqa: F401  (public names re-exported)
 
 SUPPORTED_VERSION = 1
 PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio")
@@ -94,15 +97,31 @@ def _construct_int(loader, node):
     return int(text, 10)
 
 
+class Unrepresentable(str):
+    """A YAML number a double cannot hold (``1e999``, ``1e-999``); :func:`validate` refuses it, located."""
+
+    why: str
+
+
 def _construct_float(loader, node):
-    """A YAML 1.2 float; a literal a double cannot hold (``1e999``, ``1e-999``) is refused, not read as inf or 0."""
+    """A YAML 1.2 float; a literal a double cannot hold is kept as :class:`Unrepresentable`, never inf or 0."""
     text = loader.construct_scalar(node)
     if re.fullmatch(units.NUMBER, text):
         try:
             return units.number_value(text)
         except units.OutOfRange as exc:
-            raise yaml.constructor.ConstructorError(None, None, str(exc), node.start_mark) from None
+            out = Unrepresentable(text)
+            out.why = str(exc)
+            return out
     return yaml.SafeLoader.construct_yaml_float(loader, node)
+
+
+def _unrepresentable(raw, path=()) -> list:
+    """The locations of every :class:`Unrepresentable` number in ``raw``."""
+    if isinstance(raw, Unrepresentable):
+        return [(path, raw.why)]
+    items = raw.items() if isinstance(raw, dict) else enumerate(raw) if isinstance(raw, list) else ()
+    return [found for k, v in items for found in _unrepresentable(v, path + (k,))]
 
 
 def _construct_mapping(loader, node):
@@ -153,26 +172,20 @@ def plain(obj):
 # Schema
 # --------------------------------------------------------------------------
 class Strict(BaseModel):
-    """Base: unknown keys are errors that suggest the closest valid key."""
+    """Base: unknown keys are errors (all of a model's errors are reported together, with hints)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True)  # true and "1e3" are not numbers
 
-    @model_validator(mode="before")
-    @classmethod
-    def _unknown_keys(cls, data):
-        if isinstance(data, dict):
-            valid = list(cls.model_fields)
-            for key in data:
-                if key not in valid:
-                    close = difflib.get_close_matches(str(key), valid, n=1, cutoff=0.5)
-                    hint = f", did you mean {close[0]!r}?" if close else f" (valid keys: {', '.join(valid)})"
-                    raise PydanticCustomError("unknown_key", "unknown key{hint}", {"key": key, "hint": hint})
-        return data
-
 
 class Range(Strict):
-    """A grid axis: ``num`` points from ``start`` to ``stop``, linear or log."""
+    """A grid axis: ``num`` points from ``start`` to ``stop``, linear or log.
 
+    Each parameter has its own subclass (:func:`range_of`), whose every value, not only its ends,
+    must lie inside the parameter's domain.
+    """
+
+    #: The parameter whose domain every value must lie in ("" for a plain range).
+    parameter: ClassVar[str] = ""
     start: float
     stop: float
     num: int = Field(101, ge=2, le=MAX_AXIS_POINTS)
@@ -191,6 +204,13 @@ class Range(Strict):
             raise ValueError("start and stop must differ")
         if self.spacing == "log" and (self.start <= 0 or self.stop <= 0):
             raise ValueError("log spacing needs start > 0 and stop > 0")
+        if self.parameter:
+            from . import domain
+
+            for i, x in enumerate(self.values().tolist()):  # a linear range from 0 can step into a gap
+                if domain.problem(self.parameter, x) is not None:
+                    raise ValueError(f"value {i} of the range, {units.shown(x)}, is outside the domain "
+                                     f"({domain.describe(self.parameter).replace(', or inf', ', or .inf')})")
         return self
 
     def values(self):
@@ -209,11 +229,47 @@ def _spec_kind(v):
     return "value"
 
 
-FiniteList = Annotated[list[float], Field(min_length=1, max_length=MAX_PANELS)]
-ParamSpec = Annotated[
-    Union[Annotated[float, Tag("value")], Annotated[FiniteList, Tag("list")], Annotated[Range, Tag("range")]],
-    Discriminator(_spec_kind),
-]
+def _in_domain(name: str, zero: bool | None = None):
+    """A validator refusing a number outside ``name``'s domain (:mod:`slingstab.domain`)."""
+    from . import domain
+
+    def check(v):
+        why = domain.problem(name, v)
+        if why is None and zero is False and v == 0:
+            why = "must be > 0: with no load drag there is no critical length (Case II)"
+        if why is not None:
+            raise ValueError(why.replace(", or inf", ", or .inf"))  # YAML spells infinity .inf
+        return v
+
+    return check
+
+
+def domain_number(name: str, zero: bool | None = None):
+    """A float inside the domain of ``name``: the validator and the JSON Schema both from :data:`domain.DOMAINS`."""
+    from . import domain
+
+    return Annotated[float, AfterValidator(_in_domain(name, zero)),
+                     Field(json_schema_extra=domain.json_schema(name, zero))]
+
+
+def range_of(name: str) -> type:
+    """The :class:`Range` of parameter ``name``: ends typed by its domain, every value checked."""
+    number = domain_number(name)
+    title = "".join(w.title() for w in name.split("_")) + "Range"
+    return type(title, (Range,), {"__module__": __name__, "__qualname__": title, "parameter": name,
+                                  "__annotations__": {"start": number, "stop": number},
+                                  "__doc__": f"A grid axis of {name}: every value inside its domain."})
+
+
+def param_spec(name: str):
+    """A grid parameter: one number, a list (panels) or a range (axis), each value in ``name``'s domain."""
+    number = domain_number(name)
+    return Annotated[
+        Union[Annotated[number, Tag("value")],
+              Annotated[list[number], Field(min_length=1, max_length=MAX_PANELS), Tag("list")],
+              Annotated[range_of(name), Tag("range")]],
+        Discriminator(_spec_kind),
+    ]
 
 
 def spec_values(spec) -> list[float]:
@@ -228,28 +284,16 @@ def spec_values(spec) -> list[float]:
 class Grid(Strict):
     """The four nondimensional parameters: a number, a list (panels) or a range (axis)."""
 
-    mass_ratio: Optional[ParamSpec] = None
-    length: Optional[ParamSpec] = None
-    drag_weight: Optional[ParamSpec] = None
-    ballistic_ratio: ParamSpec = 1.0
-    #: τ̂ = τ g/v, the thrust lag (issue 12); absent = 0, the paper; ``.inf`` = thrust fixed in inertial axes
-    thrust_lag: Optional[ParamSpec] = None
+    mass_ratio: Optional[param_spec("mass_ratio")] = None
+    length: Optional[param_spec("length")] = None
+    drag_weight: Optional[param_spec("drag_weight")] = None
+    ballistic_ratio: param_spec("ballistic_ratio") = 1.0
+    #: τ̂ = τ g/v, the thrust lag; absent = 0, the paper; ``.inf`` = thrust fixed in inertial axes
+    thrust_lag: Optional[param_spec("thrust_lag")] = None
 
     def parameters(self) -> list[str]:
         """The grid's parameters: the four, and ``thrust_lag`` when given."""
         return list(PARAMETERS) + (["thrust_lag"] if self.thrust_lag is not None else [])
-
-    @field_validator("mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag")
-    @classmethod
-    def _in_domain(cls, v, info):
-        """Every number inside the parameter's domain (:mod:`slingstab.domain`); a range's ends suffice."""
-        from . import domain
-
-        for x in spec_values(v) if v is not None else ():
-            why = domain.problem(info.field_name, x)
-            if why is not None:
-                raise ValueError(why.replace(", or inf", ", or .inf"))  # YAML spells infinity .inf
-        return v
 
     def ranges(self) -> list[str]:
         return [p for p in self.parameters() if isinstance(getattr(self, p), Range)]
@@ -285,7 +329,7 @@ def check_mathtext(text: str) -> None:
 
 
 class ChartBase(Strict):
-    name: str
+    name: str = Field(pattern=NAME_PATTERN, max_length=MAX_NAME_LENGTH)
     title: Optional[str] = Field(None, max_length=MAX_TITLE_LENGTH)
     formats: list[Format] = Field(default_factory=lambda: ["png"], min_length=1)
 
@@ -296,15 +340,6 @@ class ChartBase(Strict):
             if any(ord(c) < 32 for c in v):
                 raise ValueError("must be one line of text (no control characters)")
             check_mathtext(v)
-        return v
-
-    @field_validator("name")
-    @classmethod
-    def _name(cls, v):
-        if not NAME_RE.match(v):
-            raise ValueError("must be a file-name stem: letters, digits, '_', '-', '.' (no '/' or spaces)")
-        if len(v) > MAX_NAME_LENGTH:
-            raise ValueError(f"must be at most {MAX_NAME_LENGTH} characters (got {len(v)})")
         return v
 
     @field_validator("formats")
@@ -419,21 +454,8 @@ class VehicleSpec(Strict):
     speed: Optional[str] = None
     load_drag_area: Optional[str] = None
     helicopter_drag_area: Optional[str] = None
-    drag_weight: Optional[float] = None
+    drag_weight: Optional[domain_number("drag_weight", zero=False)] = None
     air_density: Optional[str] = None
-
-    @field_validator("drag_weight")
-    @classmethod
-    def _drag_weight(cls, v):
-        from . import domain
-
-        if v is not None:
-            if v == 0:
-                raise ValueError("must be > 0: with no load drag there is no critical length (Case II)")
-            why = domain.problem("drag_weight", v)
-            if why is not None:
-                raise ValueError(why)
-        return v
 
     @field_validator("helicopter_mass", "load_mass", "speed", "load_drag_area", "helicopter_drag_area",
                      "air_density", mode="before")
@@ -578,16 +600,46 @@ class CriticalLengthLagChart(ChartBase):
         return self
 
 
-Chart = Annotated[
-    Union[StabilityRegionChart, GrowthRateChart, CriticalLengthChart, CriticalLengthSpeedChart,
-          CriticalLengthLagChart],
-    Field(discriminator="kind"),
-]
 KINDS = ("stability-region", "critical-length", "critical-length-speed", "growth-rate", "critical-length-lag")
+#: Top-level keys matching this are the user's (a place for anchors to merge with ``<<: *name``).
+USER_KEYS = "^x-"
+
+
+class UnknownChart(ChartBase):
+    """A chart whose kind is missing or matches no kind: its common fields are still validated."""
+
+    model_config = ConfigDict(extra="allow", frozen=True, strict=True)
+    kind: str
+
+    @field_validator("kind", mode="before")
+    @classmethod
+    def _unknown(cls, v):
+        raise ValueError(f"unknown chart kind {v!r} (one of: {', '.join(KINDS)})")
+
+
+def _chart_kind(v) -> str:
+    """The kind a chart is validated as: its own, else the closest one (so its other errors show), else unknown."""
+    kind = v.get("kind") if isinstance(v, dict) else None
+    if kind in KINDS:
+        return kind
+    close = difflib.get_close_matches(str(kind), KINDS, n=1, cutoff=0.5) if isinstance(kind, str) else []
+    return close[0] if close else "unknown"
+
+
+Chart = Annotated[
+    Union[Annotated[StabilityRegionChart, Tag("stability-region")], Annotated[GrowthRateChart, Tag("growth-rate")],
+          Annotated[CriticalLengthChart, Tag("critical-length")],
+          Annotated[CriticalLengthSpeedChart, Tag("critical-length-speed")],
+          Annotated[CriticalLengthLagChart, Tag("critical-length-lag")],
+          Annotated[SkipJsonSchema[UnknownChart], Tag("unknown")]],
+    Discriminator(_chart_kind),
+]
 
 
 class Config(Strict):
-    version: int
+    model_config = ConfigDict(extra="forbid", frozen=True, strict=True,
+                              json_schema_extra={"patternProperties": {USER_KEYS: {}}})
+    version: int = Field(ge=1, le=SUPPORTED_VERSION)
     charts: list[Chart] = Field(min_length=1)
 
     @field_validator("version", mode="before")
@@ -595,12 +647,6 @@ class Config(Strict):
     def _version(cls, v):
         if isinstance(v, bool) or not isinstance(v, int):
             raise ValueError(f"must be the integer {SUPPORTED_VERSION}")
-        if v > SUPPORTED_VERSION:
-            shown = str(v) if v < 10**6 else "a number"
-            raise ValueError(f"{shown} is newer than this slingstab supports (version {SUPPORTED_VERSION}); "
-                             f"upgrade slingstab")
-        if v < 1:
-            raise ValueError(f"must be {SUPPORTED_VERSION}")
         return v
 
     @model_validator(mode="after")
@@ -617,7 +663,7 @@ class Config(Strict):
 # --------------------------------------------------------------------------
 # Loading and error reporting
 # --------------------------------------------------------------------------
-_TAGS = set(KINDS) | {"value", "list", "range"}
+_TAGS = set(KINDS) | {"value", "list", "range", "unknown"}
 
 
 def _locate(raw, loc):
@@ -640,10 +686,66 @@ def _locate(raw, loc):
     return "".join(parts), line
 
 
+def _leaves(t) -> list:
+    """The types an annotation may hold: Annotated, Optional and Union unwrapped."""
+    if get_origin(t) is Annotated or isinstance(t, SkipJsonSchema):
+        return _leaves(get_args(t)[0] if get_origin(t) is Annotated else t.__class__)
+    if get_origin(t) in (Union, types.UnionType):
+        return [leaf for a in get_args(t) for leaf in _leaves(a)]
+    return [t]
+
+
+def _models(t) -> list:
+    return [leaf for leaf in _leaves(t) if isinstance(leaf, type) and issubclass(leaf, BaseModel)]
+
+
+def valid_keys(loc) -> list[str]:
+    """The keys of the model at a pydantic error location (union tags followed), for "did you mean"."""
+    here = [Config]
+    for elem in loc:
+        step = []
+        for t in here:
+            for model in _models(t):
+                if elem in model.model_fields:
+                    step.append(model.model_fields[elem].annotation)
+                elif elem in KINDS and get_args(model.model_fields.get("kind", Field()).annotation or ()) == (elem,):
+                    step.append(model)
+                elif elem == "range":
+                    step.append(model)
+            if isinstance(elem, int) or elem == "list":
+                step += [get_args(leaf)[0] for leaf in _leaves(t) if get_origin(leaf) is list]
+        here = step
+    return [k for t in here for m in _models(t) for k in m.model_fields]
+
+
+def _unknown_key(loc) -> str:
+    key, valid = loc[-1], valid_keys(loc[:-1])
+    close = difflib.get_close_matches(str(key), valid, n=1, cutoff=0.5)
+    return "unknown key" + (f", did you mean {close[0]!r}?" if close else f" (valid keys: {', '.join(valid)})")
+
+
+#: Messages of pydantic's constraint errors on fields whose constraint is declared as a Field.
+_FIELD_MESSAGES = {
+    ("version", "less_than_equal"): "{input} is newer than this slingstab supports (version {v}); upgrade slingstab",
+    ("version", "greater_than_equal"): "must be {v}",
+    ("name", "string_pattern_mismatch"): "must be a file-name stem: letters, digits, '_', '-', '.' (no '/' or spaces)",
+    ("name", "string_too_long"): "must be at most {n} characters (got {length})",
+}
+
+
 def _message(err) -> tuple[tuple, str]:
     typ, loc, msg, ctx = err["type"], tuple(err["loc"]), err["msg"], err.get("ctx") or {}
-    if typ == "unknown_key":
-        return loc + (ctx["key"],), msg
+    if typ == "extra_forbidden":
+        return loc, _unknown_key(loc)
+    if loc and (loc[-1], typ) in _FIELD_MESSAGES:
+        value = err.get("input")
+        shown = str(value) if isinstance(value, int) and abs(value) < 10**6 else "a number"
+        return loc, _FIELD_MESSAGES[loc[-1], typ].format(
+            input=shown, v=SUPPORTED_VERSION, n=MAX_NAME_LENGTH, length=len(value) if isinstance(value, str) else 0)
+    if loc and loc[-1] == "kind" and typ in ("literal_error", "missing"):
+        if typ == "missing":
+            return loc, f"missing (one of: {', '.join(KINDS)})"
+        return loc, f"unknown chart kind {err.get('input')!r}, did you mean {ctx.get('expected')}?"
     if typ == "located":
         extra = tuple(ctx.get("loc", ()))
         if "field" in ctx:
@@ -774,18 +876,27 @@ class ConfigErrors(InputError):
 
 def validate(raw, filename: str = "<config>") -> Config:
     """Validate a parsed config; errors become a :class:`ConfigErrors` listing each, in file order."""
-    try:
-        # top-level keys starting with "x-" are the user's (a place for anchors to merge with <<: *name)
-        return Config.model_validate({k: v for k, v in raw.items() if not (isinstance(k, str) and k.startswith("x-"))})
-    except ValidationError as exc:
-        located = []
-        for err in exc.errors(include_url=False):
-            loc, msg = _message(err)
-            field, line = _locate(raw, loc)
-            text = f"{filename}:{line}: {field or 'config'}: {msg}"
-            located.append((line, " ".join(text.split())))  # one line each, whatever the keys hold
-        messages = list(dict.fromkeys(m for _, m in sorted(located, key=lambda x: x[0])))
-        raise ConfigErrors(messages) from None
+    problems = _unrepresentable(raw)
+    if not problems:
+        try:
+            return Config.model_validate({k: v for k, v in raw.items()
+                                          if not (isinstance(k, str) and re.match(USER_KEYS, k))})
+        except ValidationError as exc:
+            problems = _problems(exc.errors(include_url=False))
+    located = []
+    for loc, msg in problems:
+        field, line = _locate(raw, loc)
+        text = f"{filename}:{line}: {field or 'config'}: {msg}"
+        located.append((line, " ".join(text.split())))  # one line each, whatever the keys hold
+    messages = list(dict.fromkeys(m for _, m in sorted(located, key=lambda x: x[0])))
+    raise ConfigErrors(messages) from None
+
+
+def _problems(errors) -> list:
+    """(location, message) of each error; a field reported missing beside its misspelling is said once."""
+    out = [_message(err) for err in errors]
+    misspelt = {loc[:-1] + (m.split("'")[1],) for loc, m in out if m.startswith("unknown key, did you mean")}
+    return [(loc, m) for loc, m in out if not (m == "missing" and loc in misspelt)]
 
 
 def load(path) -> tuple[Config, Any]:

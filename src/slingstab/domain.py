@@ -38,6 +38,18 @@ DOMAINS = {
 SYMBOLS = {"mass_ratio": "m̂", "length": "ℓ̂", "drag_weight": "D/W", "ballistic_ratio": "b", "thrust_lag": "τ̂"}
 
 
+def json_schema(name: str, zero: bool | None = None) -> dict:
+    """The JSON Schema of one value of ``name`` inside its domain (``zero`` overrides whether 0 is allowed).
+
+    JSON has no infinity: τ̂ = inf (``.inf`` in YAML) is outside what a JSON Schema can state.
+    """
+    lo, hi, allows_zero, _ = DOMAINS[name]
+    inside = {"minimum": lo, "maximum": hi}
+    if allows_zero if zero is None else zero:
+        return {"type": "number", "anyOf": [{"const": 0}, inside]}
+    return {"type": "number", **inside}
+
+
 def describe(name: str) -> str:
     lo, hi, zero, inf = DOMAINS[name]
     if inf:
@@ -51,9 +63,11 @@ def problem(name: str, value) -> str | None:
     x = float(value)
     if (zero and x == 0.0) or (inf and x == math.inf) or (math.isfinite(x) and lo <= x <= hi):
         return None
+    from .units import shown
+
     if math.isnan(x) or x < 0 or (x == 0 and not zero):
-        return f"must be {'>= 0' if zero else '> 0'} (got {x:g})"
-    return f"must be {describe(name)}, slingstab's domain for it (got {x:g})"
+        return f"must be {'>= 0' if zero else '> 0'} (got {shown(x)})"
+    return f"must be {describe(name)}, slingstab's domain for it (got {shown(x)})"
 
 
 def check(name: str, value, where: str) -> None:
