@@ -362,9 +362,9 @@ def test_chart_never_overwrites_its_config(tmp_path):
 @pytest.mark.parametrize("option, value, fragment", [
     ("--atol", "1e-300", "--atol must be between 1e-20 and 0.01"),
     ("--rtol", "0", "--rtol must be between 1e-13 and 0.01"),
-    ("--rtol", "nan", "--rtol must be between"),
+    ("--rtol", "nan", "--rtol': 'nan' is not a number"),
     ("--duration", "1e308", "--duration must be between 0.001 and 1e+04 v/g"),
-    ("--duration", "5e-324", "--duration must be between"),
+    ("--duration", "5e-324", "--duration': 5e-324 is too small for a double"),
     ("--duration", "1e7", "--duration must be between"),
     ("--duration", "-1", "--duration must be between"),
     ("--name", "a/b", "--name must be a plain file stem"),
@@ -420,8 +420,8 @@ BAD_CONFIGS = {
     "x-is-y": (_chart0("x: length\ny: length"), "c.yaml:7: charts[0].y: x and y are both 'length'"),
     "long-name": (_chart0(name="a" * 245), "c.yaml:3: charts[0].name: must be at most 200 characters (got 245)"),
     "log-overflow": (_chart0().replace("length: {start: 0.5, stop: 20, num: 11}",
-                                       "length: {start: 1e-300, stop: 1e300, spacing: log}"),
-                     "c.yaml:8: charts[0].grid.length: must be from 1e-06 to 1e+06"),
+                                       "length: {start: 1e-300, stop: 20, spacing: log}"),
+                     "c.yaml:8: charts[0].grid.length.start: must be from 1e-06 to 1e+06"),
     "vehicle-dw-0": (SPEED_CHART.format(vehicle="{preset: ch54, drag_weight: 0}", stop="150kt"),
                      "c.yaml:5: charts[0].vehicle.drag_weight: must be > 0"),
     "vehicle-dw-inf": (SPEED_CHART.format(vehicle="{preset: ch54, drag_weight: .inf}", stop="150kt"),
@@ -573,7 +573,7 @@ def test_critical_length_at_the_domain_corners_matches_eq13(m, dw):
 
 
 @pytest.mark.parametrize("args, fragment", [
-    (("--mass-ratio", "0.5", "--drag-weight", "1e-308"), "--drag-weight must be 0 or from 1e-06 to 1e+06"),
+    (("--mass-ratio", "0.5", "--drag-weight", "1e-308"), "--drag-weight': 1e-308 is too small for a double"),
     (("--mass-ratio", "1e7", "--drag-weight", "1"), "--mass-ratio must be from 1e-06 to 1e+06"),
     (("--helicopter-mass", "1kg", "--load-mass", "1e9kg", "--speed", "100kt", "--load-drag-area", "64ft^2"),
      "the mass ratio m̂ from the dimensional inputs must be from 1e-06 to 1e+06"),
@@ -657,8 +657,8 @@ def _check_invariants(r, out_dir: Path | None = None):
     err = r.stderr
     assert "Traceback" not in err and "Warning" not in err and "internal error" not in err, err
     assert r.returncode in (0, 2), (r.returncode, err)
-    if r.returncode == 2:
-        assert_one_line(err)
+    if r.returncode == 2:  # one line per error (a config may have several)
+        assert err.endswith("\n") and all(ln.startswith("slingstab: error: ") for ln in err.splitlines()), err
     if out_dir is not None and out_dir.exists():
         no_temporaries(out_dir)
 

@@ -17,7 +17,9 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import secrets
 import stat
+import sys
 import tempfile
 from pathlib import Path
 
@@ -30,11 +32,87 @@ NAME_MAX = 255
 TEMP_OVERHEAD = 14
 
 
+#: Linux's FS_IOC_GETFLAGS ioctl and the inode flags that forbid replacing a file (chattr +i, +a).
+FS_IOC_GETFLAGS = 0x80086601
+FS_IMMUTABLE_FL, FS_APPEND_FL = 0x10, 0x20
+
+
+def inode_flags(path) -> int:
+    """The inode flags of ``path`` (``lsattr``'s), 0 where the file system or the OS has none."""
+    try:
+        import fcntl
+
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOFOLLOW", 0))
+    except (ImportError, OSError):
+        return 0
+    try:
+        buf = bytearray(8)
+        fcntl.ioctl(fd, FS_IOC_GETFLAGS, buf, True)
+        return int.from_bytes(buf[:4], sys.byteorder)
+    except OSError:  # ENOTTY, EOPNOTSUPP: no such flags here
+        return 0
+    finally:
+        os.close(fd)
+
+
+def _flag_problem(path, what) -> str | None:
+    flags = inode_flags(path)
+    if flags & FS_IMMUTABLE_FL:
+        return f"{what} {str(path)!r} is immutable (chattr +i)"
+    if flags & FS_APPEND_FL:
+        return f"{what} {str(path)!r} is append-only (chattr +a)"
+    return None
+
+
+def _name_too_long(path: Path) -> str | None:
+    for part in path.parts:
+        if len(os.fsencode(part)) > NAME_MAX:
+            return f"a path component of {str(path)[:60]!r} is {len(os.fsencode(part))} bytes long (name too long: " \
+                   f"at most {NAME_MAX})"
+    return None
+
+
+def check_target(target) -> None:
+    """Refuse, before anything is written, a target that a rename could not replace.
+
+    Checked: a name too long, a directory in the way, a directory that is not writable or whose
+    flags (immutable, append-only) forbid creating or renaming files, a target (or the file a
+    link points to) that is immutable or append-only, a device or FIFO that cannot be opened.
+
+    Raises
+    ------
+    OutputError
+        Naming the target and why.
+    """
+    target = Path(target)
+    why = _name_too_long(target)
+    real = Path(os.path.realpath(target))
+    if why is None and real.is_dir():
+        raise OutputError(target, IsADirectoryError(21, "Is a directory"))
+    if why is None and is_special(real):
+        if not os.access(real, os.W_OK):  # written in place, not renamed
+            raise OutputError(target, PermissionError(13, "Permission denied"))
+        return
+    if why is None and real.parent.is_dir():
+        why = (_flag_problem(real.parent, "its directory")
+               or (None if os.access(real.parent, os.W_OK | os.X_OK) else f"its directory {str(real.parent)!r} "
+                                                                          f"is not writable"))
+    if why is None and os.path.lexists(real):
+        why = (_flag_problem(target, "the file") if not os.path.islink(target)
+               else _flag_problem(real, "the file it links to,"))
+    if why is not None:
+        raise OutputError(target, OSError(why))
+
+
+def check_targets(targets) -> None:
+    """:func:`check_target` for each of ``targets``."""
+    for t in targets:
+        check_target(t)
+
+
 def ensure_directory(directory) -> Path:
     """Create ``directory`` if needed and check that it is writable."""
-    d = Path(directory)
-    if d.exists() and not d.is_dir():
-        raise InputError(f"output path {str(d)!r} is not a directory")
+    d = Path(check_directory(directory))
     try:
         d.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
@@ -47,10 +125,17 @@ def ensure_directory(directory) -> Path:
 def check_directory(directory) -> Path:
     """Refuse ``directory`` as :func:`ensure_directory` would, without creating anything.
 
-    The nearest existing ancestor must be a writable directory; used before a run's
-    work, so that a refused run leaves no new directory behind.
+    The nearest existing ancestor must be a writable directory whose flags allow new files to be
+    renamed (not immutable, not append-only); used before a run's work, so that a refused run
+    leaves no new directory behind.
     """
+    if str(directory) == "":
+        raise InputError("the output directory is '' (empty); give a directory, e.g. '.'")
     d = Path(directory)
+    _check_printable(str(d), "output directory")
+    why = _name_too_long(d)
+    if why is not None:
+        raise InputError(f"output directory: {why}")
     if d.exists() and not d.is_dir():
         raise InputError(f"output path {str(d)!r} is not a directory")
     probe = d
@@ -59,10 +144,20 @@ def check_directory(directory) -> Path:
     probe = probe if str(probe) else Path(".")
     if not probe.is_dir():
         raise InputError(f"cannot create output directory {str(d)!r}: {str(probe)!r} is not a directory")
+    what = f"output directory {str(d)!r}" if probe == d else f"directory {str(probe)!r} (for {str(d)!r})"
     if not os.access(probe, os.W_OK | os.X_OK):
-        what = "output directory" if probe == d else f"directory {str(probe)!r} (for {str(d)!r})"
         raise InputError(f"{what} is not writable")
+    why = _flag_problem(probe, "output directory" if probe == d else "directory")
+    if why is not None:
+        raise InputError(f"{why}: its files cannot be replaced")
     return d
+
+
+def _check_printable(text: str, what: str) -> None:
+    """Refuse control characters in a path: one status line must stay one line."""
+    bad = next((c for c in text if ord(c) < 32 or ord(c) == 127), None)
+    if bad is not None:
+        raise InputError(f"{what} {text!r} contains the control character {bad!r}; refused")
 
 
 def _umask() -> int:
@@ -97,12 +192,14 @@ class FileSet:
     Targets that are not regular files are written directly (:func:`is_special`).
     """
 
-    def __init__(self):
+    def __init__(self, targets=()):
+        check_targets(targets)  # what a rename could not replace, refused before the first temporary
         self._pending: list[tuple[Path, Path, Path]] = []  # (temporary, real target, target as given)
 
     def path(self, target, suffix: str | None = None) -> Path:
         """The path to write ``target``'s content to (a new temporary file, or ``target`` if special)."""
         target = Path(target)
+        check_target(target)
         real = _real(target)
         if is_special(real):
             if real.is_dir():
@@ -159,16 +256,34 @@ class FileSet:
         return target
 
     def commit(self) -> None:
-        """Rename every temporary over its target, with the interrupting signals deferred."""
+        """Rename every temporary over its target, all or none, with the interrupting signals deferred.
+
+        Each old target is first renamed aside; if any rename fails, the new files already in
+        place are removed and the old ones renamed back, so the set stays the complete old one.
+        """
         errors.raise_if_interrupted()  # a signal whose exception was swallowed must not end in a commit
         with blocked_signals():
-            while self._pending:
-                tmp, real, target = self._pending[0]
-                try:
-                    os.replace(tmp, real)
-                except OSError as exc:
-                    raise OutputError(target, exc) from None
-                errors.forget_temporary(self._pending.pop(0)[0])
+            done: list[tuple[Path, Path | None]] = []  # (real target, its old file renamed aside or None)
+            try:
+                for tmp, real, target in self._pending:
+                    try:
+                        aside = _aside(real) if os.path.lexists(real) else None
+                        if aside is not None:
+                            os.replace(real, aside)
+                        done.append((real, aside))
+                        os.replace(tmp, real)
+                    except OSError as exc:
+                        raise OutputError(target, exc) from None
+            except OutputError:
+                _roll_back(done)
+                raise
+            for _, aside in done:
+                if aside is not None:
+                    with contextlib.suppress(OSError):
+                        os.unlink(aside)
+            for tmp, _, _ in self._pending:
+                errors.forget_temporary(tmp)
+            self._pending.clear()
 
     def discard(self) -> None:
         """Remove every temporary not yet renamed."""
@@ -191,6 +306,23 @@ class FileSet:
         else:
             self.discard()
         return False
+
+
+def _aside(real: Path) -> Path:
+    """A new name beside ``real`` for its old file while the set is renamed."""
+    tag = secrets.token_hex(4)
+    name = f".{real.name}.{tag}.old" if len(real.name) + TEMP_OVERHEAD <= NAME_MAX else f".slingstab.{tag}.old"
+    return real.with_name(name)
+
+
+def _roll_back(done) -> None:
+    """Undo a partial commit: each new file removed, each old one renamed back (latest first)."""
+    for real, aside in reversed(done):
+        with contextlib.suppress(OSError):
+            if aside is None:
+                os.unlink(real)
+            else:
+                os.replace(aside, real)
 
 
 @contextlib.contextmanager

@@ -212,16 +212,10 @@ def check_targets(config: cfg.Config, out_dir, protected=()) -> None:
     """
     import os
 
-    from .errors import OutputError
-
     keep = [Path(p) for p in protected]
     for files in chart_files(config, out_dir):
         for f in files:
-            real = Path(os.path.realpath(f))
-            if real.is_dir():
-                raise OutputError(f, IsADirectoryError(21, "Is a directory"))
-            if outputs.is_special(real) and not os.access(real, os.W_OK):  # written in place, not renamed
-                raise OutputError(f, PermissionError(13, "Permission denied"))
+            outputs.check_target(f)  # what a rename could not replace (flags, directories, devices)
             for p in keep:
                 same = os.path.realpath(f) == os.path.realpath(p)
                 if not same and f.exists() and p.exists():
