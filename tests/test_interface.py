@@ -297,7 +297,7 @@ def test_shell_completion_completes_commands_and_choices():
 # --------------------------------------------------------------------------
 # Packaging: shipped examples, optional numba
 # --------------------------------------------------------------------------
-@pytest.mark.parametrize("name", ["paper", "ch54", "general-b"])
+@pytest.mark.parametrize("name", ["paper", "ch54", "general-b", "thrust-lag"])
 def test_packaged_examples_are_the_repository_configs(name, tmp_path):
     from slingstab import examples
 

@@ -97,6 +97,7 @@ class ExampleName(str, Enum):
     paper = "paper"
     ch54 = "ch54"
     general_b = "general-b"
+    thrust_lag = "thrust-lag"
 
 
 FIGURE_FORMATS = ("png", "svg", "pdf")
@@ -741,12 +742,12 @@ def sweep(
             raise InputError("give the thrust lag in the config's grid (thrust_lag), not as a flag with a config")
         values.append(_lag_axis(thrust_lag))
         sw.check_size(math.prod(len(v) for v in values), 1 if growth else 0)  # five axes, not the four checked
-    if output != "-" and os.path.isdir(output):  # checked before the work, as the rename would fail
-        from .errors import OutputError
-
-        raise OutputError(output, IsADirectoryError(21, "Is a directory"))
+    if output == "":
+        raise InputError("--output is '' (empty); give a CSV file name, or '-' for stdout")
     if output != "-" and output.endswith(("/", os.sep)):
         raise InputError(f"--output {output!r} ends in '/', a directory path; give a CSV file name")
+    if output != "-":  # checked before the work: what the rename could not replace
+        outputs.check_target(output)
     total = math.prod(len(v) for v in values)
     fields = ("growth_rate",) if growth else ()
     ran = sw.engine_for(engine.value, total, fields)
@@ -1041,7 +1042,7 @@ def schema(what: Annotated[SchemaName, typer.Argument(metavar="NAME", help="conf
     print(json.dumps(schemas.json_schema(what.value), indent=2, ensure_ascii=False))
 
 
-@app.command(short_help="Write a shipped example config: paper, ch54, general-b.")
+@app.command(short_help="Write a shipped example config: paper, ch54, general-b, thrust-lag.")
 def example(
     which: Annotated[ExampleName, typer.Argument(metavar="NAME", help="Which example.")],
     out_dir: Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="Directory to write it to.")] = ".",
@@ -1050,19 +1051,30 @@ def example(
 ):
     """Write a shipped example config, e.g. 'slingstab example paper && slingstab chart paper.yaml'.
 
-    NAME is one of: paper (Figs. 2, 3, 5), ch54 (ℓc vs airspeed), general-b (b ≠ 1).
+    NAME is one of: paper (Figs. 2, 3, 5), ch54 (ℓc vs airspeed), general-b (b ≠ 1),
+    thrust-lag (beyond the paper: the thrust lag τ̂).
 
-    The file is NAME.yaml in --out-dir; its path goes to stdout. An existing file is kept unless --force.
+    The file is NAME.yaml in --out-dir; its path goes to stdout. An existing file (any directory entry,
+    a dangling link included) is kept unless --force.
     """
     from . import examples, outputs
 
     directory = outputs.ensure_directory(out_dir)
     path = directory / f"{which.value}.yaml"
-    if path.exists() and not force:
+    if os.path.lexists(path) and not force:  # a link is an entry too: never followed to create its target
         raise InputError(f"{str(path)!r} exists; use --force to replace it")
     outputs.write_text(path, examples.text(which.value))
-    print(path)
+    try:
+        print(path, flush=True)
+    except OSError as exc:
+        if isinstance(exc, BrokenPipeError):
+            raise
+        raise StdoutError(f"{path} was written, but stdout failed: {exc.strerror or exc}") from None
     _status(quiet, f"next: slingstab validate {path} && slingstab chart {path}")
+
+
+class StdoutError(Exception):
+    """Writing to stdout failed after the files were written (exit 74, the message says what was written)."""
 
 
 def _names(exc) -> set:
@@ -1108,7 +1120,9 @@ def _exit_code(exc: BaseException) -> int:
     if isinstance(exc, InputError):
         _say(f"error: {exc}")
         return 2
-    if isinstance(exc, OutputError):
+    if isinstance(exc, (OutputError, StdoutError)):
+        if isinstance(exc, StdoutError):
+            _silence_stdout()
         _say(f"error: {exc}")
         return errors.EXIT_OUTPUT
     if isinstance(exc, BrokenPipeError):  # stdout's reader went away (| head): quiet, as SIGPIPE would be

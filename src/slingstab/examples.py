@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from importlib import resources
 
-NAMES = ("paper", "ch54", "general-b")
+NAMES = ("paper", "ch54", "general-b", "thrust-lag")
 
 
 def text(name: str) -> str:

@@ -67,8 +67,7 @@ def _flag_problem(path, what) -> str | None:
 def _name_too_long(path: Path) -> str | None:
     for part in path.parts:
         if len(os.fsencode(part)) > NAME_MAX:
-            return f"a path component of {str(path)[:60]!r} is {len(os.fsencode(part))} bytes long (name too long: " \
-                   f"at most {NAME_MAX})"
+            return f"File name too long: a path component is {len(os.fsencode(part))} bytes (at most {NAME_MAX})"
     return None
 
 
@@ -84,6 +83,7 @@ def check_target(target) -> None:
     OutputError
         Naming the target and why.
     """
+    _check_printable(str(target), "output path")
     target = Path(target)
     why = _name_too_long(target)
     real = Path(os.path.realpath(target))

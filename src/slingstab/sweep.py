@@ -502,7 +502,7 @@ def _fmt(values, parameter=False) -> np.ndarray:
     is an empty cell.  A ``parameter`` column keeps ``inf``: τ̂ = ∞ is a value of the thrust lag
     (constant thrust axes), not an undefined result."""
     def text(x):
-        return f"{x:.10g}" if math.isfinite(x) or (parameter and x == math.inf) else ""
+        return f"{x + 0.0:.10g}" if math.isfinite(x) or (parameter and x == math.inf) else ""  # -0 is 0
 
     return np.array([text(x) for x in np.asarray(values, dtype=float).tolist()], dtype=object)
 
