@@ -711,3 +711,27 @@ def test_generated_configs_validate_ok_means_chart_runs(tmp_path, edits):
         assert c.stderr == r.stderr and not out.exists()
     else:
         assert c.stderr == "" and all(p.stat().st_size > 0 for p in out.iterdir())
+
+
+@pytest.mark.parametrize("second", [signal.SIGINT, signal.SIGTERM], ids=["INT-INT", "INT-TERM"])
+@pytest.mark.parametrize("moment", ["imports", "compute", "write"])
+def test_a_second_signal_soon_after_the_first_still_ends_in_one_line(tmp_path, moment, second):
+    """SIGINT, then a second signal 8-22 ms later: temporaries removed, one line, 128 + n of the signal named."""
+    for delay in (0.008, 0.014, 0.022):
+        out = tmp_path / f"out-{delay}"
+        out.mkdir()
+        cfg = tmp_path / "cfg.yaml"
+        cfg.write_text(_variant(GOOD))
+        w = Watched(argv("chart", cfg, out_dir_option(), out, "--quiet"))
+        w.wait_for_import({"imports": "json", "compute": "slingstab.sweep", "write": "json"}[moment])
+        if moment == "write":
+            w.wait_for_temporary(out)
+        w.proc.send_signal(signal.SIGINT)
+        time.sleep(delay)
+        if w.proc.poll() is None:
+            w.proc.send_signal(second)
+        code, err = w.finish()
+        assert code in (0, 130, 128 + second), (delay, code, err)  # never killed by the signal (negative)
+        if code != 0:
+            _check_signal_outcome(code, err, code - 128)
+        no_temporaries(out)

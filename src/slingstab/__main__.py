@@ -3,7 +3,7 @@ from .errors import install_signal_handlers
 
 install_signal_handlers()
 
-from .cli import main  # noqa: E402
+from .entry import main  # noqa: E402  (the console script's, signals held at the end)
 
 if __name__ == "__main__":
     main()

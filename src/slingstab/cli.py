@@ -1214,6 +1214,7 @@ def main(argv=None):
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # numerics are checked by domain, not warnings
     warnings.filterwarnings("ignore", category=UserWarning)  # library chatter is not the user's business
     errors._caught = None
+    errors.finishing = False
     errors.running = True  # from here a signal unwinds (temporary files are removed on the way)
     try:
         command = typer.main.get_command(app)
@@ -1225,7 +1226,9 @@ def main(argv=None):
         sys.stdout.flush()  # a closed or full stdout fails here, inside the handler
         errors.raise_if_interrupted()  # a signal whose exception something swallowed is not lost
         code = code if isinstance(code, int) else 0
+        errors.finishing = True
     except BaseException as exc:  # noqa: B036 -- everything becomes one line and a code
+        errors.finishing = True  # from here a second signal would only contradict the first's line
         if errors._caught is not None and not isinstance(exc, errors.Interrupted):
             exc = errors.Interrupted(errors._caught)  # whatever followed a swallowed signal is its echo
         code = _exit_code(exc)

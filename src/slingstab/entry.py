@@ -11,7 +11,11 @@ install_signal_handlers()
 
 
 def main(argv=None):
-    """Run the command line (:func:`slingstab.cli.main`)."""
+    """Run the command line (:func:`slingstab.cli.main`); the process's exit follows, signals held."""
+    from . import errors
     from .cli import main as run
 
-    return run(argv)
+    try:
+        return run(argv)
+    finally:
+        errors.block_for_exit()  # Python's finalization resets the handlers: a signal then would kill

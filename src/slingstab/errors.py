@@ -86,10 +86,25 @@ def _importing(frame) -> bool:
     return False
 
 
+#: Set once the run's outcome is being reported: a later signal changes neither the line nor the code.
+finishing = False
+
+
+def block_for_exit() -> None:
+    """Hold SIGINT/SIGTERM/SIGHUP until the process ends (the console script, once its outcome is set).
+
+    Python gives the signals back to their default actions as it finalizes; a signal then
+    would kill the process by the signal, after the line and the exit code are decided.
+    """
+    if hasattr(signal, "pthread_sigmask"):
+        signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
+
+
 def _die(signum) -> None:
     """Remove the temporary files, write the one line and end the process now (no unwinding)."""
     import os
 
+    block_for_exit()  # a further signal must not interrupt this, and so add a second line
     try:
         for tmp in list(temporaries):
             try:
@@ -105,6 +120,8 @@ def _handler(signum, frame):
     global _pending, _caught
     # Never set the signals to SIG_IGN here: if the exception below is swallowed (an import's weakref
     # callback, a __del__), the signal would be lost and every later Ctrl-C ignored.
+    if finishing:
+        return  # the outcome is decided and being reported
     if _deferring:
         _pending = signum  # raised when the section ends
         return
