@@ -1200,6 +1200,63 @@ def _guard_closed_streams() -> None:
         sys.stderr = open(os.devnull, "w")
 
 
+#: The shells whose completion typer provides, and the instructions of click's protocol.
+COMPLETION_SHELLS = ("bash", "zsh", "fish", "powershell", "pwsh")
+COMPLETION_INSTRUCTIONS = ("source", "complete")
+
+
+def _complete(command, args) -> None:
+    """Answer the shell-completion protocol (``_SLINGSTAB_COMPLETE=complete_bash …``); a malformed request is one line."""
+    value = os.environ[COMPLETE_VAR]
+    instruction, _, shell = value.partition("_")
+    if instruction not in COMPLETION_INSTRUCTIONS or shell not in COMPLETION_SHELLS:
+        raise InputError(f"{COMPLETE_VAR}={value!r} is not a completion request: give "
+                         f"{'|'.join(COMPLETION_INSTRUCTIONS)}_SHELL, SHELL one of {', '.join(COMPLETION_SHELLS)}")
+    try:
+        command.main(args=args, prog_name="slingstab", complete_var=COMPLETE_VAR)
+    except (KeyError, ValueError, IndexError) as exc:  # the shell's COMP_* variables missing or malformed
+        what = f"{exc.args[0]} is not set" if isinstance(exc, KeyError) else str(exc)
+        raise InputError(f"shell completion ({value}): {what}; the shell sets these, see --show-completion") from None
+
+
+#: ASCII for the symbols slingstab prints, used when stdout or stderr cannot encode them.
+ASCII_FALLBACK = {
+    "\u0302": "^", "ℓ": "l", "τ": "tau", "θ": "theta", "²": "^2", "³": "^3", "°": " deg", "Δ": "d",
+    "λ": "lambda", "π": "pi", "ω": "omega", "ζ": "zeta", "γ": "gamma", "φ": "phi", "δ": "delta",
+    "ε": "epsilon", "ψ": "psi", "σ": "sigma", "ρ": "rho", "·": "*", "≠": "!=", "≥": ">=", "≤": "<=",
+    "−": "-", "×": "x", "…": "...", "√": "sqrt", "±": "+/-", "→": "->", "≈": "~", "–": "-", "—": "-",
+    "∞": "inf", "’": "'", "‖": "||", "─": "-", "½": "1/2", "∠": "@",
+}
+
+
+def _to_ascii(exc):
+    """Codec error handler: :data:`ASCII_FALLBACK` (θe is theta_e), else a backslash escape."""
+    if not isinstance(exc, UnicodeEncodeError):
+        raise exc
+    text, out = exc.object, []
+    for i in range(exc.start, exc.end):
+        c = text[i]
+        if c == "θ" and text[i + 1:i + 2] == "e":
+            out.append("theta_")
+        else:
+            out.append(ASCII_FALLBACK.get(c) or c.encode("ascii", "backslashreplace").decode("ascii"))
+    return "".join(out), exc.end
+
+
+def _degrade_to_ascii() -> None:
+    """A stream that cannot encode slingstab's symbols (PYTHONIOENCODING=ascii, the C locale) gets ASCII."""
+    import codecs
+
+    codecs.register_error("slingstab-ascii", _to_ascii)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            "m̂ℓ̂τ̂θ²".encode(stream.encoding)
+        except UnicodeEncodeError:
+            stream.reconfigure(errors="slingstab-ascii")
+        except (AttributeError, LookupError, TypeError, ValueError):  # a stand-in or detached stream
+            pass
+
+
 def main(argv=None):
     """Entry point: runs the app; every failure is one line and an exit code (see :mod:`slingstab.errors`)."""
     from . import errors
@@ -1210,6 +1267,7 @@ def main(argv=None):
     # contends for the cores (20x slower on a loaded 2-core machine); set before numpy loads.
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     _guard_closed_streams()
+    _degrade_to_ascii()
     previous = install_signal_handlers()  # a no-op when the module's top already did it
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # numerics are checked by domain, not warnings
     warnings.filterwarnings("ignore", category=UserWarning)  # library chatter is not the user's business
@@ -1220,7 +1278,7 @@ def main(argv=None):
         command = typer.main.get_command(app)
         args = sys.argv[1:] if argv is None else [str(a) for a in argv]
         if COMPLETE_VAR in os.environ:  # shell completion (--install-completion): the library's own protocol
-            command.main(args=args, prog_name="slingstab", complete_var=COMPLETE_VAR)
+            _complete(command, args)
         with command.make_context("slingstab", args) as ctx:  # public click API, no standalone handling
             code = command.invoke(ctx)
         sys.stdout.flush()  # a closed or full stdout fails here, inside the handler

@@ -577,7 +577,7 @@ class CriticalLengthSpeedChart(ChartBase):
 
 
 class CriticalLengthLagChart(ChartBase):
-    """ℓ̂c against the thrust lag τ̂ (issue 12); one curve per m̂ (critical.py, root-finding)."""
+    """ℓ̂c against the thrust lag τ̂; one curve per m̂ (critical.py, root-finding)."""
 
     kind: Literal["critical-length-lag"]
     grid: Grid
