@@ -21,7 +21,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
-from . import outputs  # noqa: E402
+from . import outputs, raster  # noqa: E402
 from .sweep import PARAMETERS, CriticalLengthCurves, SpeedCurves, SweepResult  # noqa: E402
 
 STYLE = Path(__file__).with_name("slingstab.mplstyle")
@@ -106,6 +106,8 @@ PNG_COMPRESSION = 3
 def render(fig: Figure, fmt: str, dpi: int | None = None) -> bytes:
     """The bytes :func:`save` writes for format ``fmt`` (also used by the drawing worker processes)."""
     dpi = dpi or DPI
+    if fmt == "png":
+        raster.check(*fig.get_size_inches(), dpi)  # before Agg allocates its buffer
     with style():
         if fmt == "png":
             return _png(fig, dpi)

@@ -36,7 +36,7 @@ from . import __version__  # noqa: E402
 EXIT_UNSTABLE = 1
 COMPLETE_VAR = "_SLINGSTAB_COMPLETE"
 EPILOG = ("Exit codes: 0 done; 1 unstable (only with --fail-if-unstable); 2 refused input; "
-          "74 an output could not be written; 130 interrupted (128 + signal). Run 'slingstab COMMAND -h' for a command's options.")
+          "74 an output could not be written; 71 out of memory; 130 interrupted (128 + signal). Run 'slingstab COMMAND -h' for a command's options.")
 
 app = typer.Typer(
     name="slingstab",
@@ -1146,9 +1146,9 @@ def _exit_code(exc: BaseException) -> int:
     if isinstance(exc, OSError):
         _say(f"error: {exc.strerror or exc}: {exc.filename}")
         return errors.EXIT_OUTPUT
-    if isinstance(exc, MemoryError):
-        _say("error: out of memory")
-        return 1
+    if isinstance(exc, MemoryError) or _out_of_memory(exc):
+        _say(f"error: out of memory{': ' + str(exc) if isinstance(exc, MemoryError) and str(exc) else ''}")
+        return errors.EXIT_MEMORY
     if os.environ.get("SLINGSTAB_DEBUG"):
         import traceback
 
@@ -1156,6 +1156,32 @@ def _exit_code(exc: BaseException) -> int:
     else:
         _say(f"internal error: {type(exc).__name__}: {exc} (set SLINGSTAB_DEBUG=1 for the traceback)")
     return 3
+
+
+def _out_of_memory(exc) -> bool:
+    """A library that could not be loaded for want of memory (``failed to map segment``, ENOMEM)."""
+    import errno
+
+    return (isinstance(exc, (ImportError, OSError)) and
+            (getattr(exc, "errno", None) == errno.ENOMEM or "failed to map segment" in str(exc)))
+
+
+#: Least address space (``ulimit -v``) slingstab starts in: below it OpenBLAS ends the process with
+#: exit 1 while numpy loads, which must not read as --fail-if-unstable's "unstable".
+MIN_ADDRESS_SPACE = 256 << 20
+
+
+def _check_address_space() -> None:
+    """Refuse to start (out of memory, exit 71) under an address-space limit too small to load numpy."""
+    try:
+        import resource
+
+        soft = resource.getrlimit(resource.RLIMIT_AS)[0]
+    except (ImportError, AttributeError, OSError, ValueError):
+        return
+    if soft != resource.RLIM_INFINITY and soft < MIN_ADDRESS_SPACE:
+        raise MemoryError(f"the address-space limit (ulimit -v) is {soft >> 20} MiB, "
+                          f"below the {MIN_ADDRESS_SPACE >> 20} MiB slingstab needs to start")
 
 
 def _say_raw(text: str) -> None:
@@ -1275,6 +1301,7 @@ def main(argv=None):
     errors.finishing = False
     errors.running = True  # from here a signal unwinds (temporary files are removed on the way)
     try:
+        _check_address_space()
         command = typer.main.get_command(app)
         args = sys.argv[1:] if argv is None else [str(a) for a in argv]
         if COMPLETE_VAR in os.environ:  # shell completion (--install-completion): the library's own protocol

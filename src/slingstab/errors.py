@@ -9,6 +9,7 @@ Exit codes (see README, "What slingstab refuses, and why"):
 * 128 + n -- :class:`Interrupted` by signal n (130 for Ctrl-C, 143 SIGTERM, 129 SIGHUP);
 * 141 -- stdout was a pipe that closed (``slingstab … | head``): quiet, like a
   tool killed by SIGPIPE;
+* 71 -- out of memory (sysexits' EX_OSERR): a MemoryError, e.g. under ``ulimit -v``;
 * 3 -- an internal error (a bug), one line unless ``SLINGSTAB_DEBUG=1``.
 
 This module imports nothing heavy: :func:`install_signal_handlers` runs first
@@ -27,6 +28,8 @@ class InputError(ValueError):
 
 
 EXIT_OUTPUT = 74  # sysexits.h EX_IOERR
+#: Out of memory (a MemoryError): sysexits' EX_OSERR, never 1, which ``--fail-if-unstable`` reserves.
+EXIT_MEMORY = 71
 
 
 class OutputError(Exception):
