@@ -807,8 +807,12 @@ def _config_grid(config, chart_name, growth):
     grids = [c for c in conf.charts if isinstance(c, cfg.GridChart)]
     if chart_name is not None:
         grids = [c for c in grids if c.name == chart_name]
+        named = [c for c in conf.charts if c.name == chart_name]
+        if named and not grids:
+            raise InputError(f"{config}: chart {chart_name!r} is a {named[0].kind} chart, not a grid chart; "
+                             f"sweep needs a chart with a grid of m̂, ℓ̂, D/W, b (stability-region, growth-rate)")
         if not grids:
-            raise InputError(f"{config}: no grid chart named {chart_name!r}")
+            raise InputError(f"{config}: no chart named {chart_name!r}")
     elif not grids:
         raise InputError(f"{config}: has no grid chart (only {_chart_kinds(conf)}); sweep needs "
                          f"a chart with a grid of m̂, ℓ̂, D/W, b")

@@ -930,7 +930,14 @@ def load(path) -> tuple[Config, Any]:
     return validate(raw, path.name), raw
 
 
-def chart_yaml(raw, index: int) -> str:
-    """A standalone config (version + this one chart) as YAML text."""
-    return yaml.safe_dump({"version": SUPPORTED_VERSION, "charts": [plain(raw["charts"][index])]},
-                          sort_keys=False, allow_unicode=True)
+def chart_yaml(raw, index: int, formats=None) -> str:
+    """A standalone config (version + this one chart) as YAML text.
+
+    ``formats``, the formats the chart was drawn in, is recorded when it differs from the chart's
+    own (a ``--format`` on the command line), so that the copy redraws what was written.
+    """
+    chart = plain(raw["charts"][index])
+    own = chart.get("formats", ChartBase.model_fields["formats"].default_factory())
+    if formats is not None and list(formats) != list(own):
+        chart["formats"] = list(formats)
+    return yaml.safe_dump({"version": SUPPORTED_VERSION, "charts": [chart]}, sort_keys=False, allow_unicode=True)

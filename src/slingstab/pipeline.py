@@ -275,7 +275,7 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
             for f in files[:-2]:
                 charts.save(fig, f, fileset=fileset, dpi=dpi)
             write_csv(files[-2], chart, data, fileset=fileset)
-            fileset.write_text(files[-1], cfg.chart_yaml(raw, i))
+            fileset.write_text(files[-1], cfg.chart_yaml(raw, i, chart.formats))
         _done(i, files, written, None, log, 0)
     return written
 
@@ -345,7 +345,7 @@ def _render(config, raw, i, dpi=None):
     buf = io.StringIO(newline="")
     csv_to(buf, chart, data)
     contents.append(buf.getvalue().encode("utf-8"))
-    contents.append(cfg.chart_yaml(raw, i).encode("utf-8"))
+    contents.append(cfg.chart_yaml(raw, i, chart.formats).encode("utf-8"))
     return contents
 
 
