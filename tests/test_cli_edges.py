@@ -324,3 +324,227 @@ def test_integration_budget_message_counts_evaluations(tmp_path):
             "--atol", "1e-20", "--out-dir", tmp_path)
     assert r.returncode == 2 and len(r.stderr.splitlines()) == 1
     assert "more than 100,000 evaluations of the equations of motion" in r.stderr
+
+
+# --------------------------------------------------------------------------
+# example: any directory entry counts as existing; every shipped example installs
+# --------------------------------------------------------------------------
+def test_example_never_follows_a_dangling_link(tmp_path):
+    (tmp_path / "paper.yaml").symlink_to(tmp_path / "elsewhere" / "new.yaml")
+    refused(run("example", "paper", "-o", tmp_path), "exists; use --force")
+    assert not (tmp_path / "elsewhere").exists() and os.path.islink(tmp_path / "paper.yaml")
+
+
+def test_example_thrust_lag_is_shipped_and_charts(tmp_path):
+    r = run("example", "thrust-lag", "-o", tmp_path, "-q")
+    assert r.returncode == 0 and r.stdout == f"{tmp_path / 'thrust-lag.yaml'}\n", r.stderr
+    root = Path(__file__).resolve().parents[1]
+    assert (tmp_path / "thrust-lag.yaml").read_bytes() == (root / "configs" / "thrust-lag.yaml").read_bytes()
+    assert (root / "src" / "slingstab" / "configs" / "thrust-lag.yaml").read_bytes() == \
+        (root / "configs" / "thrust-lag.yaml").read_bytes()
+    assert run("validate", tmp_path / "thrust-lag.yaml").returncode == 0
+
+
+def test_example_into_a_full_stdout_says_the_file_was_written(tmp_path):
+    with open("/dev/full", "w") as full:
+        r = run("example", "paper", "-o", tmp_path, stdout=full, stderr=subprocess.PIPE)
+    assert r.returncode == 74
+    refused(r, f"{tmp_path / 'paper.yaml'} was written, but stdout failed", code=74)
+    assert (tmp_path / "paper.yaml").exists()
+
+
+def test_readme_lists_every_chart_kind():
+    from slingstab import config
+
+    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
+    section = readme[readme.index("A config has `version: 1`"):][:600]
+    assert all(f"`{kind}`" in section for kind in config.KINDS), section
+
+
+# --------------------------------------------------------------------------
+# One number grammar, one domain check: options, ranges, YAML values
+# --------------------------------------------------------------------------
+SIM = [*POINT, "--duration", "5"]
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (("simulate", *POINT, "--perturb", "delta=1_0e-4"), "--perturb delta: '1_0e-4' is not a number"),
+    (("simulate", *POINT, "--perturb", "delta=٣e-4"), "--perturb delta: '٣e-4' is not a number"),
+    (("simulate", *POINT, "--duration", "١٠"), "'--duration': '١٠' is not a number"),
+    (("simulate", *POINT, "--rtol", "1_0e-11"), "'--rtol': '1_0e-11' is not a number"),
+    (("critical-length", "--mass-ratio", "0.5", "--drag-weight", "1", "--thrust-lag", "1", "--length-limit", "1_0"),
+     "'--length-limit': '1_0' is not a number"),
+    (("critical-length", "--mass-ratio", "0.5", "--drag-weight", "1", "--length-limit", "nan"),
+     "'--length-limit': 'nan' is not a number"),
+    (("critical-length", "--mass-ratio", "0.5", "--drag-weight", "1", "--length-limit", "-5"),
+     "'--length-limit': must be > 0 (got -5)"),
+    (("modes", *POINT, "--thrust-lag", "1e999"), "--thrust-lag: 1e999 is too large for a double"),
+    (("modes", *POINT, "--thrust-lag", "1e-999"), "--thrust-lag: 1e-999 is too small for a double"),
+    (("modes", "--ch54", "--tether", "200ft", "--thrust-lag", "5e-324 s"), "5e-324 is too small for a double"),
+    (("sweep", "--mass-ratio", "0.1:1:3", "--length", "1_0:20:3", "--drag-weight", "1", "--output", "-"),
+     "--length: cannot read '1_0:20:3'"),
+    (("sweep", "--mass-ratio", "0.1:1:3", "--length", "1:2:3", "--drag-weight", "0:2e-6:4", "--output", "-"),
+     "--drag-weight must be 0 or from 1e-06 to 1e+06, slingstab's domain for it (got 6.666666666666666e-07)"),
+    (("sweep", "--mass-ratio", "0.1:1:3", "--length", "1:2:3", "--drag-weight", "1", "--thrust-lag", "0:2e-6:4",
+      "--output", "-"), "--thrust-lag must be 0, from 1e-06 to 1e+06, or inf"),
+    (("modes", "--mass-ratio", "1000001", "--length", "1", "--drag-weight", "1"), "(got 1000001)"),
+])
+def test_one_number_grammar_and_domain_everywhere(args, fragment):
+    refused(run(*args), fragment)
+
+
+@pytest.mark.parametrize("value, fragment", [
+    ("thrust_lag: 1e999", "charts[0].grid.thrust_lag: 1e999 is too large for a double"),
+    ("thrust_lag: 1e-999", "charts[0].grid.thrust_lag: 1e-999 is too small for a double"),
+    ("thrust_lag: 1_0e-4", "charts[0].grid.thrust_lag: input should be a valid number"),
+    ("thrust_lag: ٣e-4", "charts[0].grid.thrust_lag: input should be a valid number"),
+    ("thrust_lag: {start: 0, stop: 2e-6, num: 4}",
+     "charts[0].grid.thrust_lag: value 1 of the range, 6.666666666666666e-07, is outside the domain"),
+    ("drag_weight: {start: 0, stop: 2e-6, num: 4}",
+     "charts[0].grid.drag_weight: value 1 of the range, 6.666666666666666e-07, is outside the domain"),
+])
+def test_yaml_values_follow_the_same_grammar_and_domain(tmp_path, value, fragment):
+    key = value.split(":")[0]
+    text = textwrap.dedent("""\
+        version: 1
+        charts:
+          - name: a
+            kind: stability-region
+            grid:
+              mass_ratio: {start: 0.1, stop: 1, num: 3}
+              length: 1
+              drag_weight: 0.5
+        """)
+    text = text.replace("      length: 1\n", "      length: {start: 0.5, stop: 5, num: 3}\n") if key == "drag_weight" else text
+    text = text.replace("      drag_weight: 0.5\n", "") + f"      {value}\n" if key == "drag_weight" else text + f"      {value}\n"
+    if key == "drag_weight":
+        text = text.replace("mass_ratio: {start: 0.1, stop: 1, num: 3}", "mass_ratio: 0.5")
+    path = tmp_path / "c.yaml"
+    path.write_text(text, encoding="utf-8")
+    for command in (("validate", path), ("chart", path, "-o", tmp_path / "out")):
+        refused(run(*command), f"c.yaml:{text.count(chr(10))}: {fragment}")
+    assert not (tmp_path / "out").exists()
+
+
+def test_minus_zero_is_zero_in_csvs(tmp_path):
+    r = run("sweep", "--mass-ratio", "0.1:1:3", "--length", "1:2:3", "--drag-weight", "-0", "--thrust-lag", "-0",
+            "--output", "-")
+    assert r.returncode == 0 and "-0" not in r.stdout.replace("e-0", ""), r.stdout
+
+
+# --------------------------------------------------------------------------
+# Any terminal: ASCII-only streams get ASCII; the completion protocol is one line
+# --------------------------------------------------------------------------
+ASCII_ENVS = [{"PYTHONIOENCODING": "ascii"},
+              {"LC_ALL": "C", "PYTHONCOERCECLOCALE": "0", "PYTHONUTF8": "0", "PYTHONIOENCODING": ""}]
+
+
+@pytest.mark.parametrize("env", ASCII_ENVS, ids=["PYTHONIOENCODING=ascii", "C-locale"])
+@pytest.mark.parametrize("args, expected", [
+    (("modes", *POINT, "--thrust-lag", "1"), "m^ = 0.5   l^ = 2   D/W = 1 (theta_e = 45.00 deg)"),
+    (("critical-length", "--mass-ratio", "0.5", "--drag-weight", "1"), "l^c = "),
+    (("schema", "config"), '"description": "l^c against D/W (Fig. 3); one curve per (m^, b)."'),
+])
+def test_ascii_only_stdout_degrades_to_ascii(env, args, expected):
+    r = run(*args, env={**os.environ, **env})
+    assert r.returncode == 0 and r.stderr == "", r.stderr
+    assert r.stdout.isascii() and expected in r.stdout, r.stdout[:400]
+
+
+def test_chart_into_a_non_ascii_directory_on_an_ascii_terminal(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(textwrap.dedent("""\
+        version: 1
+        charts:
+          - name: a
+            kind: stability-region
+            grid: {mass_ratio: {start: 0.1, stop: 1, num: 3}, length: {start: 0.5, stop: 5, num: 3}, drag_weight: 1}
+        """))
+    r = run("chart", cfg, "-o", "ünï", "-q", cwd=tmp_path, env={**os.environ, "PYTHONIOENCODING": "ascii"})
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines() == ["\\xfcn\\xef/a.png", "\\xfcn\\xef/a.csv", "\\xfcn\\xef/a.yaml"]
+    assert sorted(os.listdir(tmp_path / "ünï")) == ["a.csv", "a.png", "a.yaml"]
+
+
+@pytest.mark.parametrize("env, fragment", [
+    ({"_SLINGSTAB_COMPLETE": "complete_bash", "COMP_CWORD": "abc"}, "shell completion (complete_bash): COMP_WORDS"),
+    ({"_SLINGSTAB_COMPLETE": "complete_bash", "COMP_CWORD": "abc", "COMP_WORDS": "slingstab mo"},
+     "shell completion (complete_bash): invalid literal"),
+    ({"_SLINGSTAB_COMPLETE": "garbage"}, "_SLINGSTAB_COMPLETE='garbage' is not a completion request"),
+    ({"_SLINGSTAB_COMPLETE": ""}, "_SLINGSTAB_COMPLETE='' is not a completion request"),
+])
+def test_malformed_completion_requests_are_one_line(env, fragment):
+    refused(run(env={**os.environ, **env}), fragment)
+
+
+def test_a_completion_request_still_completes():
+    env = {**os.environ, "_SLINGSTAB_COMPLETE": "complete_bash", "COMP_WORDS": "slingstab mo", "COMP_CWORD": "1"}
+    r = run(env=env)
+    assert r.returncode == 0 and "modes" in r.stdout, (r.stdout, r.stderr)
+
+
+# --------------------------------------------------------------------------
+# The smaller edges: empty and control-character paths, long names, help texts, messages
+# --------------------------------------------------------------------------
+def test_empty_output_paths_are_refused(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text((Path(__file__).resolve().parents[1] / "configs" / "paper.yaml").read_text())
+    refused(run("chart", cfg, "-o", "", cwd=tmp_path), "the output directory is '' (empty)")
+    refused(run("sweep", "--mass-ratio", "0.1:1:3", "--length", "1:2:3", "--drag-weight", "1", "--output", "",
+                cwd=tmp_path), "--output is '' (empty)")
+    assert sorted(os.listdir(tmp_path)) == ["c.yaml"]
+
+
+@pytest.mark.parametrize("bad", ["a\nb", "a\rb", "a\x1bb"])
+def test_control_characters_in_output_paths_are_refused(tmp_path, bad):
+    refused(run("simulate", *SIM, "-o", tmp_path / bad), "contains the control character")
+    refused(run("sweep", "--mass-ratio", "0.1:1:3", "--length", "1:2:3", "--drag-weight", "1",
+                "--output", tmp_path / f"{bad}.csv"), "contains the control character")
+    assert os.listdir(tmp_path) == []
+
+
+def test_a_path_component_too_long_says_so(tmp_path):
+    r = run("sweep", "--mass-ratio", "0.1:1:3", "--length", "1:2:3", "--drag-weight", "1",
+            "--output", tmp_path / ("a" * 256))
+    refused(r, "File name too long: a path component is 256 bytes (at most 255)", code=74)
+    refused(run("simulate", *SIM, "-o", tmp_path / ("d" * 256)), "File name too long")
+
+
+def test_help_texts_say_each_thing_once():
+    assert run("critical-length", "--help").stdout.count("10000") == 1
+    sim = " ".join(run("simulate", "--help").stdout.split())
+    assert "(default: png)" in sim and "a chart config's formats" not in sim
+
+
+def test_sweep_names_a_chart_that_is_not_a_grid_chart(tmp_path):
+    root = Path(__file__).resolve().parents[1]
+    refused(run("sweep", root / "configs" / "thrust-lag.yaml", "--chart", "critical-length-lag", "--output", "-"),
+            "chart 'critical-length-lag' is a critical-length-lag chart, not a grid chart")
+
+
+def test_config_copy_records_a_format_override(tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(textwrap.dedent("""\
+        version: 1
+        charts:
+          - name: a
+            kind: stability-region
+            grid: {mass_ratio: {start: 0.1, stop: 1, num: 3}, length: {start: 0.5, stop: 5, num: 3}, drag_weight: 1}
+        """))
+    assert run("chart", cfg, "-o", tmp_path / "out", "--format", "svg", "-q").returncode == 0
+    copy = tmp_path / "out" / "a.yaml"
+    assert "formats:\n  - svg\n" in copy.read_text()
+    r = run("chart", copy, "-o", tmp_path / "again", "-q")  # the copy redraws what was written
+    assert r.returncode == 0 and sorted(os.listdir(tmp_path / "again")) == ["a.csv", "a.svg", "a.yaml"]
+
+
+def test_an_unusable_output_directory_is_named(tmp_path):
+    d = tmp_path / "ro"
+    d.mkdir()
+    r = subprocess.run(["chattr", "+i", str(d)], capture_output=True)
+    if r.returncode != 0:
+        pytest.skip("this file system refuses chattr +i")
+    try:
+        refused(run("simulate", *SIM, "-o", d), f"output directory {str(d)!r} is not writable")
+    finally:
+        subprocess.run(["chattr", "-i", str(d)], capture_output=True)

@@ -49,3 +49,106 @@ def test_output_directory_that_cannot_exist_is_a_clear_error(tmp_path):
         outputs.ensure_directory(blocker / "sub")
     with pytest.raises(InputError, match="not a directory"):
         outputs.ensure_directory(blocker)
+
+
+# --------------------------------------------------------------------------
+# All-or-nothing sets where a rename cannot replace a file (immutable, append-only)
+# --------------------------------------------------------------------------
+import shutil  # noqa: E402
+import subprocess  # noqa: E402
+
+from conftest import SCRIPT, assert_refused  # noqa: E402
+
+SMALL = """\
+version: 1
+charts:
+  - name: a
+    kind: stability-region
+    grid:
+      mass_ratio: {start: 0.1, stop: 1, num: 5}
+      length: {start: 0.5, stop: 5, num: 5}
+      drag_weight: 0.5
+"""
+
+
+def _chattr(flag, path):
+    """``chattr flag path``; skip where the file system (or the user) cannot set inode flags."""
+    if shutil.which("chattr") is None:
+        pytest.skip("chattr is not installed")
+    r = subprocess.run(["chattr", flag, str(path)], capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.skip(f"this file system refuses chattr {flag}: {r.stderr.strip()}")
+
+
+@pytest.fixture
+def unflag():
+    """Paths to clear of +i/+a after the test, so that tmp_path can be removed."""
+    paths = []
+    yield paths
+    for p in paths:
+        subprocess.run(["chattr", "-i", "-a", str(p)], capture_output=True)
+
+
+def _snapshot(d):
+    return {p.name: p.read_bytes() for p in d.iterdir()}
+
+
+def _slingstab(*args, cwd=None):
+    return subprocess.run([SCRIPT, *map(str, args)], capture_output=True, text=True, timeout=120, cwd=cwd)
+
+
+@pytest.mark.parametrize("immutable", ["a.yaml", "a.png"])
+def test_chart_set_with_an_immutable_target_stays_the_complete_old_set(tmp_path, unflag, immutable):
+    cfg = tmp_path / "small.yaml"
+    cfg.write_text(SMALL)
+    out = tmp_path / "o3"
+    assert _slingstab("chart", cfg, "-o", out, "-q").returncode == 0
+    old = _snapshot(out)
+    unflag.append(out / immutable)
+    _chattr("+i", out / immutable)
+    r = _slingstab("chart", cfg, "-o", out, "--dpi", "50", "-q")
+    assert_refused(r, f"is immutable (chattr +i)", code=74)
+    assert _snapshot(out) == old  # every file old, and no temporary beside them
+
+
+def test_simulate_set_with_an_immutable_target_stays_the_complete_old_set(tmp_path, unflag):
+    out = tmp_path / "sim"
+    point = ["--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "--duration", "5"]
+    assert _slingstab("simulate", *point, "-o", out, "-q").returncode == 0
+    old = _snapshot(out)
+    unflag.append(out / "simulate.csv")
+    _chattr("+i", out / "simulate.csv")
+    r = _slingstab("simulate", *point, "-o", out, "--dpi", "50", "-q")
+    assert_refused(r, "simulate.csv' is immutable", code=74)
+    assert _snapshot(out) == old
+
+
+@pytest.mark.parametrize("command", ["chart", "simulate", "sweep", "example"])
+def test_append_only_directory_is_refused_before_any_temporary(tmp_path, unflag, command):
+    cfg = tmp_path / "small.yaml"
+    cfg.write_text(SMALL)
+    out = tmp_path / "ao"
+    out.mkdir()
+    unflag.append(out)
+    _chattr("+a", out)
+    args = {"chart": ("chart", cfg, "-o", out),
+            "simulate": ("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "-o", out),
+            "sweep": ("sweep", cfg, "--output", out / "s.csv"),
+            "example": ("example", "paper", "-o", out)}[command]
+    r = _slingstab(*args)
+    assert r.returncode in (2, 74) and "append-only (chattr +a)" in r.stderr, r.stderr
+    assert_refused(r, code=r.returncode)
+    assert list(out.iterdir()) == []  # no .NAME.* temporary it could not remove
+
+
+def test_a_failed_rename_rolls_the_set_back(tmp_path, unflag):
+    """A target made immutable after the checks: the renames already done are undone."""
+    (tmp_path / "a.csv").write_text("old csv")
+    (tmp_path / "a.yaml").write_text("old yaml")
+    with pytest.raises(outputs.OutputError, match="a.yaml"):
+        with outputs.FileSet() as files:
+            files.write_text(tmp_path / "a.csv", "new csv")
+            files.write_text(tmp_path / "a.yaml", "new yaml")
+            unflag.append(tmp_path / "a.yaml")
+            _chattr("+i", tmp_path / "a.yaml")
+    assert _snapshot(tmp_path) == {"a.csv": b"old csv", "a.yaml": b"old yaml"}
