@@ -93,3 +93,46 @@ def test_yaml_syntax_error_is_located(tmp_path, run_cli):
     path.write_text("version: 1\ncharts: [\n")
     code, _, err = run_cli("validate", path)
     assert code == 2 and err.startswith("slingstab: error: s.yaml:3: invalid YAML")
+
+
+def test_validate_lists_every_error_of_a_chart_an_unknown_kind_included(tmp_path):
+    """One run names them all: the kind, the misspelt keys, the bad name, the values, the axes."""
+    import subprocess
+
+    from conftest import SCRIPT
+
+    path = tmp_path / "bad.yaml"
+    path.write_text(textwrap.dedent("""\
+        version: 1
+        charts:
+          - name: my chart
+            kind: stability-regio
+            subsytem: lateral
+            overlay_analytc: true
+            y: mass
+            grid:
+              mass_ratio: {start: 0.1, stop: 1, num: 3}
+              length: {start: 0, stop: 5, num: 3}
+              drag_weight: 1
+          - name: b
+            kind: zzz
+            title: 5
+            formats: [gif]
+        """))
+    r = subprocess.run([SCRIPT, "validate", path], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2
+    assert r.stderr.splitlines() == [
+        "slingstab: error: bad.yaml:3: charts[0].name: must be a file-name stem: letters, digits, '_', '-', '.' "
+        "(no '/' or spaces)",
+        "slingstab: error: bad.yaml:4: charts[0].kind: unknown chart kind 'stability-regio', "
+        "did you mean 'stability-region'?",
+        "slingstab: error: bad.yaml:5: charts[0].subsytem: unknown key, did you mean 'subsystem'?",
+        "slingstab: error: bad.yaml:6: charts[0].overlay_analytc: unknown key, did you mean 'overlay_analytic'?",
+        "slingstab: error: bad.yaml:7: charts[0].y: must be 'mass_ratio', 'length', 'drag_weight', "
+        "'ballistic_ratio' or 'thrust_lag' (got 'mass')",
+        "slingstab: error: bad.yaml:10: charts[0].grid.length.start: must be > 0 (got 0)",
+        "slingstab: error: bad.yaml:13: charts[1].kind: unknown chart kind 'zzz' (one of: stability-region, "
+        "critical-length, critical-length-speed, growth-rate, critical-length-lag)",
+        "slingstab: error: bad.yaml:14: charts[1].title: input should be a valid string (got 5)",
+        "slingstab: error: bad.yaml:15: charts[1].formats[0]: must be 'png', 'svg' or 'pdf' (got 'gif')",
+    ]

@@ -251,3 +251,59 @@ def test_ctrl_c_during_a_long_sweep_exits_promptly_and_leaves_no_files(tmp_path)
     assert proc.returncode == 130, err
     assert err.strip().splitlines()[-1] == "slingstab: interrupted" and "Traceback" not in err
     assert list(tmp_path.iterdir()) == []
+
+
+# --------------------------------------------------------------------------
+# Memory: a bounded raster, and out of memory never reads as "unstable"
+# --------------------------------------------------------------------------
+import resource  # noqa: E402
+import subprocess  # noqa: E402
+
+from conftest import SCRIPT, assert_refused  # noqa: E402
+
+TWELVE_PANELS = """\
+version: 1
+charts:
+  - name: p12
+    kind: stability-region
+    grid:
+      mass_ratio: {start: 0.1, stop: 1, num: 5}
+      length: {start: 0.5, stop: 5, num: 5}
+      drag_weight: [0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.1, 1.2]
+"""
+
+
+def _limited(megabytes):
+    """preexec_fn: an address-space limit (``ulimit -v``) of ``megabytes`` MiB."""
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (megabytes << 20, megabytes << 20))
+    return limit
+
+
+@pytest.mark.parametrize("args", [("chart", "CFG", "-o", "OUT", "--dpi", "2400"),
+                                  ("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1",
+                                   "--duration", "5", "-o", "OUT", "--dpi", "2400")], ids=["chart-12-panels", "simulate"])
+def test_a_raster_beyond_the_budget_is_refused_with_its_size(tmp_path, args):
+    cfg = tmp_path / "p12.yaml"
+    cfg.write_text(TWELVE_PANELS)
+    out = tmp_path / "out"
+    argv = [str(cfg) if a == "CFG" else str(out) if a == "OUT" else a for a in args]
+    r = subprocess.run([SCRIPT, *argv, "-q"], capture_output=True, text=True, timeout=120)
+    assert_refused(r, "at 2400 dpi would be ")
+    assert "a figure may have; lower --dpi" in r.stderr and " GiB to draw" in r.stderr
+    assert not out.exists() or list(out.iterdir()) == []
+
+
+@pytest.mark.parametrize("megabytes, args", [
+    (200, ("simulate", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "--fail-if-unstable")),
+    (200, ("modes", "--mass-ratio", "0.5", "--length", "2", "--drag-weight", "1", "--fail-if-unstable")),
+    (400, ("sweep", "--mass-ratio", "0.1:1:4000", "--length", "1:2:4000", "--drag-weight", "0.5", "-b", "0.5:2:4",
+           "--growth-rate", "--engine", "hurwitz", "-q")),
+], ids=["simulate-200MiB", "modes-200MiB", "sweep-400MiB"])
+def test_out_of_memory_is_its_own_exit_code_never_unstable(tmp_path, megabytes, args):
+    """A stable point under ``ulimit -v``: exit 71 and one line, never 1 (--fail-if-unstable's "unstable")."""
+    out = tmp_path / "out"
+    extra = ("-o", out) if args[0] == "simulate" else ("--output", out / "s.csv") if args[0] == "sweep" else ()
+    r = subprocess.run([SCRIPT, *args, *map(str, extra)], capture_output=True, text=True, timeout=120,
+                       preexec_fn=_limited(megabytes))
+    assert_refused(r, "slingstab: error: out of memory", code=71)

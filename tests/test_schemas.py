@@ -87,3 +87,77 @@ def test_documents_compare_and_print_as_dataclasses_do():
     assert schemas.Complex.__hash__ is None  # mutable and compared by value: unhashable
     with pytest.raises(TypeError):
         schemas.Complex(real=1.0)  # every field without a default is required, by keyword
+
+
+# --------------------------------------------------------------------------
+# `slingstab schema config` and the loader agree (each constraint declared once)
+# --------------------------------------------------------------------------
+import subprocess  # noqa: E402
+
+from conftest import SCRIPT  # noqa: E402
+
+from slingstab import config  # noqa: E402
+
+BASE = """\
+version: 1
+charts:
+  - name: lon
+    kind: stability-region
+    grid:
+      mass_ratio: {start: 0.05, stop: 3, num: 11}
+      length: {start: 0.5, stop: 20, num: 11}
+      drag_weight: 1.0
+"""
+#: (edit of BASE, whether the config is valid): what both the JSON Schema and the loader state
+CORPUS = [
+    ((), True),
+    ((("version: 1\n", "version: 1\nx-anchors: {a: 1}\n"),), True),
+    ((("version: 1\n", "version: 2\n"),), False),
+    ((("version: 1\n", "version: 0\n"),), False),
+    ((("name: lon", "name: ../x"),), False),
+    ((("name: lon", "name: 'a b'"),), False),
+    ((("name: lon", "name: " + "a" * 201),), False),
+    ((("name: lon", "name: lon.v2-b_c"),), True),
+    ((("drag_weight: 1.0", "drag_weight: 1.0\n      thrust_lag: -1"),), False),
+    ((("drag_weight: 1.0", "drag_weight: 1.0\n      thrust_lag: 0"),), True),
+    ((("drag_weight: 1.0", "drag_weight: 1.0\n      thrust_lag: 5e-7"),), False),
+    ((("drag_weight: 1.0", "drag_weight: 1.0\n      thrust_lag: [0, 1, 2e6]"),), False),
+    ((("mass_ratio: {start: 0.05", "mass_ratio: {start: 0"),), False),
+    ((("mass_ratio: {start: 0.05", "mass_ratio: {start: 1e-7"),), False),
+    ((("stop: 20, num: 11", "stop: 2e6, num: 11"),), False),
+    ((("drag_weight: 1.0", "drag_weight: 0"),), True),
+    ((("drag_weight: 1.0", "drag_weight: -0.5"),), False),
+    ((("drag_weight: 1.0", "drag_weight: 1.0\n      ballistic_ratio: 0"),), False),
+    ((("num: 11}\n      length", "num: 1}\n      length"),), False),
+    ((("num: 11}\n      length", "num: 4001}\n      length"),), False),
+    ((("kind: stability-region", "kind: stability-regio"),), False),
+    ((("kind: stability-region", "kind: stability-region\n    subsytem: lateral"),), False),
+    ((("kind: stability-region", "kind: growth-rate\n    formats: [svg, pdf]"),), True),
+    ((("kind: stability-region", "kind: stability-region\n    formats: [gif]"),), False),
+    ((("kind: stability-region", "kind: stability-region\n    formats: []"),), False),
+    ((("version: 1\n", "version: 1\nextra: 1\n"),), False),
+]
+
+
+@pytest.fixture(scope="module")
+def config_schema():
+    r = subprocess.run([SCRIPT, "schema", "config"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    return json.loads(r.stdout)
+
+
+@pytest.mark.parametrize("edits, valid", CORPUS, ids=[str(i) for i in range(len(CORPUS))])
+def test_the_schema_and_validate_agree(tmp_path, config_schema, edits, valid):
+    import jsonschema
+
+    text = BASE
+    for old, new in edits:
+        assert old in text, old
+        text = text.replace(old, new, 1)
+    data = config.plain(config.parse_yaml(text))  # YAML 1.2 numbers, as the loader reads them
+    schema_says = jsonschema.Draft202012Validator(config_schema).is_valid(data)
+    path = tmp_path / "c.yaml"
+    path.write_text(text)
+    r = subprocess.run([SCRIPT, "validate", path], capture_output=True, text=True, timeout=60)
+    assert r.returncode in (0, 2) and "Traceback" not in r.stderr, r.stderr
+    assert (schema_says, r.returncode == 0) == (valid, valid), (text, r.stderr)
