@@ -277,9 +277,10 @@ def test_validate_lists_every_error_one_line_each(tmp_path):
                    "  - name: b\n    kind: critical-lenght\n")
     r = sh("validate", bad, check_code=2)
     lines = r.stderr.splitlines()
-    assert len(lines) == 4 and all(line.startswith("slingstab: error: bad.yaml:") for line in lines), r.stderr
-    assert "bad.yaml:7: charts[0].grid.length: must be > 0" in lines[0] and "charts[0].grid.drag_weight" in lines[1]
-    assert "charts[0].grid.ballistic_ratio" in lines[2] and "did you mean 'critical-length'" in lines[3]
+    assert len(lines) == 5 and all(line.startswith("slingstab: error: bad.yaml:") for line in lines), r.stderr
+    assert "bad.yaml:7: charts[0].grid.length.start: must be > 0" in lines[0] and "charts[0].grid.drag_weight" in lines[1]
+    assert "charts[0].grid.ballistic_ratio" in lines[2] and "charts[1].grid: missing" in lines[3]
+    assert "did you mean 'critical-length'" in lines[4]  # the unknown kind, and the chart checked as the closest
     assert "more)" not in r.stderr and r.stdout == ""
     r = sh("chart", bad, "-o", tmp_path / "out", check_code=2)
     assert r.stderr.splitlines() == lines and not (tmp_path / "out").exists()

@@ -458,8 +458,7 @@ EQ_LON = "b ≠ 1 longitudinal static boundary (1+m̂)(b+m̂)/(m̂ sinθe tanθe
 
 @point_command("critical-length", short_help="Longest statically stable tether, Eqs. (13)-(18), any b.")
 def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annotated[float, typer.Option(
-        "--length-limit", metavar="NUMBER", parser=_length_limit,
-        help="With --thrust-lag: the longest ℓ̂ searched.")] = 1e4,
+        "--length-limit", metavar="NUMBER", parser=_length_limit, help="With --thrust-lag: the longest ℓ̂ searched.")] = 1e4,
         as_json: JsonOpt = False, fail_if_unstable: Annotated[bool, typer.Option(
         "--fail-if-unstable", help="With --tether or --length: exit with code 1 when that tether is unstable "
                                    "(static or dynamic verdict at that length).")] = False):
@@ -888,9 +887,11 @@ def simulate(
     method: Annotated[Method, typer.Option("--method", help=(
         "Integration method: DOP853 by slingstab.ode (SciPy's steps, without importing scipy.integrate), "
         "the others by scipy.integrate.solve_ivp."))] = Method.DOP853,
-    rtol: Annotated[float, typer.Option("--rtol", metavar="NUMBER", parser=_number, help="Relative tolerance of the integrator.")
+    rtol: Annotated[float, typer.Option("--rtol", metavar="NUMBER", parser=_number,
+                                             help="Relative tolerance of the integrator.")
                     ] = 1e-10,
-    atol: Annotated[float, typer.Option("--atol", metavar="NUMBER", parser=_number, help="Absolute tolerance of the integrator.")
+    atol: Annotated[float, typer.Option("--atol", metavar="NUMBER", parser=_number,
+                                             help="Absolute tolerance of the integrator.")
                     ] = 1e-12,
     out_dir: OutDirOpt = "outputs",
     name: Annotated[str, typer.Option("--name", metavar="STEM", help="File stem of the outputs.")] = "simulate",
@@ -917,6 +918,7 @@ def simulate(
     simulation.check_options(duration=duration, method=method.value, rtol=rtol, atol=atol,
                              time_scale=p.unit_time if veh is not None else 1.0)
     outputs.check_directory(out_dir)  # refused before the run, but created only after it succeeded
+    outputs.check_targets(os.path.join(out_dir, f"{name}.{ext}") for ext in (*fmts, "csv"))  # flags, links
     # integrate in a forked child (where a core is idle) while matplotlib loads here for the figure
     with background.start(simulation.simulate_response, p, pert, duration=duration, method=method.value,
                           rtol=rtol, atol=atol, dimensional=veh is not None, thrust_lag=tau) as run:
@@ -1046,7 +1048,7 @@ def schema(what: Annotated[SchemaName, typer.Argument(metavar="NAME", help="conf
     print(json.dumps(schemas.json_schema(what.value), indent=2, ensure_ascii=False))
 
 
-@app.command(short_help="Write a shipped example config: paper, ch54, general-b, thrust-lag.")
+@app.command(short_help="Write a shipped example config to start from.")
 def example(
     which: Annotated[ExampleName, typer.Argument(metavar="NAME", help="Which example.")],
     out_dir: Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="Directory to write it to.")] = ".",
@@ -1236,7 +1238,7 @@ COMPLETION_INSTRUCTIONS = ("source", "complete")
 
 
 def _complete(command, args) -> None:
-    """Answer the shell-completion protocol (``_SLINGSTAB_COMPLETE=complete_bash …``); a malformed request is one line."""
+    """Answer the shell-completion protocol (``_SLINGSTAB_COMPLETE=complete_bash …``); a bad request is one line."""
     value = os.environ[COMPLETE_VAR]
     instruction, _, shell = value.partition("_")
     if instruction not in COMPLETION_INSTRUCTIONS or shell not in COMPLETION_SHELLS:

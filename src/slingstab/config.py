@@ -329,6 +329,8 @@ def check_mathtext(text: str) -> None:
 
 
 class ChartBase(Strict):
+    """The fields every chart has, whatever its kind: its name (a file stem), title and formats."""
+
     name: str = Field(pattern=NAME_PATTERN, max_length=MAX_NAME_LENGTH)
     title: Optional[str] = Field(None, max_length=MAX_TITLE_LENGTH)
     formats: list[Format] = Field(default_factory=lambda: ["png"], min_length=1)
@@ -637,6 +639,8 @@ Chart = Annotated[
 
 
 class Config(Strict):
+    """A chart config: its version and its charts (top-level ``x-`` keys are the user's)."""
+
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True,
                               json_schema_extra={"patternProperties": {USER_KEYS: {}}})
     version: int = Field(ge=1, le=SUPPORTED_VERSION)
@@ -706,12 +710,11 @@ def valid_keys(loc) -> list[str]:
         step = []
         for t in here:
             for model in _models(t):
+                kind = model.model_fields.get("kind")
                 if elem in model.model_fields:
                     step.append(model.model_fields[elem].annotation)
-                elif elem in KINDS and get_args(model.model_fields.get("kind", Field()).annotation or ()) == (elem,):
-                    step.append(model)
-                elif elem == "range":
-                    step.append(model)
+                elif elem == "range" or (elem in KINDS and kind is not None and get_args(kind.annotation) == (elem,)):
+                    step.append(model)  # a union's tag: the member it names
             if isinstance(elem, int) or elem == "list":
                 step += [get_args(leaf)[0] for leaf in _leaves(t) if get_origin(leaf) is list]
         here = step

@@ -206,8 +206,9 @@ def with_formats(config: cfg.Config, formats=None) -> cfg.Config:
 def check_targets(config: cfg.Config, out_dir, protected=()) -> None:
     """Refuse a run that would write over one of the ``protected`` files (the input config).
 
-    Every target is checked before the first chart is written: a directory in the
-    way or a device/FIFO that cannot be opened for writing is an
+    Every target is checked before the first chart is written
+    (:func:`slingstab.outputs.check_target`: a directory in the way, a device/FIFO that cannot be
+    opened for writing, immutable or append-only files and directories, names too long): an
     :class:`~slingstab.errors.OutputError` naming it, with nothing written.
     """
     import os
