@@ -548,3 +548,21 @@ def test_an_unusable_output_directory_is_named(tmp_path):
         refused(run("simulate", *SIM, "-o", d), f"output directory {str(d)!r} is not writable")
     finally:
         subprocess.run(["chattr", "-i", str(d)], capture_output=True)
+
+
+def test_minus_zero_in_a_config_is_zero(tmp_path):
+    cfg = tmp_path / "mz.yaml"
+    cfg.write_text(textwrap.dedent("""\
+        version: 1
+        charts:
+          - name: mz
+            kind: stability-region
+            grid:
+              mass_ratio: {start: 0.1, stop: 1, num: 3}
+              length: {start: 0.5, stop: 5, num: 3}
+              drag_weight: -0.0
+              thrust_lag: [-0.0, 1]
+        """))
+    assert run("chart", cfg, "-o", tmp_path / "out", "-q").returncode == 0
+    rows = (tmp_path / "out" / "mz.csv").read_text().splitlines()
+    assert all(",-0," not in f",{row}," for row in rows) and rows[1].split(",")[2:5:2] == ["0", "0"], rows[:3]

@@ -239,7 +239,7 @@ def _in_domain(name: str, zero: bool | None = None):
             why = "must be > 0: with no load drag there is no critical length (Case II)"
         if why is not None:
             raise ValueError(why.replace(", or inf", ", or .inf"))  # YAML spells infinity .inf
-        return v
+        return v + 0.0  # -0 is 0, in titles and CSVs too
 
     return check
 
