@@ -541,10 +541,10 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
 
 def _lag_branches(p, tau, length_limit, branch):
     """Critical lengths with a thrust lag (no closed form): root-finding along ℓ̂ (:mod:`slingstab.critical`)."""
-    from . import critical, schemas
+    from . import critical, schemas, units
 
     if not (math.isfinite(length_limit) and critical.LENGTH_MIN < length_limit <= 1e6):
-        raise InputError(f"--length-limit must be from {critical.LENGTH_MIN:g} to 1e6 (got {length_limit:g})")
+        raise InputError(f"--length-limit must be from {critical.LENGTH_MIN:g} to 1e6 (got {units.shown(length_limit)})")
     res = critical.critical_lengths(p.mass_ratio, p.drag_weight, p.ballistic_ratio, tau, length_limit=length_limit)
     equation = (f"Hurwitz conditions of the thrust-lag polynomials solved along ℓ̂ (brentq), "
                 f"ℓ̂ from {res.length_min:g} to {length_limit:g}")

@@ -243,13 +243,13 @@ def check_options(*, duration=None, method="DOP853", rtol=1e-10, atol=1e-12, tim
         raise InputError(f"unknown integration method {method!r}; use one of {', '.join(METHODS)}")
     for name, tol, (lo, hi) in (("rtol", rtol, RTOL_RANGE), ("atol", atol, ATOL_RANGE)):
         if not (math.isfinite(tol) and lo <= tol <= hi):
-            raise InputError(f"--{name} must be between {lo:g} and {hi:g} (got {tol:g})")
+            raise InputError(f"--{name} must be between {lo:g} and {hi:g} (got {units.shown(tol)})")
     if duration is not None:
         unit = "v/g" if time_scale == 1.0 else "s"
         lo, hi = MIN_DURATION * time_scale, MAX_DURATION * time_scale
         if not (math.isfinite(duration) and lo <= duration <= hi):
             raise InputError(f"--duration must be between {lo:.4g} and {hi:.4g} {unit} "
-                             f"({MIN_DURATION:g} to {MAX_DURATION:g} times v/g) (got {duration:g})")
+                             f"({MIN_DURATION:g} to {MAX_DURATION:g} times v/g) (got {units.shown(duration)})")
 
 
 def _check_params(params):
