@@ -161,3 +161,16 @@ def test_the_schema_and_validate_agree(tmp_path, config_schema, edits, valid):
     r = subprocess.run([SCRIPT, "validate", path], capture_output=True, text=True, timeout=60)
     assert r.returncode in (0, 2) and "Traceback" not in r.stderr, r.stderr
     assert (schema_says, r.returncode == 0) == (valid, valid), (text, r.stderr)
+
+
+@pytest.mark.parametrize("name", ["paper", "ch54", "general-b", "thrust-lag"])
+def test_every_shipped_config_is_valid_for_the_schema_and_validate(config_schema, name):
+    import jsonschema
+
+    from conftest import ROOT
+
+    path = ROOT / "configs" / f"{name}.yaml"
+    data = config.plain(config.parse_yaml(path.read_text(encoding="utf-8")))
+    jsonschema.Draft202012Validator(config_schema).validate(data)
+    r = subprocess.run([SCRIPT, "validate", path], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
