@@ -8,8 +8,8 @@ Conventions (README "Command line"): commands that write files take
 stdout), print the paths they wrote on stdout, one per line, and their status
 on stderr (silenced by ``-q``).  ``--json`` documents are built from the
 dataclasses of :mod:`slingstab.schemas`.  Exit codes: 0 done, 1 unstable
-(only with ``--fail-if-unstable``), 2 refused input, 130 interrupted (128 +
-the signal number for other signals).
+(only with ``--fail-if-unstable``), 2 refused input, 74 an output not written,
+71 out of memory, 130 interrupted (128 + the signal number for other signals).
 """
 from __future__ import annotations
 
