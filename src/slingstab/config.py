@@ -36,13 +36,13 @@ from pydantic import (
 from pydantic.json_schema import SkipJsonSchema
 from pydantic_core import PydanticCustomError
 
-from . import units
+from . import domain, units
 from .errors import InputError
 from .stems import MAX_NAME_LENGTH, NAME_PATTERN, NAME_RE  # noqa: F401  (public names re-exported)
 
 SUPPORTED_VERSION = 1
-PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio")
-MAX_AXIS_POINTS = 4000
+#: The grid parameters every chart gives (τ̂, ``thrust_lag``, is optional).
+PARAMETERS = domain.PARAMETERS[:4]
 MAX_PANELS = 12
 
 
@@ -188,7 +188,7 @@ class Range(Strict):
     parameter: ClassVar[str] = ""
     start: float
     stop: float
-    num: int = Field(101, ge=2, le=MAX_AXIS_POINTS)
+    num: int = Field(101, ge=2, le=domain.MAX_AXIS_POINTS)
     spacing: Literal["linear", "log"] = "linear"
 
     @field_validator("start", "stop")
@@ -205,12 +205,11 @@ class Range(Strict):
         if self.spacing == "log" and (self.start <= 0 or self.stop <= 0):
             raise ValueError("log spacing needs start > 0 and stop > 0")
         if self.parameter:
-            from . import domain
-
-            for i, x in enumerate(self.values().tolist()):  # a linear range from 0 can step into a gap
-                if domain.problem(self.parameter, x) is not None:
-                    raise ValueError(f"value {i} of the range, {units.shown(x)}, is outside the domain "
-                                     f"({domain.describe(self.parameter).replace(', or inf', ', or .inf')})")
+            values = self.values()
+            i = domain.first_outside(self.parameter, values)  # a linear range from 0 can step into a gap
+            if i is not None:
+                raise ValueError(f"value {i} of the range, {units.shown(values[i])}, is outside the domain "
+                                 f"({domain.describe(self.parameter).replace(', or inf', ', or .inf')})")
         return self
 
     def values(self):
@@ -231,8 +230,6 @@ def _spec_kind(v):
 
 def _in_domain(name: str, zero: bool | None = None):
     """A validator refusing a number outside ``name``'s domain (:mod:`slingstab.domain`)."""
-    from . import domain
-
     def check(v):
         why = domain.problem(name, v)
         if why is None and zero is False and v == 0:
@@ -246,8 +243,6 @@ def _in_domain(name: str, zero: bool | None = None):
 
 def domain_number(name: str, zero: bool | None = None):
     """A float inside the domain of ``name``: the validator and the JSON Schema both from :data:`domain.DOMAINS`."""
-    from . import domain
-
     return Annotated[float, AfterValidator(_in_domain(name, zero)),
                      Field(json_schema_extra=domain.json_schema(name, zero))]
 
@@ -517,7 +512,7 @@ class VehicleSpec(Strict):
 class SpeedRange(Strict):
     start: str
     stop: str
-    num: int = Field(200, ge=2, le=MAX_AXIS_POINTS)
+    num: int = Field(200, ge=2, le=domain.MAX_AXIS_POINTS)
 
     @field_validator("start", "stop", mode="before")
     @classmethod
@@ -839,6 +834,10 @@ def _load_yaml(text: str):
         loader.dispose()
 
 
+#: What a config that is not a mapping (a list, a number) is told.
+NOT_A_MAPPING = "the config must be a mapping with 'version' and 'charts'"
+
+
 def parse_yaml(text: str, filename: str = "<config>"):
     """YAML text → LineDict; syntax errors become located InputErrors.
 
@@ -861,7 +860,7 @@ def parse_yaml(text: str, filename: str = "<config>"):
     except yaml.YAMLError as exc:
         raise InputError(f"{filename}: invalid YAML: {' '.join(str(exc).split())}") from None
     if not isinstance(raw, dict):
-        raise InputError(f"{filename}:1: the config must be a mapping with 'version' and 'charts'")
+        raise InputError(f"{filename}:1: {NOT_A_MAPPING}")
     return raw
 
 
@@ -878,7 +877,30 @@ class ConfigErrors(InputError):
 
 
 def validate(raw, filename: str = "<config>") -> Config:
-    """Validate a parsed config; errors become a :class:`ConfigErrors` listing each, in file order."""
+    """Validate a parsed config; errors become a :class:`ConfigErrors` listing each, in file order.
+
+    Parameters
+    ----------
+    raw : dict
+        The parsed YAML (:func:`parse_yaml`), or a dict of the same keys.
+    filename : str
+        Named in the messages.
+
+    Raises
+    ------
+    ConfigErrors
+        Every error, one located line each; a ``raw`` that is not a mapping is one of them,
+        in the words a YAML file that is not a mapping gets.
+
+    Examples
+    --------
+    >>> validate([1, 2])
+    Traceback (most recent call last):
+    ...
+    slingstab.config.ConfigErrors: <config>:1: the config must be a mapping with 'version' and 'charts'
+    """
+    if not isinstance(raw, dict):  # as parse_yaml gives it (a LineDict)
+        raise ConfigErrors([f"{filename}:1: {NOT_A_MAPPING}"])
     problems = _unrepresentable(raw)
     if not problems:
         try:
