@@ -246,7 +246,7 @@ def test_bad_arguments_are_refused_in_the_command_lines_words(call, error, messa
 
 @pytest.mark.parametrize("option,value,call", [
     ("--mass-ratio", "-1", lambda: slingstab.modes(-1, 2, 1)),
-    ("--length", "nan", lambda: slingstab.modes(0.5, math.nan, 1)),
+    ("--length", "-2", lambda: slingstab.modes(0.5, -2, 1)),  # "nan" is no number of the CLI's grammar
     ("--thrust-lag", "-1", lambda: slingstab.modes(0.5, 2, 1, thrust_lag=-1)),
 ])
 def test_the_library_and_the_command_line_refuse_alike(option, value, call):
