@@ -130,7 +130,7 @@ CORPUS = [
     ((("drag_weight: 1.0", "drag_weight: -0.5"),), False),
     ((("drag_weight: 1.0", "drag_weight: 1.0\n      ballistic_ratio: 0"),), False),
     ((("num: 11}\n      length", "num: 1}\n      length"),), False),
-    ((("num: 11}\n      length", "num: 4001}\n      length"),), False),
+    ((("num: 11}\n      length", "num: 1000001}\n      length"),), False),
     ((("kind: stability-region", "kind: stability-regio"),), False),
     ((("kind: stability-region", "kind: stability-region\n    subsytem: lateral"),), False),
     ((("kind: stability-region", "kind: growth-rate\n    formats: [svg, pdf]"),), True),
