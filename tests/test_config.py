@@ -131,8 +131,7 @@ def test_validate_lists_every_error_of_a_chart_an_unknown_kind_included(tmp_path
         "slingstab: error: bad.yaml:7: charts[0].y: must be 'mass_ratio', 'length', 'drag_weight', "
         "'ballistic_ratio' or 'thrust_lag' (got 'mass')",
         "slingstab: error: bad.yaml:10: charts[0].grid.length.start: must be > 0 (got 0)",
-        "slingstab: error: bad.yaml:13: charts[1].kind: unknown chart kind 'zzz' (one of: stability-region, "
-        "critical-length, critical-length-speed, growth-rate, critical-length-lag)",
+        f"slingstab: error: bad.yaml:13: charts[1].kind: unknown chart kind 'zzz' (one of: {', '.join(config.KINDS)})",
         "slingstab: error: bad.yaml:14: charts[1].title: input should be a valid string (got 5)",
         "slingstab: error: bad.yaml:15: charts[1].formats[0]: must be 'png', 'svg' or 'pdf' (got 'gif')",
     ]
