@@ -8,8 +8,8 @@ Conventions (README "Command line"): commands that write files take
 stdout), print the paths they wrote on stdout, one per line, and their status
 on stderr (silenced by ``-q``).  ``--json`` documents are built from the
 dataclasses of :mod:`slingstab.schemas`.  Exit codes: 0 done, 1 unstable
-(only with ``--fail-if-unstable``), 2 refused input, 130 interrupted (128 +
-the signal number for other signals).
+(only with ``--fail-if-unstable``), 2 refused input, 74 an output not written,
+71 out of memory, 130 interrupted (128 + the signal number for other signals).
 """
 from __future__ import annotations
 
@@ -35,7 +35,7 @@ from .schemas import STATES_HELP  # noqa: E402
 EXIT_UNSTABLE = 1
 COMPLETE_VAR = "_SLINGSTAB_COMPLETE"
 EPILOG = ("Exit codes: 0 done; 1 unstable (only with --fail-if-unstable); 2 refused input; "
-          "74 an output could not be written; 130 interrupted (128 + signal). Run 'slingstab COMMAND -h' for a command's options.")
+          "74 an output could not be written; 71 out of memory; 130 interrupted (128 + signal). Run 'slingstab COMMAND -h' for a command's options.")
 
 app = typer.Typer(
     name="slingstab",
@@ -96,6 +96,7 @@ class ExampleName(str, Enum):
     paper = "paper"
     ch54 = "ch54"
     general_b = "general-b"
+    thrust_lag = "thrust-lag"
 
 
 FIGURE_FORMATS = ("png", "svg", "pdf")
@@ -109,13 +110,26 @@ Q = "QUANTITY"
 
 
 def _number(text: str) -> float:
-    """A number option: as ``float()``, but without ``1_0`` or non-ASCII digits (as sweep and configs)."""
+    """A number option, by the one number grammar (:data:`slingstab.units.NUMBER`)."""
+    from . import units
+
+    if isinstance(text, float):  # a default, converted by click like a typed value
+        return text
     try:
-        if isinstance(text, str) and ("_" in text or not text.isascii()):
-            raise ValueError
-        return float(text)
-    except ValueError:
-        raise typer.BadParameter(f"{text!r} is not a valid float (digits 0-9, e.g. 0.5 or 1e-3).") from None
+        return units.parse_number(text)
+    except ValueError as exc:
+        raise typer.BadParameter(str(exc)) from None
+
+
+def _length_limit(text) -> float:
+    """``--length-limit``: a number of the grammar, and an ℓ̂ inside ℓ̂'s domain."""
+    from . import domain
+
+    value = _number(text)
+    why = domain.problem("length", value)
+    if why is not None:
+        raise typer.BadParameter(why)
+    return value
 
 
 MassRatioOpt = Annotated[Optional[float], typer.Option("--mass-ratio", metavar="NUMBER", parser=_number,
@@ -158,9 +172,11 @@ JsonOpt = Annotated[bool, typer.Option("--json", help="Print one JSON document (
 FailOpt = Annotated[bool, typer.Option("--fail-if-unstable", help="Exit with code 1 when the verdict is unstable.")]
 QuietOpt = Annotated[bool, typer.Option("--quiet", "-q", help="No status on stderr (errors and warnings remain).")]
 OutDirOpt = Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="Directory for the files written.")]
+FORMAT_HELP = "Figure formats, comma-separated: png, svg, pdf (default: {})."
 FormatOpt = Annotated[Optional[str], typer.Option(
-    "--format", metavar="FMT[,FMT]",
-    help="Figure formats, comma-separated: png, svg, pdf (default: a chart config's formats, else png).")]
+    "--format", metavar="FMT[,FMT]", help=FORMAT_HELP.format("a chart config's formats, else png"))]
+SimulateFormatOpt = Annotated[Optional[str], typer.Option(
+    "--format", metavar="FMT[,FMT]", help=FORMAT_HELP.format("png"))]
 # below 10 dpi an 8-point label is under one pixel per em, which FreeType refuses to render
 DpiOpt = Annotated[Optional[int], typer.Option("--dpi", min=10, max=2400, metavar="DPI",
                                                help="Raster resolution of PNG figures (default 200).")]
@@ -178,11 +194,12 @@ def thrust_lag_value(text, p, veh) -> float:
     t = str(text).strip()
     if t.lower() in ("inf", "+inf"):
         return math.inf
-    from . import sweep as sw
     from . import units
 
     try:
-        value = sw.parse_number(t)
+        value = units.parse_number(t)
+    except units.OutOfRange as exc:
+        raise InputError(f"--thrust-lag: {exc}") from None
     except ValueError:
         value = None
     if value is not None:
@@ -192,7 +209,11 @@ def thrust_lag_value(text, p, veh) -> float:
         raise InputError(f"--thrust-lag: give a number >= 0 or inf (got {t!r}); a time with a unit needs "
                          "dimensional inputs")
     else:
-        value = units.parse(t, "time", "--thrust-lag") / p.unit_time
+        seconds = units.parse(t, "time", "--thrust-lag")
+        value = seconds / p.unit_time
+        if (value == 0) != (seconds == 0) or not math.isfinite(value):  # τ̂ under- or overflowed: not what was given
+            raise InputError(f"--thrust-lag {t}: τ̂ = τ g/v = {units.shown(seconds)} s / {p.unit_time:.4g} s "
+                             f"is not a representable number")
     from . import domain
 
     domain.check("thrust_lag", value, "--thrust-lag" if veh is None else f"--thrust-lag {t} (τ̂ = τ g/v)")
@@ -356,7 +377,7 @@ def check_stem(name, option):
     """A plain file stem: no directory part, no leading dot, no control characters, fits NAME_MAX."""
     from .stems import NAME_RE, MAX_NAME_LENGTH
 
-    if not NAME_RE.match(name or "") or len(name) > MAX_NAME_LENGTH:
+    if not NAME_RE.fullmatch(name or "") or len(name) > MAX_NAME_LENGTH:
         raise InputError(f"{option} must be a plain file stem of at most {MAX_NAME_LENGTH} letters, digits, "
                          f"'_', '-', '.' (got {name[:40]!r})")
 
@@ -387,7 +408,7 @@ def modes(
 @point_command("critical-length", short_help="Longest ℓ with every shorter tether stable; any b, τ̂.",
                help_extra=STATES_HELP)
 def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annotated[Optional[float], typer.Option(
-        "--length-limit", metavar="NUMBER", help="The longest ℓ̂ searched (default: 1e4 with --thrust-lag; "
+        "--length-limit", metavar="NUMBER", parser=_length_limit, help="The longest ℓ̂ searched (default: 1e4 with --thrust-lag; "
                                                  "with the paper's thrust law the search is exact to ∞).")] = None,
         as_json: JsonOpt = False, fail_if_unstable: Annotated[bool, typer.Option(
         "--fail-if-unstable", help="With --tether or --length: exit with code 1 when that tether is unstable "
@@ -416,8 +437,10 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
 
 
 def _number_in(name, value, low, high):
+    from . import units
+
     if not (math.isfinite(value) and low < value <= high):
-        raise InputError(f"--{name} must be above {low:g} and at most {high:g} (got {value:g})")
+        raise InputError(f"--{name} must be above {low:g} and at most {high:g} (got {units.shown(value)})")
 
 
 def _ballistic_source(point, veh) -> str:
@@ -597,13 +620,16 @@ def sweep(
 
 
 def _check_csv_output(output: str) -> None:
-    """Refuse, before the work, an ``--output`` that is a directory (the rename would fail)."""
-    if output != "-" and os.path.isdir(output):
-        from .errors import OutputError
+    """Refuse, before the work, an ``--output`` that is empty, a directory, a directory path, or a file
+    a rename could not replace (:func:`slingstab.outputs.check_target`)."""
+    from . import outputs
 
-        raise OutputError(output, IsADirectoryError(21, "Is a directory"))
+    if output == "":
+        raise InputError("--output is '' (empty); give a CSV file name, or '-' for stdout")
     if output != "-" and output.endswith(("/", os.sep)):
         raise InputError(f"--output {output!r} ends in '/', a directory path; give a CSV file name")
+    if output != "-":  # a directory in the way, flags, control characters, a name too long
+        outputs.check_target(output)
 
 
 def _grid_sweep(values, output, growth, engine, quiet):
@@ -711,8 +737,12 @@ def _config_grid(config, chart_name, growth):
             sw.check_size(named[0].speed.num * named[0].tether.num, 1 if growth else 0)
             return named[0]
         grids = [c for c in grids if c.name == chart_name]
+        named = [c for c in conf.charts if c.name == chart_name]
+        if named and not grids:
+            raise InputError(f"{config}: chart {chart_name!r} is a {named[0].kind} chart, not a grid chart; "
+                             f"sweep needs a chart with a grid of m̂, ℓ̂, D/W, b (stability-region, growth-rate)")
         if not grids:
-            raise InputError(f"{config}: no grid chart named {chart_name!r}")
+            raise InputError(f"{config}: no chart named {chart_name!r}")
     elif not grids:
         raise InputError(f"{config}: has no grid chart (only {_chart_kinds(conf)}); sweep needs "
                          f"a chart with a grid of m̂, ℓ̂, D/W, b")
@@ -762,7 +792,7 @@ def _sweep_axes(flags, growth):
             specs[name] = sw.parse_range_spec(text, name.replace("_", "-"))
         except ValueError as exc:
             raise InputError(str(exc)) from None
-        for v in specs[name][:2]:  # both ends inside the domain: every point between them is too
+        for v in specs[name][:2]:  # the ends first: refused before any allocation
             domain.check(name, v, option)
     sw.check_size(math.prod(spec[2] for spec in specs.values()), 1 if growth else 0)  # Python ints
     values = []
@@ -771,6 +801,7 @@ def _sweep_axes(flags, growth):
             values.append(np.atleast_1d(sw.range_values(spec)))
         except ValueError as exc:
             raise InputError(f"--{name.replace('_', '-')}: {exc}") from None
+        domain.check_values(name, values[-1], f"--{name.replace('_', '-')}")  # a range from 0 can step into a gap
     return values
 
 
@@ -782,17 +813,19 @@ def simulate(
         help="Repeatable or comma-separated: u (Δv/v), gamma, phi, delta (θ−θe), epsilon (λ−π) [rad], "
              "q, r [rad per v/g, or rad/s with dimensional inputs]. Default delta=0.001.")] = None,
     duration: Annotated[Optional[float], typer.Option(
-        "--duration", metavar="TIME",
+        "--duration", metavar="TIME", parser=_number,
         help="Length of the run [v/g, or s with dimensional inputs]; default from the modes.")] = None,
     method: Annotated[Method, typer.Option("--method", help=(
         "Integration method of scipy.integrate.solve_ivp."))] = Method.DOP853,
-    rtol: Annotated[float, typer.Option("--rtol", metavar="NUMBER", help="Relative tolerance of the integrator.")
+    rtol: Annotated[float, typer.Option("--rtol", metavar="NUMBER", parser=_number,
+                                        help="Relative tolerance of the integrator.")
                     ] = 1e-10,
-    atol: Annotated[float, typer.Option("--atol", metavar="NUMBER", help="Absolute tolerance of the integrator.")
+    atol: Annotated[float, typer.Option("--atol", metavar="NUMBER", parser=_number,
+                                             help="Absolute tolerance of the integrator.")
                     ] = 1e-12,
     out_dir: OutDirOpt = "outputs",
     name: Annotated[str, typer.Option("--name", metavar="STEM", help="File stem of the outputs.")] = "simulate",
-    formats: FormatOpt = None,
+    formats: SimulateFormatOpt = None,
     dpi: DpiOpt = None,
     as_json: JsonOpt = False,
     fail_if_unstable: Annotated[bool, typer.Option(
@@ -816,6 +849,7 @@ def simulate(
     simulation.check_options(duration=duration, method=method.value, rtol=rtol, atol=atol,
                              time_scale=p.unit_time if veh is not None else 1.0)
     outputs.check_directory(out_dir)  # refused before the run, but created only after it succeeded
+    outputs.check_targets(os.path.join(out_dir, f"{name}.{ext}") for ext in (*fmts, "csv"))  # flags, links
     res = simulation.simulate_response(*p.params, tau, perturb=pert, duration=duration, method=method.value,
                                        rtol=rtol, atol=atol, vehicle=veh)
     from . import charts
@@ -856,7 +890,7 @@ def schema(what: Annotated[SchemaName, typer.Argument(metavar="NAME", help="conf
     print(json.dumps(schemas.json_schema(what.value), indent=2, ensure_ascii=False))
 
 
-@app.command(short_help="Write a shipped example config: paper, ch54, general-b.")
+@app.command(short_help="Write a shipped example config to start from.")
 def example(
     which: Annotated[ExampleName, typer.Argument(metavar="NAME", help="Which example.")],
     out_dir: Annotated[str, typer.Option("--out-dir", "-o", metavar="DIR", help="Directory to write it to.")] = ".",
@@ -865,19 +899,30 @@ def example(
 ):
     """Write a shipped example config, e.g. 'slingstab example paper && slingstab chart paper.yaml'.
 
-    NAME is one of: paper (Figs. 2, 3, 5), ch54 (ℓc vs airspeed), general-b (b ≠ 1).
+    NAME is one of: paper (Figs. 2, 3, 5), ch54 (ℓc vs airspeed), general-b (b ≠ 1),
+    thrust-lag (beyond the paper: the thrust lag τ̂).
 
-    The file is NAME.yaml in --out-dir; its path goes to stdout. An existing file is kept unless --force.
+    The file is NAME.yaml in --out-dir; its path goes to stdout. An existing file (any directory entry,
+    a dangling link included) is kept unless --force.
     """
     from . import examples, outputs
 
     directory = outputs.ensure_directory(out_dir)
     path = directory / f"{which.value}.yaml"
-    if path.exists() and not force:
+    if os.path.lexists(path) and not force:  # a link is an entry too: never followed to create its target
         raise InputError(f"{str(path)!r} exists; use --force to replace it")
     outputs.write_text(path, examples.text(which.value))
-    print(path)
+    try:
+        print(path, flush=True)
+    except OSError as exc:
+        if isinstance(exc, BrokenPipeError):
+            raise
+        raise StdoutError(f"{path} was written, but stdout failed: {exc.strerror or exc}") from None
     _status(quiet, f"next: slingstab validate {path} && slingstab chart {path}")
+
+
+class StdoutError(Exception):
+    """Writing to stdout failed after the files were written (exit 74, the message says what was written)."""
 
 
 # --------------------------------------------------------------------------
@@ -961,7 +1006,9 @@ def _exit_code(exc: BaseException) -> int:
     if isinstance(exc, InputError):
         _say(f"error: {exc}")
         return 2
-    if isinstance(exc, OutputError):
+    if isinstance(exc, (OutputError, StdoutError)):
+        if isinstance(exc, StdoutError):
+            _silence_stdout()
         _say(f"error: {exc}")
         return errors.EXIT_OUTPUT
     if isinstance(exc, BrokenPipeError):  # stdout's reader went away (| head): quiet, as SIGPIPE would be
@@ -985,9 +1032,9 @@ def _exit_code(exc: BaseException) -> int:
     if isinstance(exc, OSError):
         _say(f"error: {exc.strerror or exc}: {exc.filename}")
         return errors.EXIT_OUTPUT
-    if isinstance(exc, MemoryError):
-        _say("error: out of memory")
-        return 1
+    if isinstance(exc, MemoryError) or _out_of_memory(exc):
+        _say(f"error: out of memory{': ' + str(exc) if isinstance(exc, MemoryError) and str(exc) else ''}")
+        return errors.EXIT_MEMORY
     if os.environ.get("SLINGSTAB_DEBUG"):
         import traceback
 
@@ -995,6 +1042,32 @@ def _exit_code(exc: BaseException) -> int:
     else:
         _say(f"internal error: {type(exc).__name__}: {exc} (set SLINGSTAB_DEBUG=1 for the traceback)")
     return 3
+
+
+def _out_of_memory(exc) -> bool:
+    """A library that could not be loaded for want of memory (``failed to map segment``, ENOMEM)."""
+    import errno
+
+    return (isinstance(exc, (ImportError, OSError)) and
+            (getattr(exc, "errno", None) == errno.ENOMEM or "failed to map segment" in str(exc)))
+
+
+#: Least address space (``ulimit -v``) slingstab starts in: below it OpenBLAS ends the process with
+#: exit 1 while numpy loads, which must not read as --fail-if-unstable's "unstable".
+MIN_ADDRESS_SPACE = 256 << 20
+
+
+def _check_address_space() -> None:
+    """Refuse to start (out of memory, exit 71) under an address-space limit too small to load numpy."""
+    try:
+        import resource
+
+        soft = resource.getrlimit(resource.RLIMIT_AS)[0]
+    except (ImportError, AttributeError, OSError, ValueError):
+        return
+    if soft != resource.RLIM_INFINITY and soft < MIN_ADDRESS_SPACE:
+        raise MemoryError(f"the address-space limit (ulimit -v) is {soft >> 20} MiB, "
+                          f"below the {MIN_ADDRESS_SPACE >> 20} MiB slingstab needs to start")
 
 
 def _say_raw(text: str) -> None:
@@ -1039,6 +1112,63 @@ def _guard_closed_streams() -> None:
         sys.stderr = open(os.devnull, "w")
 
 
+#: The shells whose completion typer provides, and the instructions of click's protocol.
+COMPLETION_SHELLS = ("bash", "zsh", "fish", "powershell", "pwsh")
+COMPLETION_INSTRUCTIONS = ("source", "complete")
+
+
+def _complete(command, args) -> None:
+    """Answer the shell-completion protocol (``_SLINGSTAB_COMPLETE=complete_bash …``); a bad request is one line."""
+    value = os.environ[COMPLETE_VAR]
+    instruction, _, shell = value.partition("_")
+    if instruction not in COMPLETION_INSTRUCTIONS or shell not in COMPLETION_SHELLS:
+        raise InputError(f"{COMPLETE_VAR}={value!r} is not a completion request: give "
+                         f"{'|'.join(COMPLETION_INSTRUCTIONS)}_SHELL, SHELL one of {', '.join(COMPLETION_SHELLS)}")
+    try:
+        command.main(args=args, prog_name="slingstab", complete_var=COMPLETE_VAR)
+    except (KeyError, ValueError, IndexError) as exc:  # the shell's COMP_* variables missing or malformed
+        what = f"{exc.args[0]} is not set" if isinstance(exc, KeyError) else str(exc)
+        raise InputError(f"shell completion ({value}): {what}; the shell sets these, see --show-completion") from None
+
+
+#: ASCII for the symbols slingstab prints, used when stdout or stderr cannot encode them.
+ASCII_FALLBACK = {
+    "\u0302": "^", "ℓ": "l", "τ": "tau", "θ": "theta", "²": "^2", "³": "^3", "°": " deg", "Δ": "d",
+    "λ": "lambda", "π": "pi", "ω": "omega", "ζ": "zeta", "γ": "gamma", "φ": "phi", "δ": "delta",
+    "ε": "epsilon", "ψ": "psi", "σ": "sigma", "ρ": "rho", "·": "*", "≠": "!=", "≥": ">=", "≤": "<=",
+    "−": "-", "×": "x", "…": "...", "√": "sqrt", "±": "+/-", "→": "->", "≈": "~", "–": "-", "—": "-",
+    "∞": "inf", "’": "'", "‖": "||", "─": "-", "½": "1/2", "∠": "@",
+}
+
+
+def _to_ascii(exc):
+    """Codec error handler: :data:`ASCII_FALLBACK` (θe is theta_e), else a backslash escape."""
+    if not isinstance(exc, UnicodeEncodeError):
+        raise exc
+    text, out = exc.object, []
+    for i in range(exc.start, exc.end):
+        c = text[i]
+        if c == "θ" and text[i + 1:i + 2] == "e":
+            out.append("theta_")
+        else:
+            out.append(ASCII_FALLBACK.get(c) or c.encode("ascii", "backslashreplace").decode("ascii"))
+    return "".join(out), exc.end
+
+
+def _degrade_to_ascii() -> None:
+    """A stream that cannot encode slingstab's symbols (PYTHONIOENCODING=ascii, the C locale) gets ASCII."""
+    import codecs
+
+    codecs.register_error("slingstab-ascii", _to_ascii)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            "m̂ℓ̂τ̂θ²".encode(stream.encoding)
+        except UnicodeEncodeError:
+            stream.reconfigure(errors="slingstab-ascii")
+        except (AttributeError, LookupError, TypeError, ValueError):  # a stand-in or detached stream
+            pass
+
+
 def main(argv=None):
     """Entry point: runs the app; every failure is one line and an exit code (see :mod:`slingstab.errors`)."""
     from . import errors
@@ -1049,22 +1179,27 @@ def main(argv=None):
     # contends for the cores (20x slower on a loaded 2-core machine); set before numpy loads.
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     _guard_closed_streams()
+    _degrade_to_ascii()
     previous = install_signal_handlers()  # a no-op when the module's top already did it
     warnings.filterwarnings("ignore", category=RuntimeWarning)  # numerics are checked by domain, not warnings
     warnings.filterwarnings("ignore", category=UserWarning)  # library chatter is not the user's business
     errors._caught = None
+    errors.finishing = False
     errors.running = True  # from here a signal unwinds (temporary files are removed on the way)
     try:
+        _check_address_space()
         command = typer.main.get_command(app)
         args = sys.argv[1:] if argv is None else [str(a) for a in argv]
         if COMPLETE_VAR in os.environ:  # shell completion (--install-completion): the library's own protocol
-            command.main(args=args, prog_name="slingstab", complete_var=COMPLETE_VAR)
+            _complete(command, args)
         with command.make_context("slingstab", args) as ctx:  # public click API, no standalone handling
             code = command.invoke(ctx)
         sys.stdout.flush()  # a closed or full stdout fails here, inside the handler
         errors.raise_if_interrupted()  # a signal whose exception something swallowed is not lost
         code = code if isinstance(code, int) else 0
+        errors.finishing = True
     except BaseException as exc:  # noqa: B036 -- everything becomes one line and a code
+        errors.finishing = True  # from here a second signal would only contradict the first's line
         if errors._caught is not None and not isinstance(exc, errors.Interrupted):
             exc = errors.Interrupted(errors._caught)  # whatever followed a swallowed signal is its echo
         code = _exit_code(exc)

@@ -43,6 +43,18 @@ MAX_AXIS_POINTS = 1_000_000
 SYMBOLS = {"mass_ratio": "m̂", "length": "ℓ̂", "drag_weight": "D/W", "ballistic_ratio": "b", "thrust_lag": "τ̂"}
 
 
+def json_schema(name: str, zero: bool | None = None) -> dict:
+    """The JSON Schema of one value of ``name`` inside its domain (``zero`` overrides whether 0 is allowed).
+
+    JSON has no infinity: τ̂ = inf (``.inf`` in YAML) is outside what a JSON Schema can state.
+    """
+    lo, hi, allows_zero, _ = DOMAINS[name]
+    inside = {"minimum": lo, "maximum": hi}
+    if allows_zero if zero is None else zero:
+        return {"type": "number", "anyOf": [{"const": 0}, inside]}
+    return {"type": "number", **inside}
+
+
 def describe(name: str) -> str:
     """The domain of ``name`` in words, e.g. ``"0 or from 1e-06 to 1e+06"``."""
     lo, hi, zero, inf = DOMAINS[name]
@@ -57,9 +69,11 @@ def problem(name: str, value) -> str | None:
     x = float(value)
     if (zero and x == 0.0) or (inf and x == math.inf) or (math.isfinite(x) and lo <= x <= hi):
         return None
+    from .units import shown
+
     if math.isnan(x) or x < 0 or (x == 0 and not zero):
-        return f"must be {'>= 0' if zero else '> 0'} (got {x:g})"
-    return f"must be {describe(name)}, slingstab's domain for it (got {x:g})"
+        return f"must be {'>= 0' if zero else '> 0'} (got {shown(x)})"
+    return f"must be {describe(name)}, slingstab's domain for it (got {shown(x)})"
 
 
 def check(name: str, value, where: str) -> None:
@@ -69,14 +83,28 @@ def check(name: str, value, where: str) -> None:
         raise InputError(f"{where} {why}")
 
 
+def first_outside(name: str, values) -> int | None:
+    """The index of the first of ``values`` (a 1-D float array) outside the domain of ``name``, or None.
+
+    One vectorized test, for axes of up to :data:`MAX_AXIS_POINTS` values.
+    """
+    import numpy as np
+
+    lo, hi, zero, inf = DOMAINS[name]
+    v = np.asarray(values, dtype=float).ravel()
+    with np.errstate(invalid="ignore"):
+        ok = ((v >= lo) & (v <= hi)) | ((v == 0) if zero else False) | ((v == np.inf) if inf else False)
+    bad = np.flatnonzero(~ok)
+    return int(bad[0]) if bad.size else None
+
+
 def check_values(name: str, values, where: str) -> None:
-    """Refuse the first of ``values`` (iterable or array) outside the domain."""
-    try:
-        items = values.ravel().tolist()
-    except AttributeError:
-        items = list(values) if isinstance(values, (list, tuple)) else [values]
-    for x in items:
-        check(name, x, where)
+    """Refuse the first of ``values`` (a number, sequence or array) outside the domain."""
+    i = first_outside(name, values)
+    if i is not None:
+        import numpy as np
+
+        check(name, float(np.asarray(values, dtype=float).ravel()[i]), where)
 
 
 def check_argument(name: str, value) -> None:

@@ -10,8 +10,13 @@ from .errors import install_signal_handlers
 
 
 def main(argv=None):
-    """Run the command line (:func:`slingstab.cli.main`), signal handlers first."""
+    """Run the command line (:func:`slingstab.cli.main`), signal handlers first; the exit follows, signals held."""
+    from . import errors
+
     install_signal_handlers()
     from .cli import main as run
 
-    return run(argv)
+    try:
+        return run(argv)
+    finally:
+        errors.block_for_exit()  # Python's finalization resets the handlers: a signal then would kill

@@ -260,22 +260,17 @@ def with_formats(config: cfg.Config, formats=None) -> cfg.Config:
 def check_targets(config: cfg.Config, out_dir, protected=()) -> None:
     """Refuse a run that would write over one of the ``protected`` files (the input config).
 
-    Every target is checked before the first chart is written: a directory in the
-    way or a device/FIFO that cannot be opened for writing is an
+    Every target is checked before the first chart is written
+    (:func:`slingstab.outputs.check_target`: a directory in the way, a device/FIFO that cannot be
+    opened for writing, immutable or append-only files and directories, names too long): an
     :class:`~slingstab.errors.OutputError` naming it, with nothing written.
     """
     import os
 
-    from .errors import OutputError
-
     keep = [Path(p) for p in protected]
     for files in chart_files(config, out_dir):
         for f in files:
-            real = Path(os.path.realpath(f))
-            if real.is_dir():
-                raise OutputError(f, IsADirectoryError(21, "Is a directory"))
-            if outputs.is_special(real) and not os.access(real, os.W_OK):  # written in place, not renamed
-                raise OutputError(f, PermissionError(13, "Permission denied"))
+            outputs.check_target(f)  # what a rename could not replace (flags, directories, devices)
             for p in keep:
                 same = os.path.realpath(f) == os.path.realpath(p)
                 if not same and f.exists() and p.exists():
@@ -340,7 +335,7 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
             for f in files[:-2]:
                 charts.save(fig, f, fileset=fileset, dpi=dpi)
             write_csv(files[-2], chart, data, fileset=fileset)
-            fileset.write_text(files[-1], cfg.chart_yaml(raw, i))
+            fileset.write_text(files[-1], cfg.chart_yaml(raw, i, chart.formats))
         _done(i, files, written, None, log, 0)
     return written
 
@@ -396,5 +391,5 @@ def _render(config, raw, i, dpi=None):
     buf = io.StringIO(newline="")
     csv_to(buf, chart, data)
     contents.append(buf.getvalue().encode("utf-8"))
-    contents.append(cfg.chart_yaml(raw, i).encode("utf-8"))
+    contents.append(cfg.chart_yaml(raw, i, chart.formats).encode("utf-8"))
     return contents

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import nonlinear, simverdict, stability
+from . import nonlinear, simverdict, stability, units
 from .errors import InputError
 from .history import history_csv, history_table  # noqa: F401  (public names re-exported)
 from .rates import (  # noqa: F401  (public names re-exported)
@@ -71,11 +71,9 @@ def parse_perturbations(items) -> dict[str, float]:
             if name not in PERTURBATIONS:
                 raise InputError(f"unknown perturbation {name!r}; use one of {', '.join(PERTURBATIONS)}")
             try:
-                x = float(value)
-            except ValueError:
-                raise InputError(f"--perturb {name}: {value.strip()!r} is not a number") from None
-            if not math.isfinite(x):
-                raise InputError(f"--perturb {name}: value must be finite (got {value.strip()})")
+                x = units.parse_number(value)
+            except ValueError as exc:
+                raise InputError(f"--perturb {name}: {exc}") from None
             if name in out:
                 raise InputError(f"--perturb {name} given twice")
             out[name] = x
@@ -331,13 +329,13 @@ def check_options(*, duration=None, method="DOP853", rtol=1e-10, atol=1e-12, tim
         raise InputError(f"unknown integration method {method!r}; use one of {', '.join(METHODS)}")
     for name, tol, (lo, hi) in (("rtol", rtol, RTOL_RANGE), ("atol", atol, ATOL_RANGE)):
         if not (math.isfinite(tol) and lo <= tol <= hi):
-            raise InputError(f"--{name} must be between {lo:g} and {hi:g} (got {tol:g})")
+            raise InputError(f"--{name} must be between {lo:g} and {hi:g} (got {units.shown(tol)})")
     if duration is not None:
         unit = "v/g" if time_scale == 1.0 else "s"
         lo, hi = MIN_DURATION * time_scale, MAX_DURATION * time_scale
         if not (math.isfinite(duration) and lo <= duration <= hi):
             raise InputError(f"--duration must be between {lo:.4g} and {hi:.4g} {unit} "
-                             f"({MIN_DURATION:g} to {MAX_DURATION:g} times v/g) (got {duration:g})")
+                             f"({MIN_DURATION:g} to {MAX_DURATION:g} times v/g) (got {units.shown(duration)})")
 
 
 def _check_params(params):

@@ -20,6 +20,7 @@ import numpy as np
 from . import analytic, model, stability
 from .domain import MAX_AXIS_POINTS, PARAMETERS
 from .errors import InputError
+from .units import OutOfRange, parse_number  # noqa: F401  (the one number grammar)
 
 #: Value of each parameter when a sweep does not give it (τ̂ = 0: the paper's thrust law).
 DEFAULTS = {"ballistic_ratio": 1.0, "thrust_lag": 0.0}
@@ -469,7 +470,7 @@ def _fmt(values, parameter=False) -> np.ndarray:
     is an empty cell.  A ``parameter`` column keeps ``inf``: τ̂ = ∞ is a value of the thrust lag
     (constant thrust axes), not an undefined result."""
     def text(x):
-        return f"{x:.10g}" if math.isfinite(x) or (parameter and x == math.inf) else ""
+        return f"{x + 0.0:.10g}" if math.isfinite(x) or (parameter and x == math.inf) else ""  # -0 is 0
 
     return np.array([text(x) for x in np.asarray(values, dtype=float).tolist()], dtype=object)
 
@@ -516,17 +517,7 @@ def write_rows_csv(fh, columns: dict, parameters=("thrust_lag",)) -> int:
     return n
 
 
-#: A number as the command line accepts it: ASCII digits only (``float()`` would also take ``٣``,
-#: ``1_000`` and ``infinity``).
-_NUMBER = re.compile(r"\s*[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]+)?\s*\Z")
 _INTEGER = re.compile(r"\s*[0-9]{1,12}\s*\Z")
-
-
-def parse_number(text: str) -> float:
-    """A decimal or scientific number in ASCII digits; ValueError otherwise (NaN, inf, ``٣``)."""
-    if not _NUMBER.match(text):
-        raise ValueError(text)
-    return float(text)
 
 
 def parse_range_spec(text: str, name: str):
@@ -548,6 +539,8 @@ def parse_range_spec(text: str, name: str):
             if not _INTEGER.match(parts[2]):
                 raise ValueError
             num, spacing = int(parts[2]), (parts[3] if len(parts) == 4 else "linear")
+    except OutOfRange as exc:
+        raise ValueError(f"--{name}: {exc}") from None
     except ValueError:
         raise ValueError(f"--{name}: cannot read {text!r}; give a number or start:stop:num[:log] "
                          f"in digits 0-9, e.g. 0.05:3:60") from None
