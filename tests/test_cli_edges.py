@@ -443,7 +443,7 @@ ASCII_ENVS = [{"PYTHONIOENCODING": "ascii"},
 @pytest.mark.parametrize("args, expected", [
     (("modes", *POINT, "--thrust-lag", "1"), "m^ = 0.5   l^ = 2   D/W = 1 (theta_e = 45.00 deg)"),
     (("critical-length", "--mass-ratio", "0.5", "--drag-weight", "1"), "l^c = "),
-    (("schema", "config"), '"description": "l^c against D/W (Fig. 3); one curve per (m^, b)."'),
+    (("schema", "config"), '"description": "l^c against D/W (Fig. 3); one curve per (m^, b, tau^)'),
 ])
 def test_ascii_only_stdout_degrades_to_ascii(env, args, expected):
     r = run(*args, env={**os.environ, **env})

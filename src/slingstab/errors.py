@@ -18,6 +18,7 @@ thing in the entry point, before typer, numpy or matplotlib are imported.
 from __future__ import annotations
 
 import signal
+import sys
 
 #: The signals that interrupt a run cleanly (temporary files removed, outputs kept whole).
 SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
@@ -150,6 +151,17 @@ def forget_temporary(path) -> None:
     temporaries.discard(str(path))
 
 
+class _QuietInterrupts:
+    """An unraisable-exception hook that says nothing of :class:`Interrupted` (see install_signal_handlers)."""
+
+    def __init__(self, hook):
+        self.hook = hook
+
+    def __call__(self, unraisable):
+        if not isinstance(unraisable.exc_value, Interrupted):
+            self.hook(unraisable)
+
+
 def install_signal_handlers() -> dict:
     """Turn SIGINT, SIGTERM and SIGHUP into :class:`Interrupted`; return the previous handlers.
 
@@ -157,6 +169,10 @@ def install_signal_handlers() -> dict:
     Outside the main thread (where handlers cannot be set) nothing changes.
     """
     old = {}
+    if not isinstance(sys.unraisablehook, _QuietInterrupts):
+        # an Interrupted raised inside a weakref callback or __del__ is swallowed ("Exception ignored
+        # in ..." on stderr) and raised again later (raise_if_interrupted): the one line stays one line
+        sys.unraisablehook = _QuietInterrupts(sys.unraisablehook)
     try:
         for s in SIGNALS:
             previous = signal.getsignal(s)
@@ -171,6 +187,8 @@ def restore_signal_handlers(old: dict) -> None:
     """Put back the handlers :func:`install_signal_handlers` replaced (for in-process callers)."""
     for s, h in old.items():
         signal.signal(s, h)
+    if isinstance(sys.unraisablehook, _QuietInterrupts):
+        sys.unraisablehook = sys.unraisablehook.hook
 
 
 class blocked_signals:
