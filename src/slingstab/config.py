@@ -162,10 +162,10 @@ class Strict(BaseModel):
 class Range(Strict):
     """A grid axis: ``num`` points from ``start`` to ``stop``, linear or log."""
 
-    start: float
-    stop: float
-    num: int = Field(101, ge=2, le=MAX_AXIS_POINTS)
-    spacing: Literal["linear", "log"] = "linear"
+    start: float = Field(description="First value of the axis (finite).")
+    stop: float = Field(description="Last value of the axis (finite, ≠ start).")
+    num: int = Field(101, ge=2, le=MAX_AXIS_POINTS, description="Number of points, both ends included.")
+    spacing: Literal["linear", "log"] = Field("linear", description="Even steps (linear) or even ratios (log, needs start, stop > 0).")
 
     @field_validator("start", "stop")
     @classmethod
@@ -217,12 +217,11 @@ def spec_values(spec) -> list[float]:
 class Grid(Strict):
     """The four nondimensional parameters: a number, a list (panels) or a range (axis)."""
 
-    mass_ratio: Optional[ParamSpec] = None
-    length: Optional[ParamSpec] = None
-    drag_weight: Optional[ParamSpec] = None
-    ballistic_ratio: ParamSpec = 1.0
-    #: τ̂ = τ g/v, the thrust lag (issue 12); absent = 0, the paper; ``.inf`` = thrust fixed in inertial axes
-    thrust_lag: Optional[ParamSpec] = None
+    mass_ratio: Optional[ParamSpec] = Field(None, description="m̂ = m/M, load over helicopter mass [-].")
+    length: Optional[ParamSpec] = Field(None, description="ℓ̂ = ℓ g/v², tether length in units of v²/g [-].")
+    drag_weight: Optional[ParamSpec] = Field(None, description="D/W = tan θe, the load's drag over its weight [-].")
+    ballistic_ratio: ParamSpec = Field(1.0, description="b = (K_H/M)/(K_L/m), helicopter over load ballistic coefficient [-]; 1 is the paper's Case I.")
+    thrust_lag: Optional[ParamSpec] = Field(None, description="τ̂ = τ g/v, lag of the thrust axes behind the flight path [-]; absent = 0, the paper; .inf = thrust fixed in inertial axes.")
 
     def parameters(self) -> list[str]:
         """The grid's parameters: the four, and ``thrust_lag`` when given."""
@@ -274,9 +273,9 @@ def check_mathtext(text: str) -> None:
 
 
 class ChartBase(Strict):
-    name: str
-    title: Optional[str] = Field(None, max_length=MAX_TITLE_LENGTH)
-    formats: list[Format] = Field(default_factory=lambda: ["png"], min_length=1)
+    name: str = Field(description="File stem of the chart's outputs: letters, digits, _ - . (at most 200 characters), unique in the config.")
+    title: Optional[str] = Field(None, max_length=MAX_TITLE_LENGTH, description="One-line figure title (matplotlib mathtext allowed); default: generated from the parameters.")
+    formats: list[Format] = Field(default_factory=lambda: ["png"], min_length=1, description="Figure formats to write (default [\"png\"]), no repeats.")
 
     @field_validator("title")
     @classmethod
@@ -305,16 +304,20 @@ class ChartBase(Strict):
 
 
 Subsystem = Literal["longitudinal", "lateral", "combined"]
+SUBSYSTEM_HELP = "Which motion: longitudinal [u, γ, q, δ], lateral [φ, r, ε], or combined (the worse of the two)."
+OVERLAY_HELP = "Draw the paper's closed-form boundaries (red dashed) over the computed ones."
 
 
 class GridChart(ChartBase):
     """Charts over a two-axis grid of (m̂, ℓ̂, D/W, b), with optional panels."""
 
-    subsystem: Subsystem = "combined"
-    grid: Grid
-    x: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag"]] = None
-    y: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag"]] = None
-    overlay_analytic: bool = True
+    subsystem: Subsystem = Field("combined", description=SUBSYSTEM_HELP)
+    grid: Grid = Field(description="The parameters: two ranges (the axes), the others numbers or lists (panels).")
+    x: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag"]] = Field(
+        None, description="Parameter on the horizontal axis; default: the first range of the grid.")
+    y: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag"]] = Field(
+        None, description="Parameter on the vertical axis; default: the other range (≠ x).")
+    overlay_analytic: bool = Field(True, description=OVERLAY_HELP)
 
     @model_validator(mode="after")
     def _axes(self):
@@ -357,20 +360,24 @@ class GridChart(ChartBase):
 
 
 class StabilityRegionChart(GridChart):
-    kind: Literal["stability-region"]
+    """The verdict (stable, static, dynamic, …) at each grid point (Figs. 2 and 5)."""
+
+    kind: Literal["stability-region"] = Field(description="The chart type.")
 
 
 class GrowthRateChart(GridChart):
-    kind: Literal["growth-rate"]
+    """The largest real part of the eigenvalues at each grid point [1/(v/g)]."""
+
+    kind: Literal["growth-rate"] = Field(description="The chart type.")
 
 
 class CriticalLengthChart(ChartBase):
     """ℓ̂c against D/W (Fig. 3); one curve per (m̂, b)."""
 
-    kind: Literal["critical-length"]
-    subsystem: Subsystem = "combined"
-    grid: Grid
-    overlay_analytic: bool = True
+    kind: Literal["critical-length"] = Field(description="The chart type.")
+    subsystem: Subsystem = Field("combined", description=SUBSYSTEM_HELP)
+    grid: Grid = Field(description="drag_weight a range (the axis), mass_ratio and ballistic_ratio numbers or lists (one curve each), no length.")
+    overlay_analytic: bool = Field(True, description=OVERLAY_HELP)
 
     @model_validator(mode="after")
     def _axes(self):
@@ -402,14 +409,14 @@ def _parse_unit(text, kind, where):
 class VehicleSpec(Strict):
     """A dimensional vehicle: strings with units, or ``preset: ch54`` plus overrides."""
 
-    preset: Optional[Literal["ch54"]] = None
-    helicopter_mass: Optional[str] = None
-    load_mass: Optional[str] = None
-    speed: Optional[str] = None
-    load_drag_area: Optional[str] = None
-    helicopter_drag_area: Optional[str] = None
-    drag_weight: Optional[float] = None
-    air_density: Optional[str] = None
+    preset: Optional[Literal["ch54"]] = Field(None, description="Start from the paper's CH-54 with an empty conex box; the other keys override it.")
+    helicopter_mass: Optional[str] = Field(None, description="M with a unit, e.g. \"620 slug\".")
+    load_mass: Optional[str] = Field(None, description="m with a unit, e.g. \"46.6 slug\".")
+    speed: Optional[str] = Field(None, description="Reference airspeed v with a unit, e.g. \"100 kt\" (a quoted drag_weight applies at it).")
+    load_drag_area: Optional[str] = Field(None, description="Load drag area C_D·S with a unit, e.g. \"64 ft^2\".")
+    helicopter_drag_area: Optional[str] = Field(None, description="Helicopter drag area f with a unit (gives b); absent: b = 1.")
+    drag_weight: Optional[float] = Field(None, description="Load D/W at speed, instead of load_drag_area [-].")
+    air_density: Optional[str] = Field(None, description="Air density ρ with a unit; default sea-level ISA, 1.225 kg/m^3.")
 
     @field_validator("drag_weight")
     @classmethod
@@ -480,9 +487,11 @@ class VehicleSpec(Strict):
 
 
 class SpeedRange(Strict):
-    start: str
-    stop: str
-    num: int = Field(200, ge=2, le=MAX_AXIS_POINTS)
+    """The airspeed axis of a critical-length-speed chart, evenly spaced."""
+
+    start: str = Field(description="Lowest airspeed with a unit, e.g. \"40 kt\" (> 0).")
+    stop: str = Field(description="Highest airspeed with a unit (> start).")
+    num: int = Field(200, ge=2, le=MAX_AXIS_POINTS, description="Number of speeds, both ends included.")
 
     @field_validator("start", "stop", mode="before")
     @classmethod
@@ -511,11 +520,11 @@ class SpeedRange(Strict):
 class CriticalLengthSpeedChart(ChartBase):
     """Dimensional ℓc (ft) against airspeed (kt), Eq. (18)."""
 
-    kind: Literal["critical-length-speed"]
-    subsystem: Subsystem = "combined"
-    vehicle: VehicleSpec
-    speed: SpeedRange
-    overlay_analytic: bool = True
+    kind: Literal["critical-length-speed"] = Field(description="The chart type.")
+    subsystem: Subsystem = Field("combined", description=SUBSYSTEM_HELP)
+    vehicle: VehicleSpec = Field(description="The helicopter and load, dimensional.")
+    speed: SpeedRange = Field(description="The airspeed axis.")
+    overlay_analytic: bool = Field(True, description=OVERLAY_HELP)
 
     @model_validator(mode="after")
     def _in_domain(self):
@@ -546,8 +555,8 @@ class CriticalLengthSpeedChart(ChartBase):
 class CriticalLengthLagChart(ChartBase):
     """ℓ̂c against the thrust lag τ̂ (issue 12); one curve per m̂ (critical.py, root-finding)."""
 
-    kind: Literal["critical-length-lag"]
-    grid: Grid
+    kind: Literal["critical-length-lag"] = Field(description="The chart type.")
+    grid: Grid = Field(description="thrust_lag a range (the axis), mass_ratio a number or list (one curve each), drag_weight and ballistic_ratio one number, no length.")
 
     @model_validator(mode="after")
     def _axes(self):
@@ -576,8 +585,10 @@ KINDS = ("stability-region", "critical-length", "critical-length-speed", "growth
 
 
 class Config(Strict):
-    version: int
-    charts: list[Chart] = Field(min_length=1)
+    """A chart config: its format version and the charts to draw."""
+
+    version: int = Field(description=f"Config format version; this slingstab reads {SUPPORTED_VERSION}.")
+    charts: list[Chart] = Field(min_length=1, description="The charts, each selected by its kind; names unique.")
 
     @field_validator("version", mode="before")
     @classmethod
