@@ -10,7 +10,7 @@ Newton's second law to the helicopter and to the load in 3-D inertial axes
   thrust lag τ > 0, in axes of pitch γ_T and heading ψ_T that lag the flight
   path's: dγ_T/dt = (γ − γ_T)/τ, dψ_T/dt = (ψ − ψ_T)/τ (τ = inf: thrust fixed
   in inertial axes),
-* the tether as a holonomic constraint |r_L - r_H| = ℓ whose tension is
+* the tether as a holonomic constraint ``|r_L - r_H| = ℓ`` whose tension is
   solved from the constraint's second derivative,
 
 and writes the result in the minimal coordinates
@@ -55,7 +55,7 @@ class SlungLoad:
     tether_length : float
         ℓ [length].
     helicopter_drag, load_drag : float
-        K_H, K_L: drag = K |V| V [mass/length].
+        K_H, K_L: drag = ``K |V| V`` [mass/length].
     thrust_tangential, thrust_normal : float
         F_t, F_n: constant thrust components in flight-path axes [force].
     gravity : float
@@ -258,7 +258,7 @@ def rhs(t, y, sys: SlungLoad, *, position=False):
     With ``position=True`` the helicopter's inertial velocity v e_t
     (x forward, y right, z down) [length/time] is appended: the derivative
     of its position, for integrating the flight path alongside.
-    Valid while v > 0, |γ| < π/2 and 0 < θ < π (spherical tether angles are
+    Valid while v > 0, ``|γ|`` < π/2 and 0 < θ < π (spherical tether angles are
     singular with the load straight below).
     """
     *_, dy, v_heli = _evaluate(sys, y)

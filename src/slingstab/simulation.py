@@ -375,7 +375,7 @@ def simulate_response(
         flight path, adding the states [γ_T, ψ_T] (issue 12; 0 = the
         paper, inf = thrust fixed in inertial axes).  They start aligned.
     samples : int, optional
-        Number of uniform output samples (default: |λ| dt ≈ 0.2 for the
+        Number of uniform output samples (default: ``|λ| dt`` ≈ 0.2 for the
         fastest linear mode, 400 to 4000).
 
     Returns

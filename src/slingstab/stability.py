@@ -143,7 +143,7 @@ def cubic_verdict(a2, a1, a0, tol2, tol1, tol0) -> np.ndarray:
     """Verdict for the roots of s³ + a₂ s² + a₁ s + a₀ (real coefficients).
 
     With one real root r and a pair α ± iβ (discriminant < 0):
-    r (α² + β²) = -a₀, so r > 0 iff a₀ < 0; and a₂a₁ - a₀ = -2α |r + α + iβ|²,
+    r (α² + β²) = -a₀, so r > 0 iff a₀ < 0; and a₂a₁ - a₀ = -2α ``|r + α + iβ|²``,
     so α > 0 iff the Hurwitz determinant a₂a₁ - a₀ < 0.  With three real
     roots, all are negative iff every coefficient is positive.
     """
@@ -696,18 +696,18 @@ class Mode:
 
     @property
     def natural_frequency(self) -> float:
-        """|λ| [rad/time]."""
+        """``|λ|`` [rad/time]."""
         return float(abs(self.eigenvalue))
 
     @property
     def damping_ratio(self) -> float:
-        """-Re λ / |λ| [-]; NaN for λ = 0."""
+        """``-Re λ / |λ|`` [-]; NaN for λ = 0."""
         w = self.natural_frequency
         return float(-self.eigenvalue.real / w) if w > 0 else float("nan")
 
     @property
     def period(self) -> float:
-        """2π / |Im λ| [time]; inf for a real eigenvalue."""
+        """``2π / |Im λ|`` [time]; inf for a real eigenvalue."""
         im = abs(self.eigenvalue.imag)
         return float(2 * np.pi / im) if im > 0 else float("inf")
 

@@ -1,6 +1,6 @@
 """Parsing dimensional inputs such as ``620slug``, ``100kt`` or ``64ft^2``.
 
-The text is read by a small, bounded grammar of our own, never evaluated:
+The text is read by a small, bounded grammar of our own, never evaluated::
 
     quantity := number [spaces] unit
     number   := [+-] digits [. digits] [e|E [+-] digits]   (ASCII digits 0-9 only)
@@ -41,7 +41,7 @@ KINDS = {
 }
 #: Longest quantity text accepted.
 MAX_LENGTH = 100
-#: Largest |exponent| of a unit factor, and deepest nesting of parentheses.
+#: Largest absolute exponent of a unit factor, and deepest nesting of parentheses.
 MAX_EXPONENT = 4
 MAX_DEPTH = 2
 
