@@ -1,0 +1,23 @@
+"""
+A nonlinear simulation of the CH-54
+===================================
+
+The paper's CH-54 (620 slug) with an empty conex box (46.6 slug) at 100 kt on a 200 ft tether,
+released from trim with the load swung 0.01 rad aft and sideways.  The first-principles model is
+integrated without linearization; the decay rates measured from the time history are set beside
+the eigenvalues of the linear model.
+"""
+from slingstab import simulation, timeplot, vehicle
+
+params = vehicle.ch54(tether_length=200 * vehicle.FOOT).nondimensional()
+result = simulation.simulate_response(params, {"delta": 0.01, "epsilon": 0.01}, duration=20.0,
+                                      dimensional=True)
+fig = timeplot.response_figure(result, title="CH-54, 200 ft tether, 100 kt")
+
+# %%
+# Predicted (linear model) and measured (nonlinear simulation) dominant eigenvalues, converted
+# from the paper's time unit v/g to seconds:
+for name, fit in result.fits.items():
+    predicted, measured = fit.predicted / result.time_scale, fit.measured / result.time_scale
+    print(f"{name:12s}  predicted {predicted.real:+.5f} ± {predicted.imag:.5f}i 1/s   "
+          f"measured {measured.real:+.5f} ± {measured.imag:.5f}i 1/s")
