@@ -29,6 +29,7 @@ extensions = [
     "configref",
 ]
 
+smartquotes = False  # option names keep their two hyphens (--fail-if-unstable)
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 exclude_patterns = ["_build", "**.ipynb_checkpoints", "auto_examples/*.py", "auto_examples/*.ipynb",
                     "auto_examples/*.zip", "auto_examples/*.json", "auto_examples/*.md5"]
@@ -65,6 +66,9 @@ html_theme_options = {
     "footer_start": ["copyright"],
     "footer_end": ["sphinx-version"],
 }
-html_static_path = []
+html_static_path = ["_static"]
+html_favicon = "_static/favicon.svg"  # without one, browsers ask for /favicon.ico and log a 404
 html_show_sourcelink = False
 html_last_updated_fmt = None
+# the theme's colour mode; left empty, its script logs "invalid theme mode" as a console error
+html_context = {"default_mode": "auto"}

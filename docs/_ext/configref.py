@@ -1,8 +1,8 @@
 """The ``slingstab-config`` directive: the configuration reference, read from the config's JSON Schema.
 
 The schema is the one ``slingstab schema config`` prints (:func:`slingstab.schemas.json_schema`);
-each object of it becomes a section with a table of its keys: type, default, whether it is
-required, constraints and description.  A key without a description is an error, so a new
+each object of it becomes a section with a table of its keys: type, default (or "required"),
+description and constraints.  A key without a description is an error, so a new
 config key cannot reach the reference undocumented.
 """
 import json
@@ -17,7 +17,7 @@ CONSTRAINTS = {
     "minLength": "at least {} characters", "maxLength": "at most {} characters",
     "minItems": "at least {} item(s)", "maxItems": "at most {} items", "pattern": "matches {}",
 }
-COLUMNS = ("key", "type", "default", "required", "constraints", "description")
+COLUMNS = ("key", "type", "default", "description")
 
 
 def _ref_name(ref):
@@ -58,15 +58,17 @@ def constraints_text(schema):
 
 
 def rows(obj):
-    """(key, type, default, required, constraints, description) for each key of a schema object."""
+    """(key, type, default or "required", description and constraints) for each key of a schema object."""
     required = set(obj.get("required", ()))
     out = []
     for key, prop in obj.get("properties", {}).items():
         if not prop.get("description"):
             raise ExtensionError(f"config key {obj.get('title')}.{key} has no description in the schema")
-        default = json.dumps(prop["default"], ensure_ascii=False) if "default" in prop else ""
-        out.append((key, type_text(prop), default, "yes" if key in required else "no",
-                    constraints_text(prop), prop["description"]))
+        default = json.dumps(prop["default"], ensure_ascii=False) if "default" in prop else \
+            ("required" if key in required else "")
+        constraints = constraints_text(prop)
+        out.append((key, type_text(prop), default,
+                    prop["description"] + (f" Constraints: {constraints}." if constraints else "")))
     return out
 
 
@@ -74,7 +76,7 @@ def _table(data):
     table = nodes.table()
     group = nodes.tgroup(cols=len(COLUMNS))
     table += group
-    group += [nodes.colspec(colwidth=w) for w in (14, 16, 8, 6, 18, 38)]
+    group += [nodes.colspec(colwidth=w) for w in (16, 22, 12, 50)]
     head, body = nodes.thead(), nodes.tbody()
     group += [head, body]
     for target, cells in ((head, [COLUMNS]), (body, data)):
