@@ -114,7 +114,7 @@ def test_index_has_content_and_no_console_errors(browser, site_url):
 
 @pytest.mark.parametrize("page", ["auto_examples/index.html", "auto_examples/plot_01_fig2_longitudinal.html",
                                   "validation.html", "theory.html", "reference/cli.html",
-                                  "reference/config.html"])
+                                  "reference/config.html", "guide/charts.html", "guide/thrust-lag.html"])
 def test_pages_load_with_every_image_and_no_console_errors(browser, site_url, page):
     errors = open_page(browser, site_url + page)
     assert errors == [], errors
