@@ -6,15 +6,19 @@ extra), chromium or chromedriver, or the built site is missing — unless ``SLIN
 set, as ``.ci/run`` sets it after building the site: then a missing piece is a failure.
 """
 import functools
+import html
 import http.server
+import json
 import os
+import re
 import shutil
+import subprocess
 import threading
 from pathlib import Path
 
 import pytest
 
-from conftest import ROOT
+from conftest import ROOT, SCRIPT
 
 SITE = Path(os.environ.get("SLINGSTAB_DOCS_SITE", ROOT / "docs" / "_build" / "html"))
 REQUIRED = "SLINGSTAB_DOCS_SITE" in os.environ
@@ -28,9 +32,14 @@ def _missing(what):
 
 
 @pytest.fixture(scope="module")
-def site_url():
+def site():
     if not (SITE / "index.html").is_file():
         _missing(f"no built site at {SITE}")
+    return SITE
+
+
+@pytest.fixture(scope="module")
+def site_url(site):
     handler = functools.partial(QuietHandler, directory=str(SITE))
     server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
@@ -152,3 +161,34 @@ def test_every_gallery_page_loads_its_images(browser, site_url):
         errors = open_page(browser, site_url + "auto_examples/" + page)
         assert errors == [], (page, errors)
         assert images_not_loaded(browser) == [], page
+
+
+def _page_text(path: Path) -> str:
+    return html.unescape(re.sub(r"<[^>]+>", " ", path.read_text(encoding="utf-8")))
+
+
+def test_cli_reference_lists_every_command_and_option_of_the_help(site):
+    text = _page_text(site / "reference" / "cli.html")
+    top = subprocess.run([SCRIPT, "--help"], capture_output=True, text=True, check=True).stdout
+    commands = re.findall(r"^  (\w[\w-]*)\s{2,}", top.split("Commands:")[1], re.M)
+    assert len(commands) >= 8, top
+    for command in commands:
+        assert f"slingstab {command}" in text, command
+        helptext = subprocess.run([SCRIPT, command, "--help"], capture_output=True, text=True, check=True).stdout
+        options = set(re.findall(r"(?<![\w-])(--[a-z][a-z-]*|-[a-z])\b", helptext.split("Options:")[1]))
+        missing = {o for o in options if not re.search(rf"(?<![\w-]){o}(?![\w-])", text)}
+        assert not missing, (command, missing)
+
+
+def test_config_reference_lists_every_key_of_the_schema(site):
+    page = site / "reference" / "config.html"
+    markup, text = page.read_text(encoding="utf-8"), " ".join(_page_text(page).split())
+    schema = json.loads(subprocess.run([SCRIPT, "schema", "config"], capture_output=True, text=True,
+                                       check=True).stdout)
+    objects = [schema, *schema["$defs"].values()]
+    keys = {key for obj in objects for key in obj.get("properties", {})}
+    assert {"mass_ratio", "thrust_lag", "helicopter_drag_area", "spacing", "overlay_analytic"} <= keys
+    for obj in objects:
+        for key, prop in obj.get("properties", {}).items():
+            assert f'<span class="pre">{key}</span>' in markup, key
+            assert " ".join(prop["description"].split()) in text, (key, prop["description"])
