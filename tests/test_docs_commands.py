@@ -11,8 +11,8 @@ Each page runs in a fresh directory holding a copy of ``configs/``, its blocks i
   their own) are not run here but must be what ``.ci/run`` runs: the same ``pip install`` target
   with at least the same extras, the same ``python -m pytest``/``python -m sphinx`` command; the
   block's other commands run.
-* ```` ```pycon ````: Python examples run by :mod:`doctest` (one namespace per page, ELLIPSIS and
-  NORMALIZE_WHITESPACE), outputs compared.
+* ```` ```pycon ```` (or ```` ```python ```` starting with ``>>>``): Python examples run by
+  :mod:`doctest` (one namespace per page, ELLIPSIS and NORMALIZE_WHITESPACE), outputs compared.
 * ```` ```{code-block} LANG ```` with a ``:caption: NAME`` option: written to the file NAME, for
   the commands after it.
 """
@@ -157,7 +157,7 @@ def run_page(page: Path, cwd: Path):
                 r = run_shell("set -euo pipefail\n" + script, cwd)
                 assert r.returncode == 0, f"{page.name}: block exited {r.returncode}:\n{body}\n{r.stderr}"
             ran += 1
-        elif kind == "pycon":
+        elif kind == "pycon" or (kind == "python" and body.lstrip().startswith(">>>")):
             test = doctest.DocTestParser().get_doctest(body, namespace, page.name, str(page), 0)
             runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
             report = []
