@@ -3,27 +3,21 @@ Your own vehicle, in your units
 ===============================
 
 A medium helicopter of 9 000 kg carrying a 1 800 kg container (drag area 6 m²) at 120 kt, with a
-helicopter drag area of 2.5 m².  Quantities are parsed with units, as on the command line; the
-result is nondimensionalized with the paper's scaling and the stability read off at a 30 m tether
-and as a chart over airspeed.
+helicopter drag area of 2.5 m².  A :class:`slingstab.Vehicle` takes quantities with units, as the
+command line does; its modes on a 30 m tether, and its critical length against airspeed.
 """
 import numpy as np
 
-from slingstab import analytic, charts, stability, units, vehicle
+import slingstab
+from slingstab import analytic, charts, vehicle
 from slingstab.sweep import critical_length_vs_speed
 
-own = vehicle.Vehicle(
-    helicopter_mass=units.parse("9000 kg", "mass", "helicopter-mass"),
-    load_mass=units.parse("1800 kg", "mass", "load-mass"),
-    speed=units.parse("120 kt", "speed", "speed"),
-    tether_length=units.parse("30 m", "length", "tether"),
-    load_drag_area=units.parse("6 m^2", "area", "load-drag-area"),
-    helicopter_drag_area=units.parse("2.5 m^2", "area", "helicopter-drag-area"),
-)
-p = own.nondimensional()
+own = slingstab.Vehicle(helicopter_mass="9000 kg", load_mass="1800 kg", speed="120 kt",
+                        load_drag_area="6 m^2", helicopter_drag_area="2.5 m^2")
+p = own.point("30 m")
 print(f"m̂ = {p.mass_ratio:.4f}, ℓ̂ = {p.length:.4f}, D/W = {p.drag_weight:.4f}, b = {p.ballistic_ratio:.4f}")
-lon, lat, both = stability.verdicts(p.mass_ratio, p.length, p.drag_weight, p.ballistic_ratio)
-print("verdict at 30 m:", stability.verdict_name(both))
+result = slingstab.modes(vehicle=own, tether="30 m")
+print(f"verdict at 30 m: {result.verdict} (times in {result.time_unit})")
 ell_c = analytic.critical_length_longitudinal(p.mass_ratio, p.drag_weight, p.ballistic_ratio)
 print(f"longitudinal critical length: {ell_c * p.unit_length:.0f} m")
 

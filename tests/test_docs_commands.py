@@ -5,7 +5,8 @@ Each page runs in a fresh directory holding a copy of ``configs/``, its blocks i
 * ```` ```console ````: each ``$ `` line (``\\`` continues it) runs in bash with the installed
   ``slingstab`` first on PATH and must exit 0; the lines after it are output that must appear, in
   that order, in what it printed (stdout and stderr, spaces collapsed); ``...`` stands for
-  anything.
+  anything.  A command that serves until Ctrl-C (``slingstab explore``) must print its address,
+  answer it, and exit 130 on SIGINT.
 * ```` ```bash ````: the block runs as one bash script and must exit 0.  Environment commands
   (making a venv, ``pip install``, the test run, the docs build; joined by ``&&`` or on lines of
   their own) are not run here but must be what ``.ci/run`` runs: the same ``pip install`` target
@@ -17,11 +18,14 @@ Each page runs in a fresh directory holding a copy of ``configs/``, its blocks i
   the commands after it.
 """
 import doctest
+import importlib.util
 import os
 import re
 import shlex
 import shutil
+import signal
 import subprocess
+import urllib.request
 from pathlib import Path
 
 import pytest
@@ -34,6 +38,7 @@ PAGES = sorted([ROOT / "README.md", *(p for p in (ROOT / "docs").rglob("*.md")
 FENCE = re.compile(r"^(?P<fence>```+)(?P<info>[^\n`]*)\n(?P<body>.*?)^(?P=fence)[ \t]*$", re.M | re.S)
 ENVIRONMENT = ("python3 -m venv", ". .venv/bin/activate", "pip install", "python -m pip install",
                "python -m pytest", "python -m sphinx")
+SERVERS = ("slingstab explore",)  # commands that serve until Ctrl-C
 COMMAND_TIMEOUT = 300  # [s] one command; the slowest shown (a simulation) takes a few seconds
 
 
@@ -76,16 +81,22 @@ def _collapse(text: str) -> str:
     return " ".join(text.split())
 
 
-def assert_output(command: str, printed: str, expected: list[str]):
-    """Each expected line (but ``...``) is in ``printed``, in order."""
-    rest = _collapse(printed)
+def assert_output(command: str, printed, expected: list[str]):
+    """Each expected line (but ``...``) is in ``printed``, in order.
+
+    ``printed`` is one text or the (stdout, stderr) pair: the order is then that within each stream,
+    as the two are interleaved by buffering, not by the program.
+    """
+    streams = [_collapse(text) for text in ((printed,) if isinstance(printed, str) else printed)]
     for line in expected:
         want = _collapse(line)
         if not want or want == "...":
             continue
-        at = rest.find(want)
-        assert at >= 0, f"{command!r}: expected {line!r} (in this order) in:\n{printed}"
-        rest = rest[at + len(want):]
+        found = [(i, text.find(want)) for i, text in enumerate(streams) if want in text]
+        assert found, f"{command!r}: expected {line!r} (in this order) in:\n" + "\n".join(
+            (printed,) if isinstance(printed, str) else printed)
+        i, at = found[0]
+        streams[i] = streams[i][at + len(want):]
 
 
 def _env():
@@ -96,6 +107,24 @@ def _env():
 def run_shell(script: str, cwd: Path) -> subprocess.CompletedProcess:
     return subprocess.run(["bash", "-c", script], cwd=cwd, env=_env(), capture_output=True, text=True,
                           timeout=COMMAND_TIMEOUT)
+
+
+def run_server(command: str, cwd: Path) -> str:
+    """Start a serving command, read the address it prints, check the page answers, stop it with SIGINT."""
+    proc = subprocess.Popen(["bash", "-c", "exec " + command], cwd=cwd, env=_env(), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, start_new_session=True)
+    try:
+        url = proc.stdout.readline().strip()  # the server prints its address once it listens
+        assert url.startswith("http://127.0.0.1:"), (command, url, proc.stderr.read() if proc.poll() else "")
+        with urllib.request.urlopen(url, timeout=COMMAND_TIMEOUT) as page:
+            assert page.status == 200
+        proc.send_signal(signal.SIGINT)
+        assert proc.wait(timeout=COMMAND_TIMEOUT) == 130, command  # Ctrl-C: exit 130
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    return url + "\n" + proc.stderr.read()
 
 
 def is_environment(command: str) -> bool:
@@ -145,9 +174,15 @@ def run_page(page: Path, cwd: Path):
             (cwd / caption).write_text(body, encoding="utf-8")
         elif kind == "console":
             for command, expected in console_commands(body):
+                if command.startswith(SERVERS):
+                    if importlib.util.find_spec("bokeh") is None:
+                        continue  # the explore extra is not installed (the floors run): tests/test_explore.py skips too
+                    assert_output(command, run_server(command, cwd), expected)
+                    ran += 1
+                    continue
                 r = run_shell(command, cwd)
                 assert r.returncode == 0, f"{page.name}: {command!r} exited {r.returncode}:\n{r.stderr}"
-                assert_output(command, r.stdout + r.stderr, expected)
+                assert_output(command, (r.stdout, r.stderr), expected)
                 ran += 1
         elif kind in ("bash", "sh", "shell"):
             script = body

@@ -33,12 +33,13 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
+from . import domain
 from .errors import InputError
 from .stems import MAX_NAME_LENGTH, NAME_RE  # noqa: F401  (public names re-exported)
 
 SUPPORTED_VERSION = 1
-PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio")
-MAX_AXIS_POINTS = 4000
+#: The grid parameters every chart gives (τ̂, ``thrust_lag``, is optional).
+PARAMETERS = domain.PARAMETERS[:4]
 MAX_PANELS = 12
 
 
@@ -164,8 +165,9 @@ class Range(Strict):
 
     start: float = Field(description="First value of the axis (finite).")
     stop: float = Field(description="Last value of the axis (finite, ≠ start).")
-    num: int = Field(101, ge=2, le=MAX_AXIS_POINTS, description="Number of points, both ends included.")
-    spacing: Literal["linear", "log"] = Field("linear", description="Even steps (linear) or even ratios (log, needs start, stop > 0).")
+    num: int = Field(101, ge=2, le=domain.MAX_AXIS_POINTS, description="Number of points, both ends included.")
+    spacing: Literal["linear", "log"] = Field(
+        "linear", description="Even steps (linear) or even ratios (log, needs start, stop > 0).")
 
     @field_validator("start", "stop")
     @classmethod
@@ -220,8 +222,12 @@ class Grid(Strict):
     mass_ratio: Optional[ParamSpec] = Field(None, description="m̂ = m/M, load over helicopter mass [-].")
     length: Optional[ParamSpec] = Field(None, description="ℓ̂ = ℓ g/v², tether length in units of v²/g [-].")
     drag_weight: Optional[ParamSpec] = Field(None, description="D/W = tan θe, the load's drag over its weight [-].")
-    ballistic_ratio: ParamSpec = Field(1.0, description="b = (K_H/M)/(K_L/m), helicopter over load ballistic coefficient [-]; 1 is the paper's Case I.")
-    thrust_lag: Optional[ParamSpec] = Field(None, description="τ̂ = τ g/v, lag of the thrust axes behind the flight path [-]; absent = 0, the paper; .inf = thrust fixed in inertial axes.")
+    ballistic_ratio: ParamSpec = Field(
+        1.0, description="b = (K_H/M)/(K_L/m), helicopter over load ballistic coefficient [-]; 1 is the paper's"
+                         " Case I.")
+    thrust_lag: Optional[ParamSpec] = Field(
+        None, description="τ̂ = τ g/v, lag of the thrust axes behind the flight path [-]; absent = 0, the "
+                          "paper; .inf = thrust fixed in inertial axes.")
 
     def parameters(self) -> list[str]:
         """The grid's parameters: the four, and ``thrust_lag`` when given."""
@@ -273,9 +279,15 @@ def check_mathtext(text: str) -> None:
 
 
 class ChartBase(Strict):
-    name: str = Field(description="File stem of the chart's outputs: letters, digits, _ - . (at most 200 characters), unique in the config.")
-    title: Optional[str] = Field(None, max_length=MAX_TITLE_LENGTH, description="One-line figure title (matplotlib mathtext allowed); default: generated from the parameters.")
-    formats: list[Format] = Field(default_factory=lambda: ["png"], min_length=1, description="Figure formats to write (default [\"png\"]), no repeats.")
+    name: str = Field(
+        description="File stem of the chart's outputs: letters, digits, _ - . (at most 200 characters), unique "
+                    "in the config.")
+    title: Optional[str] = Field(
+        None, max_length=MAX_TITLE_LENGTH, description="One-line figure title (matplotlib mathtext allowed); "
+                                                       "default: generated from the parameters.")
+    formats: list[Format] = Field(
+        default_factory=lambda: ["png"], min_length=1, description="Figure formats to write (default "
+                                                                   "[\"png\"]), no repeats.")
 
     @field_validator("title")
     @classmethod
@@ -376,7 +388,9 @@ class CriticalLengthChart(ChartBase):
 
     kind: Literal["critical-length"] = Field(description="The chart type.")
     subsystem: Subsystem = Field("combined", description=SUBSYSTEM_HELP)
-    grid: Grid = Field(description="drag_weight a range (the axis), mass_ratio and ballistic_ratio numbers or lists (one curve each), no length.")
+    grid: Grid = Field(
+        description="drag_weight a range (the axis), mass_ratio and ballistic_ratio numbers or lists (one curve"
+                    " each), no length.")
     overlay_analytic: bool = Field(True, description=OVERLAY_HELP)
 
     @model_validator(mode="after")
@@ -409,14 +423,19 @@ def _parse_unit(text, kind, where):
 class VehicleSpec(Strict):
     """A dimensional vehicle: strings with units, or ``preset: ch54`` plus overrides."""
 
-    preset: Optional[Literal["ch54"]] = Field(None, description="Start from the paper's CH-54 with an empty conex box; the other keys override it.")
+    preset: Optional[Literal["ch54"]] = Field(
+        None, description="Start from the paper's CH-54 with an empty conex box; the other keys override it.")
     helicopter_mass: Optional[str] = Field(None, description="M with a unit, e.g. \"620 slug\".")
     load_mass: Optional[str] = Field(None, description="m with a unit, e.g. \"46.6 slug\".")
-    speed: Optional[str] = Field(None, description="Reference airspeed v with a unit, e.g. \"100 kt\" (a quoted drag_weight applies at it).")
+    speed: Optional[str] = Field(
+        None, description="Reference airspeed v with a unit, e.g. \"100 kt\" (a quoted drag_weight applies at "
+                          "it).")
     load_drag_area: Optional[str] = Field(None, description="Load drag area C_D·S with a unit, e.g. \"64 ft^2\".")
-    helicopter_drag_area: Optional[str] = Field(None, description="Helicopter drag area f with a unit (gives b); absent: b = 1.")
+    helicopter_drag_area: Optional[str] = Field(
+        None, description="Helicopter drag area f with a unit (gives b); absent: b = 1.")
     drag_weight: Optional[float] = Field(None, description="Load D/W at speed, instead of load_drag_area [-].")
-    air_density: Optional[str] = Field(None, description="Air density ρ with a unit; default sea-level ISA, 1.225 kg/m^3.")
+    air_density: Optional[str] = Field(
+        None, description="Air density ρ with a unit; default sea-level ISA, 1.225 kg/m^3.")
 
     @field_validator("drag_weight")
     @classmethod
@@ -491,7 +510,7 @@ class SpeedRange(Strict):
 
     start: str = Field(description="Lowest airspeed with a unit, e.g. \"40 kt\" (> 0).")
     stop: str = Field(description="Highest airspeed with a unit (> start).")
-    num: int = Field(200, ge=2, le=MAX_AXIS_POINTS, description="Number of speeds, both ends included.")
+    num: int = Field(200, ge=2, le=domain.MAX_AXIS_POINTS, description="Number of speeds, both ends included.")
 
     @field_validator("start", "stop", mode="before")
     @classmethod
@@ -553,10 +572,12 @@ class CriticalLengthSpeedChart(ChartBase):
 
 
 class CriticalLengthLagChart(ChartBase):
-    """ℓ̂c against the thrust lag τ̂ (issue 12); one curve per m̂ (critical.py, root-finding)."""
+    """ℓ̂c against the thrust lag τ̂; one curve per m̂ (critical.py, root-finding)."""
 
     kind: Literal["critical-length-lag"] = Field(description="The chart type.")
-    grid: Grid = Field(description="thrust_lag a range (the axis), mass_ratio a number or list (one curve each), drag_weight and ballistic_ratio one number, no length.")
+    grid: Grid = Field(
+        description="thrust_lag a range (the axis), mass_ratio a number or list (one curve each), drag_weight "
+                    "and ballistic_ratio one number, no length.")
 
     @model_validator(mode="after")
     def _axes(self):
@@ -734,6 +755,10 @@ def _load_yaml(text: str):
         loader.dispose()
 
 
+#: What a config that is not a mapping (a list, a number) is told.
+NOT_A_MAPPING = "the config must be a mapping with 'version' and 'charts'"
+
+
 def parse_yaml(text: str, filename: str = "<config>"):
     """YAML text → LineDict; syntax errors become located InputErrors.
 
@@ -756,7 +781,7 @@ def parse_yaml(text: str, filename: str = "<config>"):
     except yaml.YAMLError as exc:
         raise InputError(f"{filename}: invalid YAML: {' '.join(str(exc).split())}") from None
     if not isinstance(raw, dict):
-        raise InputError(f"{filename}:1: the config must be a mapping with 'version' and 'charts'")
+        raise InputError(f"{filename}:1: {NOT_A_MAPPING}")
     return raw
 
 
@@ -773,7 +798,30 @@ class ConfigErrors(InputError):
 
 
 def validate(raw, filename: str = "<config>") -> Config:
-    """Validate a parsed config; errors become a :class:`ConfigErrors` listing each, in file order."""
+    """Validate a parsed config; errors become a :class:`ConfigErrors` listing each, in file order.
+
+    Parameters
+    ----------
+    raw : dict
+        The parsed YAML (:func:`parse_yaml`), or a dict of the same keys.
+    filename : str
+        Named in the messages.
+
+    Raises
+    ------
+    ConfigErrors
+        Every error, one located line each; a ``raw`` that is not a mapping is one of them,
+        in the words a YAML file that is not a mapping gets.
+
+    Examples
+    --------
+    >>> validate([1, 2])
+    Traceback (most recent call last):
+    ...
+    slingstab.config.ConfigErrors: <config>:1: the config must be a mapping with 'version' and 'charts'
+    """
+    if not isinstance(raw, dict):  # as parse_yaml gives it (a LineDict)
+        raise ConfigErrors([f"{filename}:1: {NOT_A_MAPPING}"])
     try:
         # top-level keys starting with "x-" are the user's (a place for anchors to merge with <<: *name)
         return Config.model_validate({k: v for k, v in raw.items() if not (isinstance(k, str) and k.startswith("x-"))})

@@ -18,9 +18,9 @@ from typing import Callable, Optional
 import numpy as np
 
 from . import analytic, model, stability
+from .domain import MAX_AXIS_POINTS, PARAMETERS
 from .errors import InputError
 
-PARAMETERS = ("mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag")
 #: Value of each parameter when a sweep does not give it (τ̂ = 0: the paper's thrust law).
 DEFAULTS = {"ballistic_ratio": 1.0, "thrust_lag": 0.0}
 CHUNK_SIZE = 2_000_000
@@ -96,10 +96,12 @@ class SweepResult:
 
     @property
     def shape(self) -> tuple[int, ...]:
+        """Lengths of the axes, in :attr:`parameters` order."""
         return tuple(len(self.axes[p]) for p in self.parameters)
 
     @property
     def size(self) -> int:
+        """Number of grid points."""
         return math.prod(self.shape)  # Python ints: no silent overflow
 
     def verdict(self, subsystem: str) -> np.ndarray:
@@ -203,11 +205,6 @@ def physical_memory() -> int:
 def result_bytes(total: int, n_fields: int = 0) -> int:
     """Memory a sweep result takes: three uint8 verdicts plus float64 fields per point."""
     return int(total) * (3 + 8 * n_fields)
-
-
-#: Most points on one axis of a ``sweep`` given by flags (the axis, its CSV text and its index arrays
-#: cost about 100 bytes a point).
-MAX_AXIS_POINTS = 1_000_000
 
 
 def check_size(total: int, n_fields: int = 0, memory_limit: Optional[int] = None) -> None:
@@ -324,21 +321,26 @@ def sweep_response(
     if engine == "hurwitz" and not fields and not np.any(axes.get("thrust_lag", 0.0)):
         # verdicts only at τ̂ = 0: the closed form with the ℓ̂-independent work hoisted (same verdicts)
         return _tensor_grid(axes, shape, progress, _numpy_slice)
+    if engine == "compiled":
+        engine = "hurwitz"  # fields need flat chunks anyway: the same verdicts by numpy
+    return _flat_chunks(axes, shape, fields, engine, max(1, int(chunk_size)), progress, thrust_lag is not None)
+
+
+def _flat_chunks(axes, shape, fields, engine, chunk, progress, lagged) -> SweepResult:
+    """The sweep in flat chunks of ``chunk`` points (any engine, any fields): verdicts, then fields."""
+    total = math.prod(shape)
     lon = np.empty(total, dtype=np.uint8)
     lat = np.empty(total, dtype=np.uint8)
     out_fields = {f: np.empty(total) for f in fields}
-    chunk = max(1, int(chunk_size))
-    if engine == "compiled":
-        engine = "hurwitz"  # fields need flat chunks anyway: the same verdicts by numpy
+    plain = tuple(f for f in fields if f not in _LAG_ANALYTIC)
     for start in range(0, total, chunk):
         stop = min(total, start + chunk)
         idx = np.unravel_index(np.arange(start, stop), shape)
         m, l, t, b = (axes[p][i] for p, i in zip(PARAMETERS[:4], idx))
-        tau = axes["thrust_lag"][idx[4]] if thrust_lag is not None else 0.0
+        tau = axes["thrust_lag"][idx[4]] if lagged else 0.0
         lo, la, _ = stability.verdicts(m, l, t, b, engine=engine, thrust_lag=tau)
         lon[start:stop], lat[start:stop] = lo, la
-        plain = tuple(f for f in fields if f not in _LAG_ANALYTIC)
-        values = _fields(plain, m, l, t, b, lo, la, None if thrust_lag is None else tau)
+        values = _fields(plain, m, l, t, b, lo, la, tau if lagged else None)
         values.update(_lag_analytic_fields(fields, m, l, t, b, tau))
         for name, value in values.items():
             out_fields[name][start:stop] = value
