@@ -238,7 +238,7 @@ def test_typed_vehicle_exports_a_valid_config(tmp_path):
 
 @needs_extra
 def test_benchmark_reports_its_keys():
-    """The README's `python benchmarks/bench_explore.py --json` (a few moves here; speed is not asserted)."""
+    """The explorer guide's (docs/guide/explore.md) `python benchmarks/bench_explore.py --json` (a few moves here; speed is not asserted)."""
     import json
 
     bench = Path(__file__).resolve().parents[1] / "benchmarks" / "bench_explore.py"
@@ -287,7 +287,7 @@ def listening(port):
 
 @needs_extra
 def test_serves_on_loopback_and_ctrl_c_stops_it():
-    """The README's `slingstab explore --view QUERY --no-browser`: the link printed, loopback only."""
+    """The explorer guide's `slingstab explore --view QUERY --no-browser`: the link printed, loopback only."""
     srv = Server("--view", ISSUE_QUERY)
     try:
         assert srv.url == f"http://127.0.0.1:{srv.port}/?{ISSUE_QUERY}", srv.url

@@ -115,33 +115,29 @@ def test_exit_code_follows_the_linear_modes_whatever_the_size_and_duration(tmp_p
         assert (measured(fit).real > 0) == (lam.real > 0)
 
 
-def readme_section():
-    from conftest import ROOT
-
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    return text.split("\n## Time simulation\n", 1)[1].split("\n## ", 1)[0]
-
-
 def readme_commands():
-    """(argv, expected stderr fragments, exit code) of each ``slingstab simulate`` block of the section.
+    """(argv, expected stderr fragments, exit code) of each ``slingstab simulate`` command of the
+    simulation guide (docs/guide/simulation.md, moved there from the README).
 
-    A block's ``# …`` comments, or the plain block after it, are fragments of what the command prints
-    ("…" ends a fragment); "(exit N)" is its exit code.
+    Its console blocks show each command's output lines ("..." for the lines left out); a command
+    run as ``… || echo "exit $?"`` shows its exit code as ``exit N``.
     """
     import re
     import shlex
 
-    blocks = re.findall(r"```(\w*)\n(.*?)```", readme_section(), flags=re.S)
+    from conftest import ROOT
+    from test_docs_commands import blocks, console_commands
+
     out = []
-    for i, (lang, body) in enumerate(blocks):
-        if lang != "bash":
+    for kind, body, _ in blocks(ROOT / "docs" / "guide" / "simulation.md"):
+        if kind != "console":
             continue
-        command, *comments = body.replace("\\\n", " ").strip().split("\n# ")
-        if not comments and i + 1 < len(blocks) and blocks[i + 1][0] == "":
-            comments = blocks[i + 1][1].strip().splitlines()
-        code = re.search(r"\(exit (\d)\)", " ".join(comments))
-        fragments = [re.sub(r"\s+\(exit \d\)$", "", c.split("…")[0].strip()).strip() for c in comments]
-        out.append((shlex.split(command), [f for f in fragments if f], int(code.group(1)) if code else 0))
+        for command, expected in console_commands(body):
+            command, _, rest = command.partition(" || ")
+            code = re.search(r"^exit (\d+)$", "\n".join(expected), re.M) if rest else None
+            fragments = [e.strip() for e in expected if e.strip() not in ("", "...")
+                         and not re.match(r"^(exit \d+|outputs/\S+)$", e.strip())]
+            out.append((shlex.split(command), fragments, int(code.group(1)) if code else 0))
     return out
 
 
