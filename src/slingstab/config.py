@@ -18,7 +18,7 @@ import os
 import re
 import stat
 from pathlib import Path
-from typing import Annotated, Any, Literal, Optional, Union
+from typing import Annotated, Any, ClassVar, Literal, Optional, Union
 
 import yaml
 from pydantic import (
@@ -278,6 +278,54 @@ def check_mathtext(text: str) -> None:
             raise ValueError(f"is not valid mathtext: ${math_part[:40]}$ ({first[:60]})") from None
 
 
+#: Smallest and largest figure width or height [m] (20 mm: a thumbnail; 1 m: a poster).
+FIGURE_EXTENT = (0.02, 1.0)
+#: Smallest and largest base text size [pt].
+FONT_SIZES = (4.0, 36.0)
+
+
+class FigureSpec(Strict):
+    """A chart's printed size and text size, e.g. a journal column: ``{width: 89mm, font_size: 8}``.
+
+    ``width``, ``height``: lengths with their unit (``3.5in``, ``89mm``, ``8.9cm``); a missing height
+    keeps the chart's own aspect ratio.  ``font_size``: the base text size [pt]; titles, labels,
+    legends and ticks keep their proportions to it.  The pixel size of a PNG is the size times the dpi.
+    """
+
+    width: Optional[str] = Field(None, description="Figure width, a length with its unit (3.5in, 89mm, 8.9cm); "
+                                                   "default: the chart's own (6 to 6.4 in, wider with panels).")
+    height: Optional[str] = Field(None, description="Figure height, a length with its unit; default: the chart's "
+                                                    "own aspect ratio at the given width.")
+    font_size: Optional[float] = Field(None, description="Base text size [pt], 4 to 36 (default 9); titles, "
+                                                         "labels, legends and ticks keep their proportions to it.")
+
+    @field_validator("width", "height", mode="before")
+    @classmethod
+    def _extent(cls, v, info):
+        if v is None:
+            return v
+        value = _parse_unit(v, "length", info.field_name)
+        lo, hi = FIGURE_EXTENT
+        if not lo <= value <= hi:
+            raise ValueError(f"must be from {lo * 1000:g} mm to {hi * 1000:g} mm (got {v!r})")
+        return str(v)
+
+    @field_validator("font_size")
+    @classmethod
+    def _points(cls, v):
+        lo, hi = FONT_SIZES
+        if v is not None and not lo <= v <= hi:
+            raise ValueError(f"must be from {lo:g} to {hi:g} (points) (got {v!r})")
+        return v
+
+    def inches(self, name: str) -> Optional[float]:
+        """``width`` or ``height`` [in], None when not given."""
+        from . import units
+
+        text = getattr(self, name)
+        return None if text is None else units.parse(text, "length", name) / units.TABLE["in"][0]
+
+
 class ChartBase(Strict):
     name: str = Field(
         description="File stem of the chart's outputs: letters, digits, _ - . (at most 200 characters), unique "
@@ -288,6 +336,8 @@ class ChartBase(Strict):
     formats: list[Format] = Field(
         default_factory=lambda: ["png"], min_length=1, description="Figure formats to write (default "
                                                                    "[\"png\"]), no repeats.")
+    figure: FigureSpec = Field(default_factory=FigureSpec, description="Printed size and text size of the "
+                                                                       "figure (FigureSpec).")
 
     @field_validator("title")
     @classmethod
@@ -480,6 +530,17 @@ class VehicleSpec(Strict):
                                           "drag_weight may be added)", {"loc": (fixed[0],)})
         return self
 
+    def length_unit(self) -> str:
+        """"ft" for the preset or a vehicle given in imperial units (slug, lb, ft²), else "m"."""
+        from . import units
+
+        if self.preset is not None:
+            return "ft"
+        for text in (self.load_mass, self.helicopter_mass, self.load_drag_area, self.helicopter_drag_area):
+            if text is not None and re.search(r"slug|lb|ft|in|sq_ft", units.split(text)[1]):
+                return "ft"
+        return "m"
+
     def build(self):
         """The :class:`~slingstab.vehicle.Vehicle` in SI units."""
         from . import units, vehicle
@@ -505,17 +566,19 @@ class VehicleSpec(Strict):
         )
 
 
-class SpeedRange(Strict):
-    """The airspeed axis of a critical-length-speed chart, evenly spaced."""
+class QuantityRange(Strict):
+    """``num`` values from ``start`` to ``stop``, quantities with units of the class's ``KIND``."""
 
-    start: str = Field(description="Lowest airspeed with a unit, e.g. \"40 kt\" (> 0).")
-    stop: str = Field(description="Highest airspeed with a unit (> start).")
-    num: int = Field(200, ge=2, le=domain.MAX_AXIS_POINTS, description="Number of speeds, both ends included.")
+    KIND: ClassVar[str] = "speed"
+    start: str = Field(description="First value with a unit, e.g. \"40 kt\" or \"50 ft\" (> 0).")
+    stop: str = Field(description="Last value with a unit (> start).")
+    num: int = Field(200, ge=2, le=domain.MAX_AXIS_POINTS, description="Number of values, both ends included.")
+    spacing: Literal["linear", "log"] = Field("linear", description="Even steps (linear) or even ratios (log).")
 
     @field_validator("start", "stop", mode="before")
     @classmethod
-    def _speed(cls, v):
-        if not _parse_unit(v, "speed", "speed") > 0:
+    def _quantity(cls, v, info):
+        if not _parse_unit(v, cls.KIND, info.field_name) > 0:
             raise ValueError(f"must be > 0 (got {v!r})")
         return str(v)
 
@@ -523,51 +586,103 @@ class SpeedRange(Strict):
     def _order(self):
         from . import units
 
-        if units.parse(self.start, "speed", "start") >= units.parse(self.stop, "speed", "stop"):
+        if units.parse(self.start, self.KIND, "start") >= units.parse(self.stop, self.KIND, "stop"):
             raise PydanticCustomError("located", "must be greater than start", {"loc": ("stop",)})
         return self
 
-    def values(self):
-        import numpy as np
-
+    def ends(self) -> tuple[float, float]:
+        """(start, stop) in SI units."""
         from . import units
 
-        return np.linspace(units.parse(self.start, "speed", "start"), units.parse(self.stop, "speed", "stop"),
-                           self.num)
+        return units.parse(self.start, self.KIND, "start"), units.parse(self.stop, self.KIND, "stop")
+
+    def values(self):
+        """The values in SI units [m/s or m]."""
+        import numpy as np
+
+        return (np.geomspace if self.spacing == "log" else np.linspace)(*self.ends(), self.num)
 
 
-class CriticalLengthSpeedChart(ChartBase):
-    """Dimensional ℓc (ft) against airspeed (kt), Eq. (18)."""
+class SpeedRange(QuantityRange):
+    """Airspeeds, e.g. ``{start: 20kt, stop: 120kt, num: 101}``."""
 
-    kind: Literal["critical-length-speed"] = Field(description="The chart type.")
+    KIND: ClassVar[str] = "speed"
+
+
+class TetherRange(QuantityRange):
+    """Tether lengths, e.g. ``{start: 50ft, stop: 20000ft, num: 161, spacing: log}``."""
+
+    KIND: ClassVar[str] = "length"
+    num: int = Field(161, ge=2, le=domain.MAX_AXIS_POINTS, description="Number of lengths, both ends included.")
+
+
+def _vehicle_domain(spec, speed: SpeedRange, tether: Optional[TetherRange] = None):
+    """Refuse a vehicle chart whose m̂, D/W, b (and ℓ̂) at the ends of its ranges leave their domains."""
+    from . import domain, units
+
+    try:
+        veh = spec.build()
+    except InputError as exc:
+        raise PydanticCustomError("located", "{msg}", {"loc": ("vehicle",), "msg": str(exc)}) from None
+    lengths = [] if tether is None else [("tether", end, getattr(tether, end)) for end in ("start", "stop")]
+    for end in ("start", "stop"):
+        text = getattr(speed, end)
+        try:
+            p = veh.at_speed(units.parse(text, "speed", end)).nondimensional()
+        except InputError as exc:
+            raise PydanticCustomError("located", "{msg}", {"loc": ("speed", end), "msg": str(exc)}) from None
+        checks = [(name, getattr(p, name), ("speed", end), text) for name in
+                  ("mass_ratio", "drag_weight", "ballistic_ratio")]
+        checks += [("length", units.parse(t, "length", e) / p.unit_length, (key, e), f"{t} and {text}")
+                   for key, e, t in lengths]
+        for name, value, loc, at in checks:
+            why = domain.problem(name, value)
+            if why is not None:
+                raise PydanticCustomError("located", "{what} at {at} is outside its domain: {why}",
+                                          {"loc": loc, "what": name.replace("_", " "), "at": at, "why": why})
+
+
+LengthUnit = Literal["ft", "m"]
+
+
+class VehicleChart(ChartBase):
+    """Charts of one dimensional vehicle over a range of airspeeds."""
+
     subsystem: Subsystem = Field("combined", description=SUBSYSTEM_HELP)
     vehicle: VehicleSpec = Field(description="The helicopter and load, dimensional.")
     speed: SpeedRange = Field(description="The airspeed axis.")
     overlay_analytic: bool = Field(True, description=OVERLAY_HELP)
+    length_unit: Optional[LengthUnit] = Field(
+        None, description="Unit of the tether lengths drawn: ft or m; default: the vehicle's own (ft for the preset "
+                          "and for slug, lb or ft² inputs, else m).")
+
+    def unit(self) -> str:
+        """The length unit of the figure: ``length_unit``, else the vehicle's own."""
+        return self.length_unit or self.vehicle.length_unit()
+
+
+class CriticalLengthSpeedChart(VehicleChart):
+    """Dimensional ℓc (ft or m) against airspeed (kt), Eq. (18)."""
+
+    kind: Literal["critical-length-speed"] = Field(description="The chart type.")
 
     @model_validator(mode="after")
     def _in_domain(self):
         """m̂, D/W at both ends of the speed range and b inside their domains (what chart will compute)."""
-        from . import domain
+        _vehicle_domain(self.vehicle, self.speed)
+        return self
 
-        try:
-            veh = self.vehicle.build()
-        except InputError as exc:
-            raise PydanticCustomError("located", "{msg}", {"loc": ("vehicle",), "msg": str(exc)}) from None
-        for end in ("start", "stop"):
-            from . import units
 
-            try:
-                p = veh.at_speed(units.parse(getattr(self.speed, end), "speed", end)).nondimensional()
-            except InputError as exc:
-                raise PydanticCustomError("located", "{msg}", {"loc": ("speed", end), "msg": str(exc)}) from None
-            for name in ("mass_ratio", "drag_weight", "ballistic_ratio"):
-                why = domain.problem(name, getattr(p, name))
-                if why is not None:
-                    raise PydanticCustomError(
-                        "located", "{what} at {speed} is outside its domain: {why}",
-                        {"loc": ("speed", end), "what": name.replace("_", " "), "speed": getattr(self.speed, end),
-                         "why": why})
+class StabilityRegionSpeedChart(VehicleChart):
+    """Stability regions of one vehicle over airspeed (kt) × tether length (ft or m), critical length on it."""
+
+    kind: Literal["stability-region-speed"] = Field(description="The chart type.")
+    tether: TetherRange = Field(description="The tether-length axis.")
+
+    @model_validator(mode="after")
+    def _in_domain(self):
+        """m̂, D/W, b and ℓ̂ at the corners of the speed × tether plane inside their domains."""
+        _vehicle_domain(self.vehicle, self.speed, self.tether)
         return self
 
 
@@ -599,10 +714,11 @@ class CriticalLengthLagChart(ChartBase):
 
 Chart = Annotated[
     Union[StabilityRegionChart, GrowthRateChart, CriticalLengthChart, CriticalLengthSpeedChart,
-          CriticalLengthLagChart],
+          CriticalLengthLagChart, StabilityRegionSpeedChart],
     Field(discriminator="kind"),
 ]
-KINDS = ("stability-region", "critical-length", "critical-length-speed", "growth-rate", "critical-length-lag")
+KINDS = ("stability-region", "critical-length", "critical-length-speed", "growth-rate", "critical-length-lag",
+         "stability-region-speed")
 
 
 class Config(Strict):
