@@ -319,12 +319,12 @@ def test_importing_any_module_changes_no_global_state():
     assert json.loads(r.stdout) == {}
 
 
-# -- the README's Python section ------------------------------------------------------------------------
+# -- the Python tutorial's first section (docs/tutorials/python-api.md) -----------------------------------------
 def test_readme_python_examples_run(tmp_path, monkeypatch):
-    """Every ```python block of README's "From Python (notebooks)" runs as shown (doctest)."""
+    """Every ```python block of the Python tutorial's "From Python (notebooks)" runs as shown (doctest)."""
     from conftest import ROOT
 
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    text = (ROOT / "docs" / "tutorials" / "python-api.md").read_text(encoding="utf-8")
     section = text.split("## From Python (notebooks)\n", 1)[1].split("\n## ", 1)[0]
     blocks = [b.split("```", 1)[0] for b in section.split("```python\n")[1:]]
     assert len(blocks) >= 3

@@ -186,10 +186,11 @@ class Range(Strict):
 
     #: The parameter whose domain every value must lie in ("" for a plain range).
     parameter: ClassVar[str] = ""
-    start: float
-    stop: float
-    num: int = Field(101, ge=2, le=domain.MAX_AXIS_POINTS)
-    spacing: Literal["linear", "log"] = "linear"
+    start: float = Field(description="First value of the axis (finite).")
+    stop: float = Field(description="Last value of the axis (finite, ≠ start).")
+    num: int = Field(101, ge=2, le=domain.MAX_AXIS_POINTS, description="Number of points, both ends included.")
+    spacing: Literal["linear", "log"] = Field(
+        "linear", description="Even steps (linear) or even ratios (log, needs start, stop > 0).")
 
     @field_validator("start", "stop")
     @classmethod
@@ -279,12 +280,18 @@ def spec_values(spec) -> list[float]:
 class Grid(Strict):
     """The four nondimensional parameters: a number, a list (panels) or a range (axis)."""
 
-    mass_ratio: Optional[param_spec("mass_ratio")] = None
-    length: Optional[param_spec("length")] = None
-    drag_weight: Optional[param_spec("drag_weight")] = None
-    ballistic_ratio: param_spec("ballistic_ratio") = 1.0
-    #: τ̂ = τ g/v, the thrust lag; absent = 0, the paper; ``.inf`` = thrust fixed in inertial axes
-    thrust_lag: Optional[param_spec("thrust_lag")] = None
+    mass_ratio: Optional[param_spec("mass_ratio")] = Field(
+        None, description="m̂ = m/M, load over helicopter mass [-].")
+    length: Optional[param_spec("length")] = Field(
+        None, description="ℓ̂ = ℓ g/v², tether length in units of v²/g [-].")
+    drag_weight: Optional[param_spec("drag_weight")] = Field(
+        None, description="D/W = tan θe, the load's drag over its weight [-].")
+    ballistic_ratio: param_spec("ballistic_ratio") = Field(
+        1.0, description="b = (K_H/M)/(K_L/m), helicopter over load ballistic coefficient [-]; 1 is the paper's"
+                         " Case I.")
+    thrust_lag: Optional[param_spec("thrust_lag")] = Field(
+        None, description="τ̂ = τ g/v, lag of the thrust axes behind the flight path [-]; absent = 0, the "
+                          "paper; .inf = thrust fixed in inertial axes.")
 
     def parameters(self) -> list[str]:
         """The grid's parameters: the four, and ``thrust_lag`` when given."""
@@ -374,10 +381,18 @@ class FigureSpec(Strict):
 class ChartBase(Strict):
     """The fields every chart has, whatever its kind: its name (a file stem), title and formats."""
 
-    name: str = Field(pattern=NAME_PATTERN, max_length=MAX_NAME_LENGTH)
-    title: Optional[str] = Field(None, max_length=MAX_TITLE_LENGTH)
-    formats: list[Format] = Field(default_factory=lambda: ["png"], min_length=1)
-    figure: FigureSpec = Field(default_factory=FigureSpec)
+    name: str = Field(
+        pattern=NAME_PATTERN, max_length=MAX_NAME_LENGTH,
+        description="File stem of the chart's outputs: letters, digits, _ - . (at most 200 characters), unique "
+                    "in the config.")
+    title: Optional[str] = Field(
+        None, max_length=MAX_TITLE_LENGTH, description="One-line figure title (matplotlib mathtext allowed); "
+                                                       "default: generated from the parameters.")
+    formats: list[Format] = Field(
+        default_factory=lambda: ["png"], min_length=1, description="Figure formats to write (default "
+                                                                   "[\"png\"]), no repeats.")
+    figure: FigureSpec = Field(default_factory=FigureSpec, description="Printed size and text size of the "
+                                                                       "figure (FigureSpec).")
 
     @field_validator("title")
     @classmethod
@@ -397,16 +412,20 @@ class ChartBase(Strict):
 
 
 Subsystem = Literal["longitudinal", "lateral", "combined"]
+SUBSYSTEM_HELP = "Which motion: longitudinal [u, γ, q, δ], lateral [φ, r, ε], or combined (the worse of the two)."
+OVERLAY_HELP = "Draw the paper's closed-form boundaries (red dashed) over the computed ones."
 
 
 class GridChart(ChartBase):
     """Charts over a two-axis grid of (m̂, ℓ̂, D/W, b), with optional panels."""
 
-    subsystem: Subsystem = "combined"
-    grid: Grid
-    x: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag"]] = None
-    y: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag"]] = None
-    overlay_analytic: bool = True
+    subsystem: Subsystem = Field("combined", description=SUBSYSTEM_HELP)
+    grid: Grid = Field(description="The parameters: two ranges (the axes), the others numbers or lists (panels).")
+    x: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag"]] = Field(
+        None, description="Parameter on the horizontal axis; default: the first range of the grid.")
+    y: Optional[Literal["mass_ratio", "length", "drag_weight", "ballistic_ratio", "thrust_lag"]] = Field(
+        None, description="Parameter on the vertical axis; default: the other range (≠ x).")
+    overlay_analytic: bool = Field(True, description=OVERLAY_HELP)
 
     @model_validator(mode="after")
     def _axes(self):
@@ -449,20 +468,26 @@ class GridChart(ChartBase):
 
 
 class StabilityRegionChart(GridChart):
-    kind: Literal["stability-region"]
+    """The verdict (stable, static, dynamic, …) at each grid point (Figs. 2 and 5)."""
+
+    kind: Literal["stability-region"] = Field(description="The chart type.")
 
 
 class GrowthRateChart(GridChart):
-    kind: Literal["growth-rate"]
+    """The largest real part of the eigenvalues at each grid point [1/(v/g)]."""
+
+    kind: Literal["growth-rate"] = Field(description="The chart type.")
 
 
 class CriticalLengthChart(ChartBase):
     """ℓ̂c against D/W (Fig. 3); one curve per (m̂, b, τ̂) (:func:`slingstab.critical.critical_length_vs_drag`)."""
 
-    kind: Literal["critical-length"]
-    subsystem: Subsystem = "combined"
-    grid: Grid
-    overlay_analytic: bool = True
+    kind: Literal["critical-length"] = Field(description="The chart type.")
+    subsystem: Subsystem = Field("combined", description=SUBSYSTEM_HELP)
+    grid: Grid = Field(
+        description="drag_weight a range (the axis), mass_ratio and ballistic_ratio numbers or lists (one curve"
+                    " each), no length.")
+    overlay_analytic: bool = Field(True, description=OVERLAY_HELP)
 
     @model_validator(mode="after")
     def _axes(self):
@@ -495,14 +520,20 @@ def _parse_unit(text, kind, where):
 class VehicleSpec(Strict):
     """A dimensional vehicle: strings with units, or ``preset: ch54`` plus overrides."""
 
-    preset: Optional[Literal["ch54"]] = None
-    helicopter_mass: Optional[str] = None
-    load_mass: Optional[str] = None
-    speed: Optional[str] = None
-    load_drag_area: Optional[str] = None
-    helicopter_drag_area: Optional[str] = None
-    drag_weight: Optional[domain_number("drag_weight", zero=False)] = None
-    air_density: Optional[str] = None
+    preset: Optional[Literal["ch54"]] = Field(
+        None, description="Start from the paper's CH-54 with an empty conex box; the other keys override it.")
+    helicopter_mass: Optional[str] = Field(None, description="M with a unit, e.g. \"620 slug\".")
+    load_mass: Optional[str] = Field(None, description="m with a unit, e.g. \"46.6 slug\".")
+    speed: Optional[str] = Field(
+        None, description="Reference airspeed v with a unit, e.g. \"100 kt\" (a quoted drag_weight applies at "
+                          "it).")
+    load_drag_area: Optional[str] = Field(None, description="Load drag area C_D·S with a unit, e.g. \"64 ft^2\".")
+    helicopter_drag_area: Optional[str] = Field(
+        None, description="Helicopter drag area f with a unit (gives b); absent: b = 1.")
+    drag_weight: Optional[domain_number("drag_weight", zero=False)] = Field(
+        None, description="Load D/W at speed, instead of load_drag_area [-].")
+    air_density: Optional[str] = Field(
+        None, description="Air density ρ with a unit; default sea-level ISA, 1.225 kg/m^3.")
 
     @field_validator("helicopter_mass", "load_mass", "speed", "load_drag_area", "helicopter_drag_area",
                      "air_density", mode="before")
@@ -574,10 +605,10 @@ class QuantityRange(Strict):
     """``num`` values from ``start`` to ``stop``, quantities with units of the class's ``KIND``."""
 
     KIND: ClassVar[str] = "speed"
-    start: str
-    stop: str
-    num: int = Field(200, ge=2, le=domain.MAX_AXIS_POINTS)
-    spacing: Literal["linear", "log"] = "linear"
+    start: str = Field(description="First value with a unit, e.g. \"40 kt\" or \"50 ft\" (> 0).")
+    stop: str = Field(description="Last value with a unit (> start).")
+    num: int = Field(200, ge=2, le=domain.MAX_AXIS_POINTS, description="Number of values, both ends included.")
+    spacing: Literal["linear", "log"] = Field("linear", description="Even steps (linear) or even ratios (log).")
 
     @field_validator("start", "stop", mode="before")
     @classmethod
@@ -617,7 +648,7 @@ class TetherRange(QuantityRange):
     """Tether lengths, e.g. ``{start: 50ft, stop: 20000ft, num: 161, spacing: log}``."""
 
     KIND: ClassVar[str] = "length"
-    num: int = Field(161, ge=2, le=domain.MAX_AXIS_POINTS)
+    num: int = Field(161, ge=2, le=domain.MAX_AXIS_POINTS, description="Number of lengths, both ends included.")
 
 
 def _vehicle_domain(spec, speed: SpeedRange, tether: Optional[TetherRange] = None):
@@ -652,10 +683,10 @@ LengthUnit = Literal["ft", "m"]
 class VehicleChart(ChartBase):
     """Charts of one dimensional vehicle over a range of airspeeds."""
 
-    subsystem: Subsystem = "combined"
-    vehicle: VehicleSpec
-    speed: SpeedRange
-    overlay_analytic: bool = True
+    subsystem: Subsystem = Field("combined", description=SUBSYSTEM_HELP)
+    vehicle: VehicleSpec = Field(description="The helicopter and load, dimensional.")
+    speed: SpeedRange = Field(description="The airspeed axis.")
+    overlay_analytic: bool = Field(True, description=OVERLAY_HELP)
     length_unit: Optional[LengthUnit] = Field(
         None, description="Unit of the tether lengths drawn: ft or m; default: the vehicle's own (ft for the preset "
                           "and for slug, lb or ft² inputs, else m).")
@@ -668,7 +699,7 @@ class VehicleChart(ChartBase):
 class CriticalLengthSpeedChart(VehicleChart):
     """Dimensional ℓc (ft or m) against airspeed (kt), Eq. (18)."""
 
-    kind: Literal["critical-length-speed"]
+    kind: Literal["critical-length-speed"] = Field(description="The chart type.")
 
     @model_validator(mode="after")
     def _in_domain(self):
@@ -680,8 +711,8 @@ class CriticalLengthSpeedChart(VehicleChart):
 class StabilityRegionSpeedChart(VehicleChart):
     """Stability regions of one vehicle over airspeed (kt) × tether length (ft or m), critical length on it."""
 
-    kind: Literal["stability-region-speed"]
-    tether: TetherRange
+    kind: Literal["stability-region-speed"] = Field(description="The chart type.")
+    tether: TetherRange = Field(description="The tether-length axis.")
 
     @model_validator(mode="after")
     def _in_domain(self):
@@ -693,8 +724,10 @@ class StabilityRegionSpeedChart(VehicleChart):
 class CriticalLengthLagChart(ChartBase):
     """ℓ̂c against the thrust lag τ̂; one curve per m̂ (critical.py, root-finding)."""
 
-    kind: Literal["critical-length-lag"]
-    grid: Grid
+    kind: Literal["critical-length-lag"] = Field(description="The chart type.")
+    grid: Grid = Field(
+        description="thrust_lag a range (the axis), mass_ratio a number or list (one curve each), drag_weight "
+                    "and ballistic_ratio one number, no length.")
 
     @model_validator(mode="after")
     def _axes(self):
@@ -753,12 +786,13 @@ Chart = Annotated[
 
 
 class Config(Strict):
-    """A chart config: its version and its charts (top-level ``x-`` keys are the user's)."""
+    """A chart config: its format version and the charts to draw (top-level ``x-`` keys are the user's)."""
 
     model_config = ConfigDict(extra="forbid", frozen=True, strict=True,
                               json_schema_extra={"patternProperties": {USER_KEYS: {}}})
-    version: int = Field(ge=1, le=SUPPORTED_VERSION)
-    charts: list[Chart] = Field(min_length=1)
+    version: int = Field(ge=1, le=SUPPORTED_VERSION,
+                         description=f"Config format version; this slingstab reads {SUPPORTED_VERSION}.")
+    charts: list[Chart] = Field(min_length=1, description="The charts, each selected by its kind; names unique.")
 
     @field_validator("version", mode="before")
     @classmethod

@@ -254,7 +254,7 @@ class Prediction:
         Share of the linear initial condition in the dominant mode (both members of a pair),
         Σ|c| over it / Σ|c| over the non-structural modes [-].
     amplitude : float
-        Largest |angle| [rad] or |u| the dominant mode alone puts into the response at t = 0.
+        Largest ``|angle|`` [rad] or ``|u|`` the dominant mode alone puts into the response at t = 0.
     """
 
     modes: list
@@ -582,7 +582,7 @@ def _windows(predicted, perturbation, duration, time_scale, warnings):
 def time_grid(duration, window, fastest, samples=None):
     """Output times [v/g]: uniform over the measurement ``window``, growing apart after it.
 
-    ``samples`` in the window (default |λ| dt ≈ 0.2 for the ``fastest`` linear mode, 400 to 4000);
+    ``samples`` in the window (default ``|λ| dt`` ≈ 0.2 for the ``fastest`` linear mode, 400 to 4000);
     after it up to as many again (at most 4000), spaced geometrically so that what follows the
     window is seen as finely as the window and a long run's end more coarsely.
     Returns (times, samples in the window).
