@@ -2,15 +2,15 @@
 Fig. 3: critical tether length against drag-to-weight ratio
 ===========================================================
 
-The static boundary of Eq. (13), ℓ̂c = (1 + m̂)/(m̂ sin θe tan θe) with tan θe = D/W, for
-m̂ = 0.5 as in the paper's Fig. 3.  With b = 1 the longitudinal and lateral boundaries coincide.
+The critical length (every shorter tether stable) against D/W for m̂ = 0.5 as in the paper's
+Fig. 3.  Here it is the static boundary of Eq. (13), ℓ̂c = (1 + m̂)/(m̂ sin θe tan θe) with
+tan θe = D/W; with b = 1 the longitudinal and lateral boundaries coincide.
 """
 import numpy as np
 
-from slingstab import analytic, charts
-from slingstab.sweep import critical_length_curves
+from slingstab import analytic, charts, critical
 
-curves = critical_length_curves(np.geomspace(0.05, 20, 80), mass_ratio=[0.5])
+curves = critical.critical_length_vs_drag(np.geomspace(0.05, 20, 80), mass_ratio=[0.5])
 fig = charts.critical_length_plot(curves)
 
 # %%

@@ -252,7 +252,8 @@ def range_of(name: str) -> type:
     """The :class:`Range` of parameter ``name``: ends typed by its domain, every value checked."""
     number = domain_number(name)
     title = "".join(w.title() for w in name.split("_")) + "Range"
-    return type(title, (Range,), {"__module__": __name__, "__qualname__": title, "parameter": name,
+    ends = {end: Field(description=Range.model_fields[end].description) for end in ("start", "stop")}
+    return type(title, (Range,), {"__module__": __name__, "__qualname__": title, "parameter": name, **ends,
                                   "__annotations__": {"start": number, "stop": number},
                                   "__doc__": f"A grid axis of {name}: every value inside its domain."})
 

@@ -142,7 +142,7 @@ def polish(eigenvalues, coefficients, steps=POLISH_STEPS):
     eigenvalues are accurate only relative to ‖A‖ and a small root can come
     out with the wrong sign; the deflated polynomials' coefficients are
     closed forms, accurate to round-off.  A step is kept only where it lowers
-    |P(λ)|, so an eigenvalue that already is a root is left as it is, and a
+    ``|P(λ)|``, so an eigenvalue that already is a root is left as it is, and a
     real eigenvalue stays real.
 
     Parameters
