@@ -314,3 +314,35 @@ def test_out_of_memory_is_its_own_exit_code_never_unstable(tmp_path, megabytes, 
     r = subprocess.run([SCRIPT, *args, *map(str, extra)], capture_output=True, text=True, timeout=120,
                        preexec_fn=_limited(megabytes))
     assert_refused(r, "slingstab: error: out of memory", code=71)
+
+
+def test_the_raster_budget_is_checked_before_any_chart_is_computed_or_written(tmp_path):
+    """A config whose second chart is too large at --dpi writes nothing, not even its first chart."""
+    cfg = tmp_path / "two.yaml"
+    cfg.write_text(TWELVE_PANELS.replace("charts:\n", "charts:\n  - name: first\n    kind: critical-length\n"
+                                         "    grid: {mass_ratio: 0.5, drag_weight: {start: 0.1, stop: 5, num: 9}}\n"))
+    out = tmp_path / "out"
+    r = subprocess.run([SCRIPT, "chart", str(cfg), "-o", str(out), "--dpi", "1200"], capture_output=True,
+                       text=True, timeout=120)
+    assert_refused(r, "chart 'p12' at 1200 dpi would be ")
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("config", ["paper.yaml", "ch54.yaml", "thrust-lag.yaml"])
+def test_the_checked_figure_size_is_the_drawn_one(tmp_path, config):
+    """pipeline.figure_inches (the up-front raster check) equals every shipped chart's PNG size."""
+    import struct
+
+    from conftest import ROOT
+
+    from slingstab import config as cfg, pipeline
+
+    conf, _ = cfg.load(ROOT / "configs" / config)
+    r = subprocess.run([SCRIPT, "chart", str(ROOT / "configs" / config), "-o", str(tmp_path), "--dpi", "40", "-q"],
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    for chart in conf.charts:
+        with open(tmp_path / f"{chart.name}.png", "rb") as fh:
+            width, height = struct.unpack(">II", fh.read(24)[16:24])  # the IHDR chunk
+        w_in, h_in = pipeline.figure_inches(chart)
+        assert (width, height) == (int(round(w_in * 40)), int(round(h_in * 40))), chart.name

@@ -98,15 +98,12 @@ def layout(width: float | None = None, height: float | None = None, points: floa
 def _make_figure(figsize) -> Figure:
     """A Figure of the chart's own ``figsize`` [in], or of the size :func:`layout` asks for."""
     width, height, points = _LAYOUT.get()
-    w0, h0 = figsize
-    w = w0 if width is None else width
-    fig = Figure(figsize=(w, height if height is not None else h0 * w / w0))
+    fig = Figure(figsize=raster.sized(figsize, width, height))
     fig.slingstab_font_size = points  # render() lays ticks out with it again at draw time
     return fig
 
 
-#: Default raster resolution of saved figures [dpi]: sharp enough for a paper.
-DPI = 200
+DPI = raster.DPI  # default raster resolution [dpi], declared with the raster budget
 
 
 def _metadata(fmt):
@@ -205,10 +202,7 @@ def _panels(result: SweepResult, x: str, y: str):
     """[(title, index tuple)] for every combination of the non-axis parameters."""
     others = [p for p in result.parameters if p not in (x, y)]
     lists = [p for p in others if len(result.axes[p]) > 1]
-    rows = len(result.axes[lists[0]]) if lists else 1
-    cols = len(result.axes[lists[1]]) if len(lists) > 1 else 1
-    if len(lists) == 1:
-        rows, cols = 1, rows
+    rows, cols = raster.panel_shape([len(result.axes[p]) for p in lists])
     panels = []
     for r in range(rows):
         for c in range(cols):
@@ -230,8 +224,9 @@ def _grid2d(arr, idx, x, y):
     return a if PARAMETERS.index(y) < PARAMETERS.index(x) else a.T
 
 
-def _new_figure(rows, cols, panel=(4.4, 3.6), extra_height=0.9):
-    fig = _make_figure((max(6.4, panel[0] * cols), panel[1] * rows + extra_height))
+def _new_figure(rows, cols, kind):
+    """A figure of ``rows`` x ``cols`` panels of chart ``kind``'s panel size (:mod:`slingstab.raster`)."""
+    fig = _make_figure(raster.grid_inches(rows, cols, raster.PANEL_INCHES[kind]))
     axes = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True)
     return fig, axes.ravel()
 
@@ -390,7 +385,7 @@ def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = 
     """
     with style():
         panels, rows, cols, fixed = _panels(result, x, y)
-        fig, axes = _new_figure(rows, cols)
+        fig, axes = _new_figure(rows, cols, "stability-region")
         X, Y = np.meshgrid(result.axes[x], result.axes[y])
         fine_mesh = None if fine is None else np.meshgrid(fine.axes[x], fine.axes[y])
         present, lines = set(), {}
@@ -456,7 +451,7 @@ def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "comb
     field = result.fields[name]
     with style():
         panels, rows, cols, fixed = _panels(result, x, y)
-        fig, axes = _new_figure(rows, cols, panel=(4.6, 3.6))
+        fig, axes = _new_figure(rows, cols, "growth-rate")
         X, Y = np.meshgrid(result.axes[x], result.axes[y])
         finite = np.abs(field[np.isfinite(field)])
         vmax = float(np.percentile(finite, 99)) if finite.size else 1.0
@@ -509,7 +504,7 @@ def critical_length_plot(curves, subsystem: str = "combined", *, overlay_analyti
     where it is not the critical length.
     """
     with style():
-        fig = _make_figure((6.0, 4.6))
+        fig = _make_figure(raster.FIGURE_INCHES["critical-length"])
         ax = fig.subplots()
         colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
         t = curves.drag_weight
@@ -583,7 +578,7 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
     length; the right edge says what τ̂ → ∞ does (no critical length: thrust fixed in inertial axes).
     """
     with style():
-        fig = _make_figure((6.4, 4.8))
+        fig = _make_figure(raster.FIGURE_INCHES["critical-length-lag"])
         ax = fig.subplots()
         colors = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
         tau = curves.thrust_lag
@@ -657,7 +652,7 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
     """Dimensional ℓc [ft or m] against airspeed [kt], Eq. (18), with its asymptote and the vehicle's point."""
     unit = LENGTH_UNITS[length_unit]
     with style():
-        fig = _make_figure((6.0, 4.6))
+        fig = _make_figure(raster.FIGURE_INCHES["critical-length-speed"])
         ax = fig.subplots()
         v = curves.speed / KNOT
         b1 = curves.ballistic_ratio == 1.0
@@ -716,7 +711,7 @@ def stability_region_speed_plot(grid, *, fine=None, label: str = "vehicle", subs
     """
     unit = LENGTH_UNITS[length_unit]
     with style():
-        fig, axes = _new_figure(1, 1, panel=(6.0, 4.4))
+        fig, axes = _new_figure(1, 1, "stability-region-speed")
         ax = axes[0]
         X, Y = np.meshgrid(grid.speed / KNOT, grid.tether / unit)
         grids = [(X, Y, region_codes(grid.verdict(subsystem)).T)]

@@ -528,7 +528,7 @@ def chart(
     _freeze_imports()
     fmts = _formats(formats)
     conf, raw = _load_config(config)  # validates every chart before anything is computed or written
-    pipeline.check_sizes(conf)  # every refusal before the first status line or directory
+    pipeline.check_sizes(conf, dpi)  # every refusal before the first status line or directory
     pipeline.check_targets(pipeline.with_formats(conf, fmts), out_dir, (config,))  # every target too
     outputs.ensure_directory(out_dir)
     sizes = [pipeline.grid_size(c) for c in conf.charts]
@@ -850,6 +850,10 @@ def simulate(
                              time_scale=p.unit_time if veh is not None else 1.0)
     outputs.check_directory(out_dir)  # refused before the run, but created only after it succeeded
     outputs.check_targets(os.path.join(out_dir, f"{name}.{ext}") for ext in (*fmts, "csv"))  # flags, links
+    if "png" in fmts:  # the figure's raster budget, before the run
+        from . import raster
+
+        raster.check(*raster.FIGURE_INCHES["simulate"], dpi or raster.DPI)
     res = simulation.simulate_response(*p.params, tau, perturb=pert, duration=duration, method=method.value,
                                        rtol=rtol, atol=atol, vehicle=veh)
     from . import charts

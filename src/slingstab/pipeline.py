@@ -210,12 +210,32 @@ def _kinds(kind) -> np.ndarray:
     return np.array([x or "none" for x in kind.ravel()], dtype=object)
 
 
-def check_sizes(config: cfg.Config) -> None:
-    """Refuse, before anything is computed or written, a config any of whose grids would not fit in memory."""
+def check_sizes(config: cfg.Config, dpi=None) -> None:
+    """Refuse, before anything is computed or written, a config any of whose grids would not fit in
+    memory or any of whose PNG figures would exceed the raster budget at ``dpi`` (:mod:`slingstab.raster`)."""
+    from . import raster
+
     for chart in config.charts:
         total = grid_size(chart)
         if total:
             sweep.check_size(total, len(chart_fields(chart)))
+        if "png" in chart.formats:
+            raster.check(*figure_inches(chart), dpi or raster.DPI, what=f"chart {chart.name!r}")
+
+
+def figure_inches(chart) -> tuple[float, float]:
+    """The size [in] the chart's figure will have: its kind's own size, or its ``figure`` settings."""
+    from . import raster
+
+    if isinstance(chart, cfg.GridChart):
+        x, y = chart.axes()
+        counts = [_count(getattr(chart.grid, p)) for p in chart.grid.parameters() if p not in (x, y)]
+        own = raster.grid_inches(*raster.panel_shape(counts), raster.PANEL_INCHES[chart.kind])
+    elif chart.kind in raster.PANEL_INCHES:
+        own = raster.grid_inches(1, 1, raster.PANEL_INCHES[chart.kind])
+    else:
+        own = raster.FIGURE_INCHES[chart.kind]
+    return raster.sized(own, chart.figure.inches("width"), chart.figure.inches("height"))
 
 
 def region_fields(subsystem: str, overlay_analytic: bool) -> tuple[str, ...]:

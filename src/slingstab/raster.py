@@ -13,6 +13,8 @@ from .errors import InputError
 #: Most pixels one figure may have (a 6.4 x 4.8 in figure up to ~1270 dpi, 12 panels in a row up to
 #: ~450 dpi): a peak of about 0.6 GB.
 MAX_PIXELS = 50_000_000
+#: Default raster resolution of saved figures [dpi]: sharp enough for a paper.
+DPI = 200
 #: Bytes of Agg's RGBA buffer per pixel.
 BYTES_PER_PIXEL = 4
 
@@ -36,3 +38,31 @@ def check(width_in: float, height_in: float, dpi: float, what: str = "the figure
             f"{what} at {dpi:g} dpi would be {w:,} x {h:,} pixels, {w * h * BYTES_PER_PIXEL / 2**30:.1f} GiB "
             f"to draw, more than the {MAX_PIXELS:,} pixels ({MAX_PIXELS * BYTES_PER_PIXEL / 2**30:.1f} GiB) "
             f"a figure may have; lower --dpi")
+
+
+#: One panel of each grid chart kind [in]; a figure is panels side by side plus a title band.
+PANEL_INCHES = {"stability-region": (4.4, 3.6), "growth-rate": (4.6, 3.6), "stability-region-speed": (6.0, 4.4)}
+#: Height of the title and legend band above a panel grid [in]; narrowest panel-grid figure [in].
+TITLE_BAND, MIN_GRID_WIDTH = 0.9, 6.4
+#: The single-axes chart kinds' own sizes [in].
+FIGURE_INCHES = {"critical-length": (6.0, 4.6), "critical-length-lag": (6.4, 4.8), "critical-length-speed": (6.0, 4.6),
+                 "simulate": (11.0, 10.0)}
+
+
+def panel_shape(counts) -> tuple[int, int]:
+    """(rows, columns) of the panels for the value counts of the non-axis parameters that vary."""
+    counts = [n for n in counts if n > 1]
+    if len(counts) == 1:
+        return 1, counts[0]
+    return (counts[0], counts[1]) if counts else (1, 1)
+
+
+def grid_inches(rows: int, cols: int, panel) -> tuple[float, float]:
+    """Own size [in] of a figure of ``rows`` x ``cols`` panels of ``panel`` [in]."""
+    return max(MIN_GRID_WIDTH, panel[0] * cols), panel[1] * rows + TITLE_BAND
+
+
+def sized(own, width=None, height=None) -> tuple[float, float]:
+    """A chart's size [in]: its ``own`` size, or the width/height asked for (a missing height keeps the aspect)."""
+    w = own[0] if width is None else width
+    return w, (height if height is not None else own[1] * w / own[0])

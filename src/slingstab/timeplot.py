@@ -9,7 +9,9 @@ from __future__ import annotations
 import math
 import textwrap
 
-_SIZE = (11.0, 10.0)  # [in]
+from . import raster
+
+_SIZE = raster.FIGURE_INCHES["simulate"]  # [in]
 #: Smallest span of a panel's y axis, in the panel's own unit (%, deg, v²/g or ft, m g): an
 #: unexcited coordinate moves by round-off only (~1e-12) and must not be blown up to fill its panel.
 MIN_SPAN = 1e-3
