@@ -451,15 +451,19 @@ def test_ascii_only_stdout_degrades_to_ascii(env, args, expected):
     assert r.stdout.isascii() and expected in r.stdout, r.stdout[:400]
 
 
+#: A config with one small stability-region chart named "a".
+ONE_SMALL_CHART = textwrap.dedent("""\
+    version: 1
+    charts:
+      - name: a
+        kind: stability-region
+        grid: {mass_ratio: {start: 0.1, stop: 1, num: 3}, length: {start: 0.5, stop: 5, num: 3}, drag_weight: 1}
+    """)
+
+
 def test_chart_into_a_non_ascii_directory_on_an_ascii_terminal(tmp_path):
     cfg = tmp_path / "c.yaml"
-    cfg.write_text(textwrap.dedent("""\
-        version: 1
-        charts:
-          - name: a
-            kind: stability-region
-            grid: {mass_ratio: {start: 0.1, stop: 1, num: 3}, length: {start: 0.5, stop: 5, num: 3}, drag_weight: 1}
-        """))
+    cfg.write_text(ONE_SMALL_CHART)
     r = run("chart", cfg, "-o", "ünï", "-q", cwd=tmp_path, env={**os.environ, "PYTHONIOENCODING": "ascii"})
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines() == ["\\xfcn\\xef/a.png", "\\xfcn\\xef/a.csv", "\\xfcn\\xef/a.yaml"]
@@ -524,13 +528,7 @@ def test_sweep_names_a_chart_that_is_not_a_grid_chart(tmp_path):
 
 def test_config_copy_records_a_format_override(tmp_path):
     cfg = tmp_path / "c.yaml"
-    cfg.write_text(textwrap.dedent("""\
-        version: 1
-        charts:
-          - name: a
-            kind: stability-region
-            grid: {mass_ratio: {start: 0.1, stop: 1, num: 3}, length: {start: 0.5, stop: 5, num: 3}, drag_weight: 1}
-        """))
+    cfg.write_text(ONE_SMALL_CHART)
     assert run("chart", cfg, "-o", tmp_path / "out", "--format", "svg", "-q").returncode == 0
     copy = tmp_path / "out" / "a.yaml"
     assert "formats:\n  - svg\n" in copy.read_text()
