@@ -353,11 +353,11 @@ def test_example_into_a_full_stdout_says_the_file_was_written(tmp_path):
     assert (tmp_path / "paper.yaml").exists()
 
 
-def test_readme_lists_every_chart_kind():
+def test_the_charts_guide_lists_every_chart_kind():
     from slingstab import config
 
-    readme = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
-    section = readme[readme.index("A config has `version: 1`"):][:600]
+    guide = (Path(__file__).resolve().parents[1] / "docs" / "guide" / "charts.md").read_text(encoding="utf-8")
+    section = guide[guide.index("A config has `version: 1`"):][:600]
     assert all(f"`{kind}`" in section for kind in config.KINDS), section
 
 
