@@ -126,10 +126,10 @@ def test_inertial_thrust_curve_in_a_critical_length_chart(tmp_path):
     assert len(inf) == 2 and all(r["critical_length"] == "" and r["lost_by_lateral"] == "none" for r in inf)
 
 
-def test_readme_example_output_is_what_the_command_prints():
+def test_guide_example_output_is_what_the_command_prints():
     from conftest import ROOT
 
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    readme = (ROOT / "docs" / "guide" / "command-line.md").read_text(encoding="utf-8")
     block = readme.split("$ slingstab critical-length --mass-ratio 2 --drag-weight 1\n")[1].split("```")[0]
     out = run("critical-length", "--mass-ratio", 2, "--drag-weight", 1).stdout.splitlines()
     shown = [line for line in block.splitlines() if line and line != "…"]
