@@ -515,7 +515,7 @@ def test_a_path_component_too_long_says_so(tmp_path):
 
 
 def test_help_texts_say_each_thing_once():
-    assert run("critical-length", "--help").stdout.count("10000") == 1
+    assert " ".join(run("critical-length", "--help").stdout.split()).count("1e4") == 1
     sim = " ".join(run("simulate", "--help").stdout.split())
     assert "(default: png)" in sim and "a chart config's formats" not in sim
 
