@@ -344,16 +344,14 @@ def zero_contour(x, y, z):
 
 def _dimensional_points(view: View):
     """(m̂, ℓ̂ [y, x], D/W [x], b) on the (airspeed, tether length) grid of a dimensional view."""
+    from .dimensional import speed_points
     from .vehicle import KNOT
 
-    veh = build_vehicle(view.vehicle)
     speeds = np.linspace(*view.vehicle.speed, view.vehicle.num)
     lengths = np.linspace(*view.vehicle.tether, view.vehicle.num)
-    metre = _length_metre(view.vehicle.length_unit)
-    ref = veh.nondimensional()
-    dw = np.array([veh.at_speed(v * KNOT).drag_weight_used for v in speeds])
-    ell = (lengths[:, None] * metre) * veh.gravity / (speeds[None, :] * KNOT) ** 2
-    return speeds, lengths, ref.mass_ratio, ell, dw, ref.ballistic_ratio
+    m, dw, b, unit_length = speed_points(build_vehicle(view.vehicle), speeds * KNOT)
+    ell = (lengths[:, None] * _length_metre(view.vehicle.length_unit)) / unit_length[None, :]
+    return speeds, lengths, float(m[0]), ell, dw, float(b[0])
 
 
 def _length_metre(unit):
