@@ -16,6 +16,7 @@ import matplotlib
 import numpy as np  # noqa: E402
 from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.image import AxesImage  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
@@ -238,24 +239,25 @@ def _separating(codes, reach: int = 1) -> np.ndarray:
     verdicts, not where it runs through one region (Eq. (16)'s m̂ = 1 across the
     static region, a dynamic boundary inside a region that is unstable anyway).
     """
-    from scipy.ndimage import maximum_filter, minimum_filter
+    from numpy.lib.stride_tricks import sliding_window_view
 
-    c = np.asarray(codes)
-    size = 2 * reach + 1
-    return maximum_filter(c, size=size, mode="nearest") != minimum_filter(c, size=size, mode="nearest")
+    lo = hi = np.pad(np.asarray(codes), reach, mode="edge")  # the grid's edge verdicts continue outwards
+    for axis in (0, 1):  # the square window's extremes, one axis after the other
+        lo = sliding_window_view(lo, 2 * reach + 1, axis=axis).min(axis=-1)
+        hi = sliding_window_view(hi, 2 * reach + 1, axis=axis).max(axis=-1)
+    return hi != lo
 
 
 def _crosses(Z) -> bool:
-    """Whether the masked field changes sign between two neighbouring unmasked points."""
-    s = np.ma.filled(np.sign(Z), 0.0)
-    return bool((s[:, 1:] * s[:, :-1] < 0).any() or (s[1:, :] * s[:-1, :] < 0).any())
+    """Whether the field changes sign between two neighbouring points (NaN: no value there)."""
+    s = np.sign(Z)  # NaN where undefined: a product with NaN is not < 0
+    with np.errstate(invalid="ignore"):
+        return bool((s[:, 1:] * s[:, :-1] < 0).any() or (s[1:, :] * s[:-1, :] < 0).any())
 
 
-def _zero_contour(ax, X, Y, Z, where=None, **kw):
-    """Contour Z = 0 (smooth, interpolated) where it changes sign, inside ``where`` when given."""
-    Z = np.ma.masked_invalid(np.asarray(Z, dtype=float))
-    if where is not None:
-        Z = np.ma.masked_where(~where, Z)
+def _zero_contour(ax, X, Y, Z, **kw):
+    """Contour Z = 0 (smooth, interpolated) where it changes sign; NaN: no line beside that point."""
+    Z = np.asarray(Z, dtype=float)
     if not _crosses(Z):
         return False
     ax.contour(X, Y, Z, levels=[0.0], **kw)
@@ -287,26 +289,31 @@ def _analytic_fields(subsystem, b, lagged=False):
     return list(dict.fromkeys(chosen))
 
 
-def _to_fine(Z, shape):
+def _lerp(a, b, w):
+    """a (1 - w) + b w, exactly ``a`` at w = 0 and ``b`` at w = 1 (a NaN at the other end stays out)."""
+    with np.errstate(invalid="ignore"):
+        return np.where(w == 0, a, np.where(w == 1, b, a * (1 - w) + b * w))
+
+
+def _to_fine(Z, shape, where):
     """Bilinear interpolation (in index space) of a [y, x] field onto a grid refined by integer factors.
 
-    The refined axes (:func:`slingstab.refine.fine_axis`) insert their points at equal index
-    fractions, so this is the field the contour of the coarse grid interpolates anyway; a NaN
-    (an undefined field) spreads to the cells beside it.
+    Evaluated at the fine points ``where`` (bool, ``shape``) only, NaN elsewhere.  The refined
+    axes (:func:`slingstab.refine.fine_axis`) insert their points at equal index fractions, so
+    this is the field the contour of the coarse grid interpolates anyway; the grid's own points
+    keep their values, and a NaN (an undefined field) spreads to the fine points beside it.
     """
     Z = np.asarray(Z, dtype=float)
-    for axis, n in enumerate(shape):
-        m = Z.shape[axis]
-        if m == n or m < 2:
-            continue
-        pos = np.arange(n) * (m - 1) / (n - 1)
-        i0 = np.minimum(np.floor(pos).astype(int), m - 2)
-        w = pos - i0
-        a, b = np.take(Z, i0, axis=axis), np.take(Z, i0 + 1, axis=axis)
-        w = w[:, None] if axis == 0 else w[None, :]
-        with np.errstate(invalid="ignore"):
-            Z = np.where(w == 0, a, a * (1 - w) + b * w)
-    return Z
+    at = np.nonzero(where)
+    corners = []
+    for k, n, m in zip(at, shape, Z.shape):
+        pos = k * (m - 1) / (n - 1) if n > 1 else np.zeros(k.shape)  # exact at the grid's own points
+        i = np.minimum(pos.astype(int), max(m - 2, 0))
+        corners.append((i, np.minimum(i + 1, m - 1), pos - i))
+    (y0, y1, wy), (x0, x1, wx) = corners
+    out = np.full(shape, np.nan)
+    out[at] = _lerp(_lerp(Z[y0, x0], Z[y0, x1], wx), _lerp(Z[y1, x0], Z[y1, x1], wx), wy)
+    return out
 
 
 #: Fine cells on either side of a boundary line within which the verdicts must differ for it to be drawn
@@ -329,13 +336,43 @@ def _draw_boundaries(ax, grids, fields, names, lines):
             continue
         color, lw, dashes, label = LINE_STYLES[kind]
         style_kw = {"linestyles": [dashes]} if dashes else {}
-        Z = _to_fine(fields[name], codes.shape)
-        if _zero_contour(ax, X, Y, Z, near, colors=color, linewidths=lw, **style_kw):
+        Z = _to_fine(fields[name], codes.shape, near)
+        if _zero_contour(ax, X, Y, Z, colors=color, linewidths=lw, **style_kw):
             lines.setdefault(kind, Line2D([], [], color=color, lw=lw, ls=dashes or "-", label=label))
 
 
+def _evenly_spaced_on_axis(axis, values) -> bool:
+    """Whether ``values`` step evenly on ``axis``'s own scale, from one view limit to the other.
+
+    A linear sequence on a linear axis, a geometric one on a log axis, between the limits
+    the axis has been given: the grid is then evenly spaced on the screen.
+    """
+    values = np.asarray(values, dtype=float)
+    if values.size < 2:
+        return False
+    scale = axis.get_transform()
+    at = scale.transform(values.reshape(-1, 1)).ravel()
+    lo, hi = scale.transform(np.reshape(axis.get_view_interval(), (-1, 1))).ravel()
+    return bool(np.allclose((at - lo) / (hi - lo), np.linspace(0.0, 1.0, values.size), rtol=0, atol=1e-9))
+
+
 def _fill(ax, X, Y, codes, cmap, norm):
-    ax.pcolormesh(X, Y, codes, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+    """Cells coloured by ``codes`` [y, x], centred on the grid points (X, Y); after the scales and limits are set.
+
+    A grid evenly spaced on the screen (:func:`_evenly_spaced_on_axis`, every chart's Range axes)
+    is an image in axes coordinates, resampled by Agg in milliseconds; an uneven one (a list of
+    values) is a QuadMesh, which costs about 0.1 s per 641 × 641 refined panel.
+    """
+    xs, ys = X[0], Y[:, 0]
+    if not (_evenly_spaced_on_axis(ax.xaxis, xs) and _evenly_spaced_on_axis(ax.yaxis, ys)):
+        ax.pcolormesh(X, Y, codes, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
+        return
+    hx, hy = 0.5 / (len(xs) - 1), 0.5 / (len(ys) - 1)  # half a cell beyond the outer points, as "nearest"
+    image = AxesImage(ax, cmap=cmap, norm=norm, interpolation="nearest", origin="lower",
+                      extent=(-hx, 1 + hx, -hy, 1 + hy), transform=ax.transAxes)
+    image.set_data(codes)
+    image.set_clip_path(ax.patch)
+    ax.add_image(image)
 
 
 #: Width of a legend column [em of the legend's text]: the longest label and its handle.
@@ -395,6 +432,7 @@ def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = 
             if fine is not None:
                 grids.append((*fine_mesh, _grid2d(region_codes(fine.verdict(subsystem)), idx, x, y)))
             present |= set(np.unique(grids[-1][2]).tolist())
+            _finish_panel(ax, result, x, y, xscale, yscale, ptitle)
             _fill(ax, *grids[-1], REGION_CMAP, REGION_NORM)
             names = list(BOUNDARIES[subsystem])
             if overlay_analytic:
@@ -404,7 +442,6 @@ def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = 
             _draw_boundaries(ax, grids, fields, names, lines)
             if limit is not None:
                 _limit_strip(ax, limit, subsystem, idx, x, y, REGION_CMAP, REGION_NORM, present)
-            _finish_panel(ax, result, x, y, xscale, yscale, ptitle)
         _label_edges(axes, rows, cols, x, y)
         _region_legend(fig, present, lines)
         fig.suptitle(title or f"{subsystem.capitalize()} stability" + (f", {fixed}" if fixed else ""))
@@ -718,6 +755,11 @@ def stability_region_speed_plot(grid, *, fine=None, label: str = "vehicle", subs
         if fine is not None:
             fv, fl, fcodes = fine
             grids.append((*np.meshgrid(fv / KNOT, fl / unit), region_codes(fcodes)))
+        ax.set_xlim(X.min(), X.max())
+        ax.set_ylim(Y.min(), Y.max())
+        if log_tether:
+            ax.set_yscale("log")
+            _readable_log_axis(ax.yaxis)
         _fill(ax, *grids[-1], REGION_CMAP, REGION_NORM)
         b = grid.ballistic_ratio
         names = list(BOUNDARIES[subsystem])
@@ -726,11 +768,6 @@ def stability_region_speed_plot(grid, *, fine=None, label: str = "vehicle", subs
         fields = {("eq18" if n == "eq13" else n): f.T for n, f in grid.fields.items()}
         lines = {}
         _draw_boundaries(ax, grids, fields, names, lines)
-        ax.set_xlim(X.min(), X.max())
-        ax.set_ylim(Y.min(), Y.max())
-        if log_tether:
-            ax.set_yscale("log")
-            _readable_log_axis(ax.yaxis)
         ax.set_xlabel("airspeed v [kt]")
         ax.set_ylabel(rf"tether length $\ell$ [{length_unit}]")
         _region_legend(fig, set(np.unique(grids[-1][2]).tolist()), lines)

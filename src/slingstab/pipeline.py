@@ -336,8 +336,9 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
         from . import charts  # noqa: F401  (imported once here, inherited by the workers)
         from .workers import in_order
 
+        largest_first = sorted(range(len(config.charts)), key=lambda i: -grid_size(config.charts[i]))
         drawn = in_order(lambda i: _render(config, raw, i, dpi), len(config.charts), n_jobs,
-                         what="a chart-drawing worker")
+                         what="a chart-drawing worker", order=largest_first)
         for i, contents in drawn:
             with outputs.FileSet() as fileset:
                 for f, content in zip(all_files[i], contents):

@@ -125,7 +125,7 @@ def _serve(conn, fn, inherited, parent_pid):
     conn.close()
 
 
-def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker"):
+def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker", order=None):
     """Yield ``(i, fn(i))`` for ``i`` in ``range(n_tasks)``, in order, computed by ``n_jobs`` forked workers.
 
     ``fn`` runs in the workers (inherited through ``fork``: it need not pickle); its results
@@ -137,12 +137,15 @@ def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker"):
     ----------
     what : str
         What a worker is, for the message of :class:`WorkerDied`.
+    order : iterable of int, optional
+        The order the tasks are handed out (default ``0 .. n-1``); the longest first keeps the
+        workers equally busy to the end.  Results are yielded in task order all the same.
     """
     import multiprocessing
     from multiprocessing.connection import wait
 
     ctx = multiprocessing.get_context("fork")
-    todo = iter(range(n_tasks))
+    todo = iter(range(n_tasks) if order is None else order)
     procs, conns, busy, done, ready = {}, [], set(), {}, 0
     try:
         for _ in range(n_jobs):
