@@ -27,6 +27,23 @@ def test_results_come_in_task_order():
     assert list(workers.in_order(lambda i: i * i, 7, 2)) == [(i, i * i) for i in range(7)]
 
 
+def test_tasks_are_handed_out_in_the_given_order_and_answered_in_task_order():
+    import time
+
+    got = list(workers.in_order(lambda i: time.monotonic_ns(), 5, 1, order=[4, 2, 0, 3, 1]))
+    assert [i for i, _ in got] == [0, 1, 2, 3, 4]
+    started = {i: t for i, t in got}
+    assert sorted(started, key=started.get) == [4, 2, 0, 3, 1]  # one worker: it ran them in that order
+
+
+def test_the_callers_garbage_collector_is_as_it_was():
+    import gc
+
+    assert gc.get_freeze_count() == 0
+    assert list(workers.in_order(str, 3, 2)) == [(0, "0"), (1, "1"), (2, "2")]
+    assert gc.get_freeze_count() == 0 and gc.isenabled()
+
+
 def test_more_workers_than_tasks():
     assert list(workers.in_order(str, 2, 3)) == [(0, "0"), (1, "1")]
 

@@ -248,19 +248,19 @@ def _separating(codes, reach: int = 1) -> np.ndarray:
     return hi != lo
 
 
-def _crosses(Z) -> bool:
-    """Whether the field changes sign between two neighbouring points (NaN: no value there)."""
-    s = np.sign(Z)  # NaN where undefined: a product with NaN is not < 0
-    with np.errstate(invalid="ignore"):
-        return bool((s[:, 1:] * s[:, :-1] < 0).any() or (s[1:, :] * s[:-1, :] < 0).any())
-
-
 def _zero_contour(ax, X, Y, Z, **kw):
-    """Contour Z = 0 (smooth, interpolated) where it changes sign; NaN: no line beside that point."""
+    """Contour Z = 0 (smooth, interpolated) where it changes sign; NaN: no line beside that point.
+
+    Returns whether a line was drawn (a contour set without one is removed again).
+    """
     Z = np.asarray(Z, dtype=float)
-    if not _crosses(Z):
+    finite = Z[np.isfinite(Z)]
+    if not (finite.size and finite.min() < 0 < finite.max()):
         return False
-    ax.contour(X, Y, Z, levels=[0.0], **kw)
+    lines = ax.contour(X, Y, Z, levels=[0.0], **kw)
+    if not any(len(segment) for segment in lines.allsegs[0]):  # both signs, but never side by side
+        lines.remove()
+        return False
     return True
 
 

@@ -15,6 +15,8 @@ may have died before the request was made).
 """
 from __future__ import annotations
 
+import contextlib
+import gc
 import os
 import pickle
 import signal
@@ -102,7 +104,7 @@ def _isolate(inherited, parent_pid: int) -> None:
     for name in ("SIGINT", "SIGHUP"):
         signal.signal(getattr(signal, name), signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    signal.pthread_sigmask(signal.SIG_UNBLOCK, HELD)  # held since the fork (see in_order)
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, HELD)  # held since the fork (see _start)
     for conn in inherited:  # the parent's ends: held here, they would hide the parent's death
         conn.close()
     devnull = os.open(os.devnull, os.O_WRONLY)
@@ -123,6 +125,42 @@ def _serve(conn, fn, inherited, parent_pid):
     except (EOFError, OSError):  # the parent went away: nobody to answer
         pass
     conn.close()
+
+
+@contextlib.contextmanager
+def _frozen_heap():
+    """Forks inside see the heap as permanent (:func:`gc.freeze`): a worker's collector never scans it.
+
+    What a worker inherits is never its garbage, and a collection that walks it costs time (and
+    copies the pages it touches).  This process's collector is as it was afterwards, unless objects
+    were frozen before (someone else's freeze is left alone, with ours).
+    """
+    frozen_before = gc.get_freeze_count()
+    gc.freeze()
+    try:
+        yield
+    finally:
+        if not frozen_before:
+            gc.unfreeze()
+
+
+def _start(ctx, fn, n_jobs, todo, procs, conns, busy):
+    """Fork ``n_jobs`` workers serving ``fn``, each sent its first task from ``todo`` (None: nothing left)."""
+    for _ in range(n_jobs):
+        parent, child = ctx.Pipe()
+        conns.append(parent)
+        proc = ctx.Process(target=_serve, args=(child, fn, list(conns), os.getpid()), daemon=True)
+        held = signal.pthread_sigmask(signal.SIG_BLOCK, HELD)  # until the child has its own handlers
+        try:
+            proc.start()
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, held)
+        child.close()
+        procs[parent] = proc
+        task = next(todo, None)
+        parent.send(task)
+        if task is not None:
+            busy.add(parent)
 
 
 def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker", order=None):
@@ -148,21 +186,8 @@ def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker", order=None):
     todo = iter(range(n_tasks) if order is None else order)
     procs, conns, busy, done, ready = {}, [], set(), {}, 0
     try:
-        for _ in range(n_jobs):
-            parent, child = ctx.Pipe()
-            conns.append(parent)
-            proc = ctx.Process(target=_serve, args=(child, fn, list(conns), os.getpid()), daemon=True)
-            held = signal.pthread_sigmask(signal.SIG_BLOCK, HELD)
-            try:
-                proc.start()
-            finally:
-                signal.pthread_sigmask(signal.SIG_SETMASK, held)
-            child.close()
-            procs[parent] = proc
-            task = next(todo, None)
-            parent.send(task)
-            if task is not None:
-                busy.add(parent)
+        with _frozen_heap():
+            _start(ctx, fn, n_jobs, todo, procs, conns, busy)
         while ready < n_tasks:
             for conn in wait(list(busy)):
                 try:
