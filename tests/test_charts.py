@@ -286,6 +286,20 @@ def test_speed_chart_length_unit_and_readable_log_ticks():
         assert f"100 kt: {9806 * factor:,.0f} {unit}" in [t.get_text() for t in ax.texts][0]
 
 
+def test_speed_chart_legend_has_no_curve_that_is_not_drawn():
+    """A load heavier than the helicopter (m̂ = 1.2 > 1, Eq. (16)): no stable tether at any speed, so no
+    Eq. (18) curve in the legend, only the × marks of "no stable tether length"."""
+    veh = vehicle.Vehicle(helicopter_mass="10000 kg", load_mass="12000 kg", speed="100 kt", load_drag_area="6 m^2")
+    s = sweep.critical_length_vs_speed(veh, np.linspace(40, 160, 25) * vehicle.KNOT)
+    assert np.all(s.lateral == 0)
+    legend = [t.get_text() for t in charts.critical_length_speed_plot(s, label="heavy").axes[0].get_legend().get_texts()]
+    assert not any(t.startswith("Eq. (18)") for t in legend) and "no stable tether length" in legend
+    legend = [t.get_text() for t in charts.critical_length_speed_plot(
+        sweep.critical_length_vs_speed(vehicle.ch54(), np.linspace(40, 160, 25) * vehicle.KNOT)).axes[0]
+        .get_legend().get_texts()]
+    assert any(t.startswith("Eq. (18): lateral") for t in legend)
+
+
 def test_region_speed_chart_axes_and_critical_length():
     """CH-54 with 50 ft² of helicopter drag (b = 0.055): the boundary at 100 kt is the 3112 ft of Eq. (18)'s
     longitudinal counterpart, drawn in feet against knots."""

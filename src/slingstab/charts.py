@@ -683,6 +683,11 @@ def _readable_log_axis(axis):
     axis.set_minor_formatter(NullFormatter())
 
 
+def _shown_label(lengths, label: str) -> str:
+    """``label`` for the legend when the curve of critical ``lengths`` shows somewhere on its log axis, else none."""
+    return label if np.any(np.asarray(lengths) > 0) else "_" + label  # matplotlib leaves "_..." out of legends
+
+
 def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", subsystem: str = "combined",
                                overlay_analytic: bool = True, title: str | None = None,
                                length_unit: str = "ft") -> Figure:
@@ -694,11 +699,11 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
         v = curves.speed / KNOT
         b1 = curves.ballistic_ratio == 1.0
         if subsystem in ("lateral", "combined") or b1:
-            ax.plot(v, curves.lateral / unit, color="C0",
-                    label="Eq. (18): lateral" + (" = longitudinal (b = 1)" if b1 and subsystem != "lateral" else ""))
+            ax.plot(v, curves.lateral / unit, color="C0", label=_shown_label(
+                curves.lateral, "Eq. (18): lateral" + (" = longitudinal (b = 1)" if b1 and subsystem != "lateral" else "")))
         if not b1 and subsystem in ("longitudinal", "combined"):
             ax.plot(v, curves.longitudinal / unit, color="C1", ls=(0, (5, 3)),
-                    label=f"longitudinal, b = {_fmt(curves.ballistic_ratio)}")
+                    label=_shown_label(curves.longitudinal, f"longitudinal, b = {_fmt(curves.ballistic_ratio)}"))
         if overlay_analytic:
             ax.axhline(curves.asymptote / unit, color="0.35", ls=(0, (4, 3)), lw=1.0,
                        label=f"asymptote (M+m)/$K_L$ = {curves.asymptote / unit:,.0f} {length_unit}")
