@@ -207,7 +207,7 @@ def test_page_switches_axes_scales_and_mode_and_reports_typing_errors():
     assert p.sliders["length"].visible and not p.sliders["drag_weight"].visible
     assert "x: drag_weight" in p.yaml.text and p.curve.data["x"] == []  # no ℓ̂ axis, no ℓ̂c curve
     p.mode.value = "dimensional"
-    assert "kind: critical-length-speed" in p.yaml.text and p.plot.xaxis[0].axis_label == "airspeed [kt]"
+    assert "kind: stability-region-speed" in p.yaml.text and p.plot.xaxis[0].axis_label == "airspeed [kt]"
     assert p.source.data["image"][0].shape == (400, 400)
     p.vehicle_inputs["preset"].value = ""
     p.vehicle_inputs["helicopter_mass"].value = "9000kg"

@@ -435,7 +435,8 @@ def critical_curve(view: View, num: int | None = None):
 
 
 def _dimensional_curve(view, num):
-    """Eq. (18) ℓc against airspeed (as the exported critical-length-speed chart), in the view's length unit."""
+    """Eq. (18) ℓc against airspeed (the critical length of the exported stability-region-speed chart), in the
+    view's length unit."""
     from . import sweep
     from .vehicle import KNOT
 
@@ -449,17 +450,19 @@ def _dimensional_curve(view, num):
 def to_config(view: View, name: str = "explore") -> str:
     """The YAML config that ``slingstab chart`` renders as the view's chart.
 
-    A stability-region chart on the view's grid; in dimensional mode the critical-length-speed
-    chart of the vehicle over the view's airspeeds (the boundary of its operational map).
+    A stability-region chart on the view's grid; in dimensional mode the stability-region-speed
+    chart of the vehicle on the view's airspeed × tether-length plane, with its critical length.
     """
     import yaml
 
     if view.vehicle is not None:
         v = view.vehicle
-        chart = {"name": name, "kind": "critical-length-speed", "subsystem": view.subsystem,
+        chart = {"name": name, "kind": "stability-region-speed", "subsystem": view.subsystem,
                  "vehicle": vehicle_spec(v),
                  "speed": {"start": f"{v.speed[0]:g}kt", "stop": f"{v.speed[1]:g}kt", "num": 181},
-                 "formats": ["png"]}
+                 "tether": {"start": f"{v.tether[0]:g}{v.length_unit}", "stop": f"{v.tether[1]:g}{v.length_unit}",
+                            "num": 161},
+                 "length_unit": v.length_unit, "formats": ["png"]}
     else:
         grid = {}
         for p in PARAMETERS:
