@@ -14,6 +14,7 @@ from pathlib import Path
 
 import matplotlib
 import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.colors import BoundaryNorm, ListedColormap, Normalize  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.image import AxesImage  # noqa: E402
@@ -248,20 +249,25 @@ def _separating(codes, reach: int = 1) -> np.ndarray:
     return hi != lo
 
 
-def _zero_contour(ax, X, Y, Z, **kw):
-    """Contour Z = 0 (smooth, interpolated) where it changes sign; NaN: no line beside that point.
+def _zero_contour(ax, X, Y, Z, color, width: float, dashes=None) -> bool:
+    """Draw Z = 0 (contourpy's lines, linear between the grid points); NaN: no line beside that point.
 
-    Returns whether a line was drawn (a contour set without one is removed again).
+    ``X``, ``Y``: the grid's coordinates, shaped like ``Z`` [y, x]; ``width`` [pt]; ``dashes``: a
+    matplotlib dash pattern (None: solid).  Returns whether any line was drawn.  contourpy is
+    matplotlib's own contour engine; called directly it skips the masked-array copies of
+    ``Axes.contour``, a third of a refined panel's drawing.
     """
+    import contourpy
+
     Z = np.asarray(Z, dtype=float)
     finite = Z[np.isfinite(Z)]
     if not (finite.size and finite.min() < 0 < finite.max()):
         return False
-    lines = ax.contour(X, Y, Z, levels=[0.0], **kw)
-    if not any(len(segment) for segment in lines.allsegs[0]):  # both signs, but never side by side
-        lines.remove()
-        return False
-    return True
+    segments = [s for s in contourpy.contour_generator(X, Y, Z, line_type="Separate").lines(0.0) if len(s) > 1]
+    if segments:  # both signs can occur without ever being side by side
+        ax.add_collection(LineCollection(segments, colors=color, linewidths=width, linestyles=dashes or "solid"),
+                          autolim=False)
+    return bool(segments)
 
 
 #: Closed forms of the paper itself (b = 1, τ̂ = 0): the only ones labelled "paper".
@@ -335,9 +341,7 @@ def _draw_boundaries(ax, grids, fields, names, lines):
         if name not in fields:
             continue
         color, lw, dashes, label = LINE_STYLES[kind]
-        style_kw = {"linestyles": [dashes]} if dashes else {}
-        Z = _to_fine(fields[name], codes.shape, near)
-        if _zero_contour(ax, X, Y, Z, colors=color, linewidths=lw, **style_kw):
+        if _zero_contour(ax, X, Y, _to_fine(fields[name], codes.shape, near), color, lw, dashes):
             lines.setdefault(kind, Line2D([], [], color=color, lw=lw, ls=dashes or "-", label=label))
 
 
@@ -497,7 +501,7 @@ def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "comb
         for ax, (ptitle, idx) in zip(axes, panels):
             Z = _grid2d(field, idx, x, y)
             mesh = ax.pcolormesh(X, Y, Z, cmap="RdBu_r", norm=norm, shading="nearest", rasterized=True)
-            _zero_contour(ax, X, Y, Z, colors="k", linewidths=1.2)
+            _zero_contour(ax, X, Y, Z, "k", 1.2)
             _finish_panel(ax, result, x, y, xscale, yscale, ptitle)
         _label_edges(axes, rows, cols, x, y)
         cb = fig.colorbar(mesh, ax=list(axes), extend="both", shrink=0.9)
