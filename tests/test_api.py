@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 import slingstab
-from slingstab import config, model, scaling, stability, units
+from slingstab import config, model, scaling, schemas, stability, units
 from slingstab.errors import InputError
 
 from conftest import SCRIPT
@@ -346,3 +346,39 @@ def test_nondimensionalize_takes_drag_areas_as_the_vehicle_does():
     assert p.ballistic_ratio == pytest.approx((50 / 620) / (64 / 46.6), rel=1e-12)
     with pytest.raises(ValueError, match="give the load drag as an area or as a constant, not both"):
         slingstab.nondimensionalize(9000.0, 700.0, 50.0, load_drag_area=5.9, load_drag_constant=3.6)
+
+
+# -- each result and its JSON record ---------------------------------------------------------------------------
+def test_a_subsystems_record_is_its_part_of_the_document():
+    res = slingstab.modes(0.5, 2.0, 1.0, ballistic_ratio=0.7)
+    lat = res.lateral.to_dict()
+    assert lat == res.to_dict()["lateral"]
+    pendulum = lat["eigenvalues"][1]  # the pair -c₁/2 ± i√(c₀ - c₁²/4) of the deflated quadratic
+    c1, c0 = (float(c) for c in model.lateral_coefficients(0.5, 2.0, 1.0, 0.7))
+    assert pendulum["mode"] == "lateral pendulum oscillation" and pendulum["real"] == pytest.approx(-c1 / 2)
+    assert pendulum["damping_ratio"] == pytest.approx(c1 / (2 * math.sqrt(c0)))
+    assert pendulum["time_to_half"] == pytest.approx(math.log(2) / (c1 / 2)) and pendulum["time_to_double"] is None
+    rigid = lat["eigenvalues"][0]  # the heading zero: no damping ratio, period or doubling time
+    assert rigid["structural"] and rigid["damping_ratio"] is rigid["period"] is rigid["time_to_double"] is None
+    assert lat["matrix"] is None and res.lateral.to_dict(matrix=True)["matrix"] == res.lateral.matrix.tolist()
+
+
+def test_a_critical_length_branch_is_its_part_of_the_document():
+    res = slingstab.critical_length(0.5, 1.0)
+    doc = res.to_dict()
+    for name in ("longitudinal", "lateral"):
+        sub = getattr(res, name)
+        assert schemas.to_dict(sub.to_record(res.search_equation)) == doc[name]
+    assert doc["lateral"]["critical_length"] == pytest.approx(1.5 / (0.5 * math.sin(math.pi / 4)))  # Eq. (13)
+    ch54 = slingstab.critical_length(46.6 / 620, 1.54).lateral.to_record("", unit_length=100.0)
+    assert ch54.critical_length_m == pytest.approx(100.0 * ch54.critical_length)
+    assert ch54.critical_length_ft == pytest.approx(ch54.critical_length_m / 0.3048)
+
+
+def test_a_simulations_verdict_and_drift_are_what_the_document_carries():
+    res = slingstab.simulate_response(0.5, 2.0, 1.0, perturb={"delta": 0.01})
+    doc = res.to_dict()
+    assert schemas.to_dict(res.verdict) == doc["verdict"] and schemas.to_dict(res.drift) == doc["drift"]
+    assert res.verdict.kind == "decays" and res.verdict.stable is True is doc["stable_in_simulation"]
+    assert res.verdict.unstable is False and res.verdict.departure is None
+    assert res.drift.state == "gamma" and 0 < res.drift.after_window < 0.02 and res.drift.rate >= 0

@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from . import analytic, domain
+from . import analytic, domain, schemas
 
 SUBSYSTEMS = ("longitudinal", "lateral")
 #: Shortest tether considered [-]: the floor of the ℓ̂ domain (:mod:`slingstab.domain`).
@@ -109,25 +109,26 @@ def hurwitz_conditions(subsystem, mass_ratio, length, drag_weight, ballistic_rat
 class SubsystemCriticalLength:
     """Stability along ℓ̂ of one subsystem at fixed (m̂, D/W, b, τ̂).
 
+    The computed form (floats with inf, tuples); its JSON form is
+    :class:`slingstab.schemas.CriticalLengthBranch` (:meth:`to_record`), whose fields carry the
+    descriptions.
+
     Attributes
     ----------
     subsystem : str
+        ``"longitudinal"`` or ``"lateral"``.
     critical_length : float
-        Longest ℓ̂ such that every shorter tether is stable [-]; ``inf`` when
-        stable up to ``length_limit``, 0 when unstable already at the floor.
+        The record's ``critical_length`` [-], with ``inf`` where it has null.
     stable_intervals : list of (float, float)
-        Every ℓ̂ interval in [floor, length_limit] where it is stable.
-    losses : list of (float, str)
-        Each ℓ̂ where stability is lost with increasing ℓ̂ and how
-        ("static": a real eigenvalue through 0; "dynamic": a complex pair).
-    gains : list of (float, str)
-        Each ℓ̂ where stability is regained and the kind of instability below it.
+        The record's ``stable_intervals`` [-], an unbounded end as ``inf``.
+    losses, gains : list of (float, str)
+        (ℓ̂ [-], kind) pairs: the record's ``losses`` and ``gains``.
     shortest : str
-        "stable", or how the shortest tether is unstable.
+        The record's ``shortest``.
     static_boundary : float
-        The closed-form static boundary (the constant term's root) [-]; inf: none.
+        The record's ``static_boundary`` [-], with ``inf`` where it has null.
     static_equation : str
-        Where the static boundary comes from.
+        The record's ``static_equation``.
     """
 
     subsystem: str
@@ -138,6 +139,36 @@ class SubsystemCriticalLength:
     shortest: str = "stable"
     static_boundary: float = math.inf
     static_equation: str = ""
+
+    def to_record(self, equation: str, unit_length: float | None = None) -> schemas.CriticalLengthBranch:
+        """The subsystem as its JSON record, :class:`slingstab.schemas.CriticalLengthBranch`.
+
+        Parameters
+        ----------
+        equation : str
+            How the stable intervals were found (:attr:`CriticalLength.search_equation`).
+        unit_length : float, optional
+            v²/g [m] of dimensional inputs: adds the lengths in ft and m.
+        """
+        from .vehicle import FOOT
+
+        def dims(value):
+            if unit_length is None or not math.isfinite(value):
+                return None, None
+            return value * unit_length / FOOT, value * unit_length
+
+        num = schemas.num
+        crit_ft, crit_m = dims(self.critical_length)
+        static_ft, static_m = dims(self.static_boundary)
+        return schemas.CriticalLengthBranch(
+            critical_length=num(self.critical_length), critical_length_ft=crit_ft, critical_length_m=crit_m,
+            equation=equation,
+            stable_intervals=[[a, num(b)] for a, b in self.stable_intervals],
+            losses=[schemas.LengthLoss(length=ell, kind=kind) for ell, kind in self.losses],
+            gains=[schemas.LengthLoss(length=ell, kind=kind) for ell, kind in self.gains],
+            shortest=self.shortest, static_boundary=num(self.static_boundary),
+            static_boundary_ft=static_ft, static_boundary_m=static_m, static_equation=self.static_equation,
+        )
 
 
 def _kind(values, constant) -> str:
@@ -330,6 +361,14 @@ class CriticalLength:
         """How stability is lost at the governing critical length ("" when it is not lost: 0 or inf)."""
         gov = self.governing
         return gov.losses[0][1] if gov.losses and 0 < gov.critical_length < math.inf else ""
+
+    @property
+    def search_equation(self) -> str:
+        """How the stable intervals were found (exact sign changes at τ̂ = 0, else brentq) and over which ℓ̂."""
+        if self.thrust_lag == 0 and math.isinf(self.length_limit):
+            return EQ_PAPER_SCAN
+        how = EQ_PAPER_SCAN if self.thrust_lag == 0 else EQ_LAG_SCAN
+        return f"{how}, ℓ̂ from {self.length_min:g} to {self.length_limit:g}"
 
     @property
     def answer(self) -> str:

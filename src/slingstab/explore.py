@@ -400,7 +400,7 @@ def point_report(params) -> tuple[str, str]:
 
     lon, lat = stability.modes(*params[:4], thrust_lag=params[4])
     verdict = stability.verdict_name(stability.combine(lon.verdict, lat.verdict))
-    tables = [report.modes_table(title, dataclasses.asdict(report.modes_dict(sub)), "v/g")
+    tables = [report.modes_table(title, sub.to_dict(), "v/g")
               for title, sub in (("Longitudinal", lon), ("Lateral", lat))]
     return str(verdict), "\n\n".join(tables)
 

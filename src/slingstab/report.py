@@ -5,12 +5,8 @@ The JSON side builds the dataclasses of :mod:`slingstab.schemas`.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
 
 from . import schemas
-
-if TYPE_CHECKING:  # stability (numpy) is imported by modes_dict only: critical-length renders without it
-    from .stability import SubsystemModes
 
 STATE_LABELS = {"u": "u", "gamma": "γ", "q": "q", "delta": "δ", "phi": "φ", "r": "r", "epsilon": "ε",
                 "gamma_T": "γ_T", "psi_T": "ψ_T"}
@@ -32,37 +28,6 @@ def per(time_unit: str, quantity: str = "1") -> str:
     return f"{quantity}/({time_unit})" if "/" in time_unit else f"{quantity}/{time_unit}"
 
 
-def modes_dict(sub: SubsystemModes, matrix: bool = False) -> schemas.SubsystemModes:
-    """One subsystem as :class:`slingstab.schemas.SubsystemModes`, in the subsystem's own time unit.
-
-    Eigenvalues, frequencies and the rate components of the mode shapes (q, r) are per v/g as
-    :func:`slingstab.stability.modes` gives them, per second after
-    :meth:`slingstab.stability.SubsystemModes.in_time_unit` (v/g [s]).  With ``matrix`` the state
-    matrix in the same units is included.
-    """
-    from .stability import verdict_name
-
-    out = []
-    for mode in sub.modes:
-        lam = mode.eigenvalue
-        re, im = float(lam.real), float(lam.imag)
-        w = abs(lam)
-        out.append(schemas.Eigenvalue(
-            real=re, imag=im, mode=mode.name, structural=mode.structural,
-            damping_ratio=_num(-re / w) if w > 0 else None,
-            natural_frequency=w,
-            period=_num(2 * math.pi / abs(im)) if im != 0 else None,
-            time_to_double=_num(math.log(2) / re) if re > 0 and not mode.structural else None,
-            time_to_half=_num(-math.log(2) / re) if re < 0 else None,
-            shape={s: schemas.Complex.of(c) for s, c in zip(sub.states, mode.shape)},
-        ))
-    return schemas.SubsystemModes(
-        states=list(sub.states), eigenvalues=out, stable=sub.stable, instability=sub.instability,
-        verdict=verdict_name(sub.verdict),
-        matrix=[[float(a) for a in row] for row in sub.matrix] if matrix else None,
-    )
-
-
 def _shape_text(states, shape):
     parts = []
     for s, c in zip(states, shape):
@@ -77,7 +42,7 @@ def _shape_text(states, shape):
 
 
 def modes_table(title: str, d: dict, time_unit: str) -> str:
-    """A damp()-style table of one subsystem from :func:`modes_dict`."""
+    """A damp()-style table of one subsystem from :meth:`slingstab.stability.SubsystemModes.to_dict`."""
     hdr = (
         f"{'eigenvalue [' + per(time_unit) + ']':>24}  {'damping':>8}  {'ωn [' + per(time_unit, 'rad') + ']':>14}  "
         f"{'period':>9}  {'t×2':>9}  {'t½':>9}  mode / shape"
@@ -153,28 +118,6 @@ def inputs_dict(veh, p) -> schemas.Inputs | None:
 
 
 # -- critical-length --------------------------------------------------------
-def _branch(sub, unit_length, equation):
-    """One subsystem of a :class:`slingstab.critical.CriticalLength` as a schema branch (ft/m with a unit length [m])."""
-    from .vehicle import FOOT
-
-    def dims(value):
-        if unit_length is None or not math.isfinite(value):
-            return None, None
-        return value * unit_length / FOOT, value * unit_length
-
-    crit_ft, crit_m = dims(sub.critical_length)
-    static_ft, static_m = dims(sub.static_boundary)
-    return schemas.CriticalLengthBranch(
-        critical_length=_num(sub.critical_length), critical_length_ft=crit_ft, critical_length_m=crit_m,
-        equation=equation,
-        stable_intervals=[[a, _num(b)] for a, b in sub.stable_intervals],
-        losses=[schemas.LengthLoss(length=ell, kind=kind) for ell, kind in sub.losses],
-        gains=[schemas.LengthLoss(length=ell, kind=kind) for ell, kind in sub.gains],
-        shortest=sub.shortest, static_boundary=_num(sub.static_boundary),
-        static_boundary_ft=static_ft, static_boundary_m=static_m, static_equation=sub.static_equation,
-    )
-
-
 def _within(res, length):
     """Is ``length`` shorter than the governing critical length? None when the search did not reach it."""
     crit = res.critical_length
@@ -214,11 +157,7 @@ def critical_length_document(res, *, veh=None, p=None, ballistic_source="given",
 
     unit = p.unit_length if veh is not None else None
     gov = res.governing
-    from .critical import EQ_LAG_SCAN, EQ_PAPER_SCAN
-
-    equation = EQ_PAPER_SCAN if res.thrust_lag == 0 and math.isinf(res.length_limit) else \
-        f"{EQ_PAPER_SCAN if res.thrust_lag == 0 else EQ_LAG_SCAN}, ℓ̂ from {res.length_min:g} to {res.length_limit:g}"
-    lon, lat = _branch(res.longitudinal, unit, equation), _branch(res.lateral, unit, equation)
+    lon, lat = (sub.to_record(res.search_equation, unit) for sub in (res.longitudinal, res.lateral))
     govb = lon if gov is res.longitudinal else lat
     asymptote = (1 + res.mass_ratio) / (res.mass_ratio * res.drag_weight) if res.thrust_lag == 0 else None
     verdict = stable = instability = None

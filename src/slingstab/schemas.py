@@ -176,6 +176,9 @@ class Eigenvalue(Complex):
     shape: dict[str, Complex] = described("eigenvector, largest component 1; q, r per time_unit. " + STATES_HELP)
 
 
+# The JSON form of slingstab.stability.SubsystemModes (built by its to_record); like
+# Eigenvalue (stability.Mode.to_record) it declares what each field means.  No docstring: the
+# published schema gives this object no description.
 @record
 class SubsystemModes:
     states: list[str] = described("the state vector: " + "; ".join(f"{k}: {v}" for k, v in STATE_MEANINGS.items()))
@@ -307,11 +310,21 @@ class SubsystemFit:
     window: float = described("end of the fitted part of the run [time_unit]")
 
 
+#: What a simulation showed (:data:`SimulationVerdict.kind`); :mod:`slingstab.simverdict` names them.
+SimulationKind = Literal["decays", "grows", "nonlinear", "no-motion"]
+#: A coordinate that can leave the linear range (:data:`Departure.state`).
+DepartureState = Literal["gamma", "u", "delta", "swing"]
+
+
+# The three records below are also the results themselves: slingstab.simverdict computes them
+# (numpy in, plain floats out) and the document carries them as they are.
 @record
 class Departure:
     """The deviation from trim that left the linear range furthest."""
 
-    state: Literal["gamma", "u", "delta", "swing"]
+    #: ``"gamma"``, ``"u"``, ``"delta"`` (θ − θe) or ``"swing"`` (λ − π − φ, the load's sideways swing
+    #: relative to the heading; a heading change itself is a rigid motion).
+    state: DepartureState
     value: float = described("largest deviation [rad, or fraction of speed for u]")
     time: float = described("when it was reached [time_unit]")
 
@@ -320,12 +333,22 @@ class Departure:
 class SimulationVerdict:
     """What the run showed (see slingstab.simverdict)."""
 
-    kind: Literal["decays", "grows", "nonlinear", "no-motion"]
+    #: ``"decays"``, ``"grows"`` (a measured eigenvalue), ``"nonlinear"`` (the response left the linear
+    #: range for another reason than a growing mode, or as the predicted growing mode but beyond what a
+    #: fit can measure) or ``"no-motion"``.
+    kind: SimulationKind
+    #: One line for the user.
     text: str
     departure: Optional[Departure]
+    #: Every excited subsystem's linear model is stable (nothing grows).
     linear_model_stable: bool
     unstable: bool = described("the measured motion grows, or grew beyond a fit where the linear model grows "
                                "(--fail-if-unstable exits 1)")
+
+    @property
+    def stable(self) -> Optional[bool]:
+        """True (decays), False (grows) or None (no eigenvalue measured); the document's ``stable_in_simulation``."""
+        return {"decays": True, "grows": False}.get(self.kind)
 
 
 @record
@@ -333,6 +356,7 @@ class Drift:
     """The flight-path drift along the neutral rigid motion (γ̇ ∝ 1 − cos γ with the thrust along the path):
     not a mode and not a growth rate."""
 
+    #: The coordinate that drifts: always the flight-path angle γ.
     state: Literal["gamma"]
     after_window: float = described("γ − γe where the measurement window ended [rad]")
     end: float = described("γ − γe at the end of the run [rad]")

@@ -30,31 +30,23 @@ def _fit(f, ts) -> schemas.SubsystemFit:
     )
 
 
-def _verdict(v) -> schemas.SimulationVerdict:
-    d = v.departure
-    departure = None if d is None else schemas.Departure(state=d.state, value=d.value, time=d.time)
-    return schemas.SimulationVerdict(kind=v.kind, text=v.text, departure=departure,
-                                     linear_model_stable=v.linear_model_stable, unstable=v.unstable)
-
-
 def document(res, files=()) -> schemas.SimulateDocument:
     """The ``slingstab simulate --json`` document of ``res`` (``files``: the paths written)."""
     ts = res.time_scale
     fits = {sub: _fit(f, ts) for sub, f in res.fits.items()}
     head = fits[res.dominant]
     p = point(res)
-    drift = None if res.drift is None else schemas.Drift(**res.drift.as_dict())
     return schemas.SimulateDocument(
         parameters=report.parameters_dict(p), time_unit=res.time_unit,
         v_over_g_s=ts if res.dimensional else None, inputs=report.inputs_dict(res.vehicle, p),
         thrust_lag="inf" if math.isinf(res.thrust_lag) else res.thrust_lag, subsystem=res.dominant,
         measured=head.measured, predicted=head.predicted, predicted_mode=head.predicted_mode,
         relative_error=head.relative_error, stable_in_simulation=res.verdict.stable,
-        verdict=_verdict(res.verdict), subsystems=fits, perturbation=res.perturbation,
+        verdict=res.verdict, subsystems=fits, perturbation=res.perturbation,
         duration=float(res.time[-1]) * ts, duration_requested=res.duration * ts,
         method=res.method, rtol=res.rtol, atol=res.atol,
         tension_min=res.tension_min, tension_max=res.tension_max,
-        tension_trim=res.trim_tension / res.load_weight, tension_unit="load weight m g", drift=drift,
+        tension_trim=res.trim_tension / res.load_weight, tension_unit="load weight m g", drift=res.drift,
         slack=res.slack, slack_time=None if res.slack_time is None else res.slack_time * ts,
         stop=res.stop, stop_time=None if res.stop_time is None else res.stop_time * ts,
         stop_reason=res.stop_reason, warnings=list(res.warnings), files=[str(f) for f in files],
@@ -97,6 +89,6 @@ def text(res) -> str:
     lines.append(f"tension T/(m g): min {doc.tension_min:.4g}, max {doc.tension_max:.4g}, trim {doc.tension_trim:.4g}"
                  + ("  SLACK: the rigid-link model is invalid from there" if doc.slack else ""))
     if res.drift is not None:
-        lines.append(res.drift.text(unit))
+        lines.append(simverdict.drift_text(res.drift, unit))
     lines.append(f"simulation: {res.verdict.text}")
     return "\n".join(lines)

@@ -116,10 +116,11 @@ class SimulationResult:
     stop, stop_time :
         Why the run ended early (``"slack"``, ``"pole"``, ``"stall"``, ``"failed"``, ``"work"``) and when
         [v/g]; None when it ran its full length.
-    drift : simverdict.Drift or None
-        The flight-path drift along the neutral rigid motion.
-    verdict : simverdict.Verdict
-        What the run showed.
+    drift : slingstab.schemas.Drift or None
+        The flight-path drift along the neutral rigid motion (:func:`slingstab.simverdict.flight_path_drift`).
+    verdict : slingstab.schemas.SimulationVerdict
+        What the run showed (:func:`slingstab.simverdict.judge`): ``.kind``, ``.text``, ``.stable``,
+        ``.unstable``, ``.departure``.
     """
 
     params: tuple

@@ -14,11 +14,12 @@ itself, which follows even a small perturbation, is reported beside the modes
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import get_args
 
 import numpy as np
 
 from .report import per
+from .schemas import Departure, Drift, SimulationKind, SimulationVerdict
 
 #: Deviation [rad, or fraction of speed] beyond which the response has left the
 #: linear range for good.
@@ -27,70 +28,18 @@ DEPARTURE_LIMIT = 0.1
 #: whatever the amplitude (it still measures the mode).
 AGREEMENT = 0.1
 
-DECAYS, GROWS, NONLINEAR, NO_MOTION = "decays", "grows", "nonlinear", "no-motion"
+DECAYS, GROWS, NONLINEAR, NO_MOTION = get_args(SimulationKind)
 
 
-@dataclass
-class Departure:
-    """The deviation from trim that left the linear range furthest.
+def _verdict(kind: str, text: str, departure: Departure | None, linear_model_stable: bool) -> SimulationVerdict:
+    """The verdict of a run, with whether it counts as unstable (what ``--fail-if-unstable`` exits 1 on).
 
-    Attributes
-    ----------
-    state : str
-        ``"gamma"``, ``"u"``, ``"delta"`` (θ − θe) or ``"swing"`` (λ − π − φ, the
-        load's sideways swing relative to the heading; a heading change itself
-        is a rigid motion).
-    value : float
-        Its largest deviation [rad, or fraction of speed for u] (signed).
-    time : float
-        When it was reached [user's time unit].
+    Unstable: the measured motion grows (``kind`` "grows"), or it grew beyond what a fit measures
+    ("nonlinear") where the linear model grows (``linear_model_stable`` False).
     """
-
-    state: str
-    value: float
-    time: float
-
-
-@dataclass
-class Verdict:
-    """What the run showed.
-
-    Attributes
-    ----------
-    kind : str
-        ``"decays"``, ``"grows"`` (a measured eigenvalue), ``"nonlinear"`` (the
-        response left the linear range for another reason than a growing mode,
-        or as the predicted growing mode but beyond what a fit can measure) or
-        ``"no-motion"``.
-    text : str
-        One line for the user.
-    departure : Departure or None
-    linear_model_stable : bool
-        Every excited subsystem's linear model is stable (nothing grows).
-    """
-
-    kind: str
-    text: str
-    departure: Departure | None
-    linear_model_stable: bool
-
-    @property
-    def stable(self):
-        """True (decays), False (grows) or None (no eigenvalue measured)."""
-        return {DECAYS: True, GROWS: False}.get(self.kind)
-
-    @property
-    def unstable(self) -> bool:
-        """The measured motion grows, or grew beyond what a fit measures where the linear model grows
-        (what ``--fail-if-unstable`` exits 1 on)."""
-        return self.kind == GROWS or (self.kind == NONLINEAR and not self.linear_model_stable)
-
-    def as_dict(self) -> dict:
-        """The verdict as plain data (the JSON document's ``verdict``)."""
-        d = None if self.departure is None else {"state": self.departure.state, "value": self.departure.value,
-                                                   "time": self.departure.time}
-        return {"kind": self.kind, "text": self.text, "departure": d,
-                "linear_model_stable": self.linear_model_stable, "unstable": self.unstable}
+    unstable = kind == GROWS or (kind == NONLINEAR and not linear_model_stable)
+    return SimulationVerdict(kind=kind, text=text, departure=departure, linear_model_stable=linear_model_stable,
+                             unstable=unstable)
 
 
 def deviations(res) -> dict:
@@ -114,7 +63,8 @@ def departure(res) -> Departure | None:
         k = int(np.argmax(mag))
         growth = mag[k] / max(DEPARTURE_LIMIT, mag[0])
         if growth > score:
-            best, score = Departure(name, float(dev[k]), float(res.time[k] * res.time_scale)), growth
+            best = Departure(state=name, value=float(dev[k]), time=float(res.time[k] * res.time_scale))
+            score = growth
     return best
 
 
@@ -152,7 +102,7 @@ def fmt_rate(z, unit) -> str:
     return f"{z.real:+.4g}{pair} {per(unit)}"
 
 
-def judge(res) -> Verdict:
+def judge(res) -> SimulationVerdict:
     """Withdraw the fits that are not eigenvalue measurements and say what the run showed.
 
     A subsystem's fit is withdrawn (:meth:`slingstab.rates.ModeFit.discard`) when the response
@@ -178,12 +128,12 @@ def judge(res) -> Verdict:
     growing = [f for f in res.fits.values() if f.measured is not None and f.measured.real > 0]
     if growing:
         z = max((f.measured for f in growing), key=lambda z: z.real) / res.time_scale
-        return Verdict(GROWS, f"grows (unstable): measured {fmt_rate(z, unit)}{until}", dep, stable_model)
+        return _verdict(GROWS, f"grows (unstable): measured {fmt_rate(z, unit)}{until}", dep, stable_model)
     head = res.fits[res.dominant]
     withdrawn = [f for f in res.fits.values() if f.discarded is not None]
     if withdrawn:  # the headline's own, else the other subsystem's
         f = head if head.discarded is not None else withdrawn[0]
-        return Verdict(NONLINEAR, _nonlinear_text(res, f, stable_model) + then, dep, stable_model)
+        return _verdict(NONLINEAR, _nonlinear_text(res, f, stable_model) + then, dep, stable_model)
     if head.measured is not None:
         z = head.measured / res.time_scale
         text = f"decays (stable): measured {fmt_rate(z, unit)}"
@@ -191,11 +141,11 @@ def judge(res) -> Verdict:
             lam = complex(head.predicted.real) / res.time_scale
             text = (f"decays: measured {fmt_rate(z, unit)}; the linear model's {head.predicted_mode} grows here "
                     f"({fmt_rate(lam, unit)}) but this perturbation hardly excites it")
-        return Verdict(DECAYS, text + then, dep, stable_model)
+        return _verdict(DECAYS, text + then, dep, stable_model)
     if res.stop is not None and head.window == 0.0:
         text = f"no eigenvalue measured: {res.stop_reason}, before the measurement window"
-        return Verdict(NONLINEAR, text, dep, stable_model)
-    return Verdict(NO_MOTION, "no measurable motion", dep, stable_model)
+        return _verdict(NONLINEAR, text, dep, stable_model)
+    return _verdict(NO_MOTION, "no measurable motion", dep, stable_model)
 
 
 def _nonlinear_text(res, head, stable_model) -> str:
@@ -208,41 +158,11 @@ def _nonlinear_text(res, head, stable_model) -> str:
             "but the fitted rate is not an eigenvalue: a smaller perturbation measures it")
 
 
-@dataclass
-class Drift:
-    """The flight-path drift: level flight is one member of a family of motions.
-
-    The thrust keeps its magnitude and follows the flight path, so a flight-path angle left over
-    once the modes have decayed (the neutral rigid motion) is not restored: γ̇ ∝ 1 − cos γ ≥ 0
-    turns it into a slow nonlinear climb.  Not a mode and not a growth rate.
-
-    Attributes
-    ----------
-    after_window : float
-        γ − γe where the measurement window ended [rad].
-    end : float
-        γ − γe at the end of the run [rad].
-    rate : float
-        dγ/dt at the end of the run [rad per time unit].
-    time : float
-        End of the run [time unit].
-    """
-
-    after_window: float
-    end: float
-    rate: float
-    time: float
-
-    def as_dict(self) -> dict:
-        """The drift as plain data (the JSON document's ``drift``)."""
-        return {"state": "gamma", "after_window": self.after_window, "end": self.end, "rate": self.rate,
-                "time": self.time}
-
-    def text(self, unit) -> str:
-        """One line for the report (``unit`` the time unit, "v/g" or "s")."""
-        return (f"flight-path drift (the neutral rigid motion, not a mode): γ − γe = "
-                f"{math.degrees(self.after_window):+.3g}° after the window, {math.degrees(self.end):+.3g}° at "
-                f"t = {self.time:.4g} {unit} (dγ/dt = {self.rate:+.3g} {per(unit, 'rad')})")
+def drift_text(drift: Drift, unit: str) -> str:
+    """One line for the report of the flight-path drift (``unit`` the time unit, "v/g" or "s")."""
+    return (f"flight-path drift (the neutral rigid motion, not a mode): γ − γe = "
+            f"{math.degrees(drift.after_window):+.3g}° after the window, {math.degrees(drift.end):+.3g}° at "
+            f"t = {drift.time:.4g} {unit} (dγ/dt = {drift.rate:+.3g} {per(unit, 'rad')})")
 
 
 def flight_path_drift(res) -> Drift | None:
@@ -262,7 +182,8 @@ def flight_path_drift(res) -> Drift | None:
         return None
     ts = res.time_scale
     rate = float(np.gradient(gamma[-3:], res.time[-3:])[-1]) / ts if res.time.size >= 3 else math.nan
-    return Drift(float(gamma[k]), float(gamma[-1]), rate, float(res.time[-1] * ts))
+    return Drift(state="gamma", after_window=float(gamma[k]), end=float(gamma[-1]), rate=rate,
+                 time=float(res.time[-1] * ts))
 
 
 #: A flight-path angle below this is round-off, no drift [rad] (a perturbation of 1e-4 leaves ~1e-4).

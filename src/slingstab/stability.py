@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import domain, model
+from . import domain, model, schemas
 
 STABLE, STATIC, DYNAMIC, MARGINAL = 0, 1, 2, 4
 VERDICT_NAMES = {
@@ -838,6 +838,9 @@ def growth_rate(mass_ratio, length, drag_weight, ballistic_ratio=1.0, subsystem=
 class Mode:
     """One eigenvalue with its interpretation (times in the chosen unit).
 
+    Its JSON form is :class:`slingstab.schemas.Eigenvalue` (:meth:`to_record`), which describes
+    each field.
+
     Attributes
     ----------
     eigenvalue : complex
@@ -884,6 +887,17 @@ class Mode:
         re = self.eigenvalue.real
         return float(-np.log(2) / re) if re < 0 else float("nan")
 
+    def to_record(self, states) -> schemas.Eigenvalue:
+        """The mode as its JSON record (undefined numbers, NaN or ∞, as None); ``states`` names the shape's components."""
+        num = schemas.num
+        lam = self.eigenvalue
+        return schemas.Eigenvalue(
+            real=float(lam.real), imag=float(lam.imag), mode=self.name, structural=self.structural,
+            damping_ratio=num(self.damping_ratio), natural_frequency=self.natural_frequency,
+            period=num(self.period), time_to_double=num(self.time_to_double), time_to_half=num(self.time_to_half),
+            shape={s: schemas.Complex.of(c) for s, c in zip(states, self.shape)},
+        )
+
 
 #: States that are rates: with a time unit of ``time_scale`` seconds they scale by 1/time_scale.
 RATE_STATES = {"q", "r"}
@@ -893,17 +907,20 @@ RATE_STATES = {"q", "r"}
 class SubsystemModes:
     """All modes of one subsystem, its state names and its verdict.
 
+    The computed form (numpy arrays, :class:`Mode` objects, an integer verdict code); its JSON
+    form is :class:`slingstab.schemas.SubsystemModes` (:meth:`to_record`, :meth:`to_dict`), whose
+    fields carry the descriptions.
+
     Attributes
     ----------
     states : tuple of str
-        State names (``u``, ``gamma``, ``q``, ``delta``; ``phi``, ``r``, ``epsilon``; with a thrust lag
-        ``gamma_T``, ``psi_T``).
+        The state vector (meanings: :data:`slingstab.schemas.STATE_MEANINGS`).
     modes : list of Mode
         The structural zero first, then the others by decreasing real part.
     verdict : int
-        Verdict code (:func:`verdict_name`).
+        Verdict code (:func:`verdict_name` gives the record's ``verdict``).
     matrix : ndarray, shape (n, n)
-        State matrix A of x' = A x [1/time].
+        The record's ``matrix`` as an array [1/time].
     """
 
     states: tuple[str, ...]
@@ -925,6 +942,22 @@ class SubsystemModes:
     def eigenvalues(self) -> np.ndarray:
         """The modes' eigenvalues, structural zero first [1/time], complex."""
         return np.array([m.eigenvalue for m in self.modes], dtype=complex)
+
+    def to_record(self, matrix: bool = False) -> schemas.SubsystemModes:
+        """The subsystem as its JSON record, in its own time unit (``matrix``: with the state matrix).
+
+        Eigenvalues, frequencies and the rate components of the mode shapes (q, r) are per v/g as
+        :func:`modes` gives them, per second after :meth:`in_time_unit` (v/g [s]).
+        """
+        return schemas.SubsystemModes(
+            states=list(self.states), eigenvalues=[m.to_record(self.states) for m in self.modes],
+            stable=self.stable, instability=self.instability, verdict=verdict_name(self.verdict),
+            matrix=[[float(a) for a in row] for row in self.matrix] if matrix else None,
+        )
+
+    def to_dict(self, matrix: bool = False) -> dict:
+        """:meth:`to_record` as the plain dict of the ``modes --json`` document's ``longitudinal``/``lateral``."""
+        return schemas.to_dict(self.to_record(matrix))
 
     def in_time_unit(self, time_scale: float) -> SubsystemModes:
         """The same modes with time in units of ``time_scale`` [s] (v/g for seconds; 1 keeps v/g).
