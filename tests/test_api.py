@@ -382,3 +382,6 @@ def test_a_simulations_verdict_and_drift_are_what_the_document_carries():
     assert res.verdict.kind == "decays" and res.verdict.stable is True is doc["stable_in_simulation"]
     assert res.verdict.unstable is False and res.verdict.departure is None
     assert res.drift.state == "gamma" and 0 < res.drift.after_window < 0.02 and res.drift.rate >= 0
+    fit = res.fits["longitudinal"]
+    assert schemas.to_dict(fit.to_record()) == doc["subsystems"]["longitudinal"]
+    assert fit.predicted == pytest.approx(-0.5 + 0.557369j, abs=1e-6)  # the pendulum pair at this point

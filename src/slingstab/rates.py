@@ -41,7 +41,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import nonlinear
+from . import nonlinear, schemas
 
 # states whose derivatives carry the non-structural modes of each subsystem
 _SIGNALS = {"longitudinal": (0, 1, 3, 5), "lateral": (2, 4, 6)}
@@ -64,6 +64,8 @@ WINDOW_LIMIT = 0.01
 @dataclass
 class ModeFit:
     """Measured and predicted dominant mode of one subsystem (paper's time unit).
+
+    Its JSON form, in the run's time unit, is :class:`slingstab.schemas.SubsystemFit` (:meth:`to_record`).
 
     Attributes
     ----------
@@ -138,6 +140,21 @@ class ModeFit:
         if self.measured is None:
             return math.nan
         return (abs(self.measured.imag) - abs(self.predicted.imag)) / abs(self.predicted)
+
+    def to_record(self, time_scale: float = 1.0) -> schemas.SubsystemFit:
+        """The fit as its JSON record, rates per ``time_scale`` [s] (v/g for seconds; 1 keeps v/g)."""
+        num = schemas.num
+
+        def lam(z):  # of a pair the member with Im > 0, as in :func:`upper_members`
+            return None if z is None else schemas.Complex(real=z.real / time_scale, imag=abs(z.imag) / time_scale)
+
+        return schemas.SubsystemFit(
+            measured=lam(self.measured), predicted=lam(self.predicted), predicted_mode=self.predicted_mode,
+            relative_error=num(self.relative_error), rate_error=num(self.rate_error),
+            frequency_error=num(self.frequency_error), identified=[r.to_record(time_scale) for r in self.identified],
+            predicted_all=[lam(z) for z in self.predicted_all], fit_residual=num(self.residual),
+            excitation_share=num(self.participation), fit_discarded=self.discarded, window=self.window * time_scale,
+        )
 
 
 def _dominant(eigs):
@@ -224,6 +241,8 @@ def state_derivatives(states, sys):
 class Root:
     """One exponent identified from the time history (paper's time unit).
 
+    Its JSON form is :class:`slingstab.schemas.IdentifiedRoot` (:meth:`to_record`).
+
     Attributes
     ----------
     eigenvalue : complex
@@ -240,6 +259,11 @@ class Root:
     eigenvalue: complex
     share: float
     mode: str | None = None
+
+    def to_record(self, time_scale: float = 1.0) -> schemas.IdentifiedRoot:
+        """The exponent as its JSON record, per ``time_scale`` [s] (v/g for seconds; 1 keeps v/g)."""
+        return schemas.IdentifiedRoot(real=self.eigenvalue.real / time_scale, imag=self.eigenvalue.imag / time_scale,
+                                      share=self.share, matched_mode=self.mode)
 
 
 #: An identified exponent matches a linear eigenvalue λ within this |Δλ|/|λ| [-].

@@ -8,7 +8,6 @@ from __future__ import annotations
 import math
 
 from . import report, schemas, scaling, simverdict
-from .schemas import num
 
 
 def point(res) -> scaling.Nondimensional:
@@ -16,24 +15,10 @@ def point(res) -> scaling.Nondimensional:
     return scaling.Nondimensional(*res.params, res.length_scale, res.time_scale)
 
 
-def _fit(f, ts) -> schemas.SubsystemFit:
-    def lam(z):
-        return None if z is None else schemas.Complex(real=z.real / ts, imag=abs(z.imag) / ts)
-
-    roots = [schemas.IdentifiedRoot(real=r.eigenvalue.real / ts, imag=r.eigenvalue.imag / ts, share=r.share,
-                                    matched_mode=r.mode) for r in f.identified]
-    return schemas.SubsystemFit(
-        measured=lam(f.measured), predicted=lam(f.predicted), predicted_mode=f.predicted_mode,
-        relative_error=num(f.relative_error), rate_error=num(f.rate_error), frequency_error=num(f.frequency_error),
-        identified=roots, predicted_all=[lam(z) for z in f.predicted_all], fit_residual=num(f.residual),
-        excitation_share=num(f.participation), fit_discarded=f.discarded, window=f.window * ts,
-    )
-
-
 def document(res, files=()) -> schemas.SimulateDocument:
     """The ``slingstab simulate --json`` document of ``res`` (``files``: the paths written)."""
     ts = res.time_scale
-    fits = {sub: _fit(f, ts) for sub, f in res.fits.items()}
+    fits = {sub: f.to_record(ts) for sub, f in res.fits.items()}
     head = fits[res.dominant]
     p = point(res)
     return schemas.SimulateDocument(
