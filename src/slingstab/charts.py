@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
+import functools
 import io
 from pathlib import Path
 
@@ -240,13 +241,17 @@ def _separating(codes, reach: int = 1) -> np.ndarray:
     verdicts, not where it runs through one region (Eq. (16)'s m̂ = 1 across the
     static region, a dynamic boundary inside a region that is unstable anyway).
     """
-    from numpy.lib.stride_tricks import sliding_window_view
-
     lo = hi = np.pad(np.asarray(codes), reach, mode="edge")  # the grid's edge verdicts continue outwards
     for axis in (0, 1):  # the square window's extremes, one axis after the other
-        lo = sliding_window_view(lo, 2 * reach + 1, axis=axis).min(axis=-1)
-        hi = sliding_window_view(hi, 2 * reach + 1, axis=axis).max(axis=-1)
+        n = lo.shape[axis] - 2 * reach
+        lo = functools.reduce(np.minimum, (_shifted(lo, k, n, axis) for k in range(2 * reach + 1)))
+        hi = functools.reduce(np.maximum, (_shifted(hi, k, n, axis) for k in range(2 * reach + 1)))
     return hi != lo
+
+
+def _shifted(a, k: int, n: int, axis: int):
+    """``n`` rows (axis 0) or columns (axis 1) of 2-D ``a`` from index ``k`` on: a view."""
+    return a[k:k + n] if axis == 0 else a[:, k:k + n]
 
 
 def _zero_contour(ax, X, Y, Z, color, width: float, dashes=None) -> bool:
