@@ -861,8 +861,8 @@ def simulate(
     _freeze_imports()
     directory = outputs.ensure_directory(out_dir)
     paths = [directory / f"{name}.{fmt}" for fmt in fmts] + [directory / f"{name}.csv"]
-    fig = res.plot()
-    with charts.closing(fig), outputs.FileSet() as fileset:  # figures and CSV are one set: all new or all old
+    fig = res.plot()  # one figure, and the process ends after it: not cleared (that costs ~40 ms)
+    with outputs.FileSet() as fileset:  # figures and CSV are one set: all new or all old
         for path in paths[:-1]:
             charts.save(fig, path, fileset=fileset, dpi=dpi)
         fileset.write_text(paths[-1], simulation.history_csv(res))
