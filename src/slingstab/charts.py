@@ -24,24 +24,20 @@ from matplotlib.patches import Patch  # noqa: E402
 
 from . import outputs, raster  # noqa: E402
 from .critical import longitudinal_governs  # noqa: E402
+from .domain import SYMBOLS  # noqa: E402
 from .vehicle import FOOT, KNOT  # noqa: E402
 from .sweep import PARAMETERS, SpeedCurves, SweepResult  # noqa: E402
 
 STYLE = Path(__file__).with_name("slingstab.mplstyle")
 
-SYMBOLS = {
-    "mass_ratio": r"$\hat{m}$",
-    "length": r"$\hat{\ell}$",
-    "drag_weight": "D/W",
-    "ballistic_ratio": "b",
-    "thrust_lag": r"$\hat{\tau}$",
-}
+#: Axis labels: the paper's symbols in Unicode (m̂, ℓ̂, τ̂, as in the titles and the command line); mathtext
+#: only where Unicode has no form (the subscripts H and L).
 LABELS = {
-    "mass_ratio": r"mass ratio $\hat{m} = m/M$",
-    "length": r"tether length $\hat{\ell} = \ell g/v^2$",
-    "drag_weight": r"load drag/weight D/W = tan $\theta_e$",
+    "mass_ratio": "mass ratio m̂ = m/M",
+    "length": "tether length ℓ̂ = ℓg/v²",
+    "drag_weight": "load drag/weight D/W = tan θₑ",
     "ballistic_ratio": r"ballistic ratio b = $(K_H/M)/(K_L/m)$",
-    "thrust_lag": r"thrust lag $\hat{\tau} = \tau g/v$",
+    "thrust_lag": "thrust lag τ̂ = τg/v",
 }
 # region fills: index = verdict code (0 stable, 1 static, 2 dynamic, 3 both, 4 marginal)
 REGION_NAMES = ("stable", "static", "dynamic", "static+dynamic", "marginal")
@@ -531,11 +527,11 @@ def _no_stable_length(ax, x, zero, color):
 def _curve_tag(curves, k):
     """The label of curve ``k``: its m̂, and b and τ̂ when they vary or differ from the paper's."""
     m, b, tau = curves.mass_ratio[k], curves.ballistic_ratio[k], curves.thrust_lag[k]
-    tag = rf"$\hat{{m}}$ = {_fmt(m)}"
+    tag = f"{SYMBOLS['mass_ratio']} = {_fmt(m)}"
     if len(set(curves.ballistic_ratio.tolist())) > 1 or b != 1:
         tag += f", b = {_fmt(b)}"
     if len(set(curves.thrust_lag.tolist())) > 1 or tau != 0:
-        tag += rf", $\hat{{\tau}}$ = {'∞' if np.isinf(tau) else _fmt(tau)}"
+        tag += f", {SYMBOLS['thrust_lag']} = {'∞' if np.isinf(tau) else _fmt(tau)}"
     return tag
 
 
@@ -599,7 +595,7 @@ def critical_length_plot(curves, subsystem: str = "combined", *, overlay_analyti
         ax.legend(handles=handles, loc="lower left", bbox_to_anchor=(0.0, 0.04), frameon=False)
         ms = sorted(set(curves.mass_ratio.tolist()))
         fig.suptitle(title or "Critical length vs drag-to-weight ratio" +
-                     (rf", $\hat{{m}}$ = {_fmt(ms[0])}" if len(ms) == 1 else ""))
+                     (f", {SYMBOLS['mass_ratio']} = {_fmt(ms[0])}" if len(ms) == 1 else ""))
     return fig
 
 
@@ -633,7 +629,7 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
             c = colors[k % len(colors)]
             crit = curves.critical_length[k]
             y = _positive(crit)
-            ax.plot(tau, y, color=c, lw=1.6, label=rf"$\hat{{m}}$ = {_fmt(m)}")
+            ax.plot(tau, y, color=c, lw=1.6, label=f"{SYMBOLS['mass_ratio']} = {_fmt(m)}")
             dyn = np.array([("dynamic" in str(x)) for x in curves.kind[k]])
             if dyn.any():
                 ax.plot(tau[dyn], y[dyn], ls="none", marker="o", ms=3, color=c)
@@ -652,7 +648,7 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
         ax.set_xlabel(LABELS["thrust_lag"])
         ax.set_ylabel(r"critical length $\hat{\ell}_c = \ell_c g/v^2$ (governing)")
         ax.grid(True, which="both", lw=0.3, color="0.85")
-        ax.text(0.98, 0.04, r"$\hat{\tau} \to \infty$: no critical length" "\n(thrust fixed in inertial axes)",
+        ax.text(0.98, 0.04, "τ̂ → ∞: no critical length\n(thrust fixed in inertial axes)",
                 transform=ax.transAxes, ha="right", va="bottom", fontsize="small")
         ax.text(0.02, 0.96, "each curve: unstable above, every shorter tether stable below", transform=ax.transAxes,
                 ha="left", va="top", fontsize="small")
@@ -783,14 +779,14 @@ def stability_region_speed_plot(grid, *, fine=None, label: str = "vehicle", subs
         lines = {}
         _draw_boundaries(ax, grids, fields, names, lines)
         ax.set_xlabel("airspeed v [kt]")
-        ax.set_ylabel(rf"tether length $\ell$ [{length_unit}]")
+        ax.set_ylabel(f"tether length ℓ [{length_unit}]")
         _region_legend(fig, set(np.unique(grids[-1][2]).tolist()), lines)
         ref = grid.reference_speed / KNOT
         dw = float(np.interp(grid.reference_speed, grid.speed, grid.drag_weight)) if X.min() <= ref <= X.max() \
             else None
         where = f"D/W = {_fmt(dw)} at {ref:.0f} kt" if dw is not None else \
             f"D/W = {_fmt(grid.drag_weight[0])} … {_fmt(grid.drag_weight[-1])}"
-        fig.suptitle(title or f"{label}: {subsystem} stability, $\\hat{{m}}$ = {_fmt(grid.mass_ratio)}, "
+        fig.suptitle(title or f"{label}: {subsystem} stability, {SYMBOLS['mass_ratio']} = {_fmt(grid.mass_ratio)}, "
                               f"b = {_fmt(b)}, {where}")
     return fig
 

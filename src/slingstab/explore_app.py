@@ -20,9 +20,9 @@ from bokeh.plotting import figure
 
 from . import explore
 from .charts import (ANALYTIC_COLOR, DYNAMIC_COLOR, REGION_COLORS, REGION_NAMES, SPLIT_COLOR, STATIC_COLOR)
+from .domain import SYMBOLS
 from .errors import InputError
 
-SYMBOLS = {"mass_ratio": "m̂", "length": "ℓ̂", "drag_weight": "D/W", "ballistic_ratio": "b", "thrust_lag": "τ̂"}
 LINE_STYLE = {"static": (STATIC_COLOR, 2, "static boundary"), "dynamic": (DYNAMIC_COLOR, 2, "dynamic boundary"),
               "split": (SPLIT_COLOR, 1, "divergence / oscillation divide")}
 #: Map frame [px]: one pixel per point of the default 400 × 400 grid.

@@ -83,7 +83,7 @@ def _lag_limit(chart, x, y):
         return None
     values = [axis_values(getattr(chart.grid, p)) for p in chart.grid.parameters()]
     values[-1] = np.array([np.inf])
-    return r"$\hat{\tau}=\infty$", sweep.sweep_response(*values)
+    return "τ̂ = ∞", sweep.sweep_response(*values)
 
 
 def _scale(spec):
