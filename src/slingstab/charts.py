@@ -373,9 +373,11 @@ def _fill(ax, X, Y, codes, cmap, norm):
         ax.pcolormesh(X, Y, codes, cmap=cmap, norm=norm, shading="nearest", rasterized=True)
         return
     hx, hy = 0.5 / (len(xs) - 1), 0.5 / (len(ys) - 1)  # half a cell beyond the outer points, as "nearest"
-    image = AxesImage(ax, cmap=cmap, norm=norm, interpolation="nearest", origin="lower",
-                      extent=(-hx, 1 + hx, -hy, 1 + hy), transform=ax.transAxes)
-    image.set_data(codes)
+    image = AxesImage(ax, interpolation="nearest", origin="lower", extent=(-hx, 1 + hx, -hy, 1 + hy),
+                      transform=ax.transAxes)
+    # the codes are categories: each is coloured once (norm, cmap), every cell then takes its code's colour
+    palette = cmap(norm(np.arange(int(codes.max()) + 1)), bytes=True)
+    image.set_data(palette[codes])
     image.set_clip_path(ax.patch)
     ax.add_image(image)
 
