@@ -344,3 +344,21 @@ def test_separation_mask_is_the_window_where_verdicts_differ():
         size = 2 * reach + 1
         want = maximum_filter(codes, size=size, mode="nearest") != minimum_filter(codes, size=size, mode="nearest")
         assert np.array_equal(charts._separating(codes, reach), want), (shape, reach)
+
+
+def test_log_axes_of_the_critical_length_charts_are_written_out():
+    """Numbers as an engineer writes them on every log axis: 1, 2, 5 of each decade over a few decades,
+    the decades over many (never an axis left without labels)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    for dw, every in ((np.geomspace(0.01, 10, 40), (1, 2, 5)), (np.geomspace(1e-4, 1e4, 40), (1,))):
+        fig = charts.critical_length_plot(critical.critical_length_vs_drag(dw, 0.5, 1.0, 0.0))
+        FigureCanvasAgg(fig).draw()
+        ax = fig.axes[0]
+        lo, hi = ax.get_xlim()
+        shown = [(t.get_text(), t.get_position()[0]) for t in ax.get_xticklabels()
+                 if t.get_text() and lo <= t.get_position()[0] <= hi]
+        assert len(shown) >= 3 and all("^" not in text and "$" not in text for text, _ in shown)
+        assert all(float(text.replace(",", "")) == pytest.approx(x) for text, x in shown)
+        assert {round(x / 10 ** np.floor(np.log10(x) + 1e-9)) for _, x in shown} <= set(every)
+        assert [t.get_text() for t in ax.get_yticklabels() if t.get_text()]  # ℓ̂c over many decades: labelled

@@ -11,6 +11,7 @@ import contextlib
 import contextvars
 import functools
 import io
+import math
 from pathlib import Path
 
 import matplotlib
@@ -586,6 +587,8 @@ def critical_length_plot(curves, subsystem: str = "combined", *, overlay_analyti
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlim(t.min(), t.max())
+        _readable_log_axis(ax.xaxis)
+        _readable_log_axis(ax.yaxis)
         ax.set_xlabel(LABELS["drag_weight"])
         ax.set_ylabel(r"critical length $\hat{\ell}_c = \ell_c g/v^2$")
         ax.grid(True, which="both", lw=0.3, color="0.85")
@@ -647,6 +650,8 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xlim(tau.min(), tau.max())
+        _readable_log_axis(ax.xaxis)
+        _readable_log_axis(ax.yaxis)
         ax.set_xlabel(LABELS["thrust_lag"])
         ax.set_ylabel(r"critical length $\hat{\ell}_c = \ell_c g/v^2$ (governing)")
         ax.grid(True, which="both", lw=0.3, color="0.85")
@@ -680,12 +685,22 @@ def _label_offset(x, y, x0, y0):
     return ((8, -8), "top") if ahead > y0 else ((8, 6), "bottom")
 
 
+#: Widest log axis [decades] labelled at 1, 2 and 5 of each decade; a wider one is labelled at its decades.
+READABLE_DECADES = 3.5
+
+
 def _readable_log_axis(axis):
-    """Labels at 1, 2 and 5 of every decade of a log axis, written out (20,000, not 2×10⁴)."""
+    """A log axis labelled in numbers written out (20,000 and 0.05, not 2×10⁴ and 5×10⁻²); once its limits are set.
+
+    At 1, 2 and 5 of every decade over up to :data:`READABLE_DECADES` decades, at the decades
+    over more (where matplotlib's locator may step by several); the other integers unlabelled.
+    """
     from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
-    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
-    axis.set_minor_locator(LogLocator(base=10, subs=(3.0, 4.0, 6.0, 7.0, 8.0, 9.0)))
+    lo, hi = sorted(axis.get_view_interval())
+    subs = (1.0, 2.0, 5.0) if lo > 0 and math.log10(hi / lo) <= READABLE_DECADES else (1.0,)
+    axis.set_major_locator(LogLocator(base=10, subs=subs))
+    axis.set_minor_locator(LogLocator(base=10, subs=tuple(float(k) for k in range(2, 10) if k not in subs)))
     axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}" if v >= 1 else f"{v:.3g}"))
     axis.set_minor_formatter(NullFormatter())
 
