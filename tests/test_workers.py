@@ -2,6 +2,7 @@
 import os
 import signal
 import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -100,3 +101,33 @@ def test_workers_write_nothing_to_stdout(capfd):
 
     assert [v for _, v in workers.in_order(noisy, 3, 2)] == [0, 1, 2]
     assert "from a worker" not in capfd.readouterr().out
+
+
+def test_in_background_runs_while_the_caller_goes_on_and_raises_its_error(tmp_path):
+    started, go = tmp_path / "started", tmp_path / "go"
+
+    def task():
+        started.touch()
+        while not go.exists():  # until the caller, going on meanwhile, says so
+            time.sleep(0.001)
+        return os.getpid()
+
+    with workers.in_background(task) as result:
+        deadline = time.monotonic() + 60
+        while not started.exists() and time.monotonic() < deadline:
+            time.sleep(0.001)
+        assert started.exists()  # the task runs before its result is asked for
+        go.touch()
+        assert result() != os.getpid()  # in another process
+    def planted():
+        raise ZeroDivisionError("planted")
+
+    with pytest.raises(ZeroDivisionError, match="^planted$"):
+        with workers.in_background(planted) as result:
+            result()
+
+
+def test_in_background_left_early_ends_its_worker():
+    with workers.in_background(lambda: time.sleep(60)):
+        (pid,) = _children()  # the answer is never asked for
+    assert not Path(f"/proc/{pid}").exists()  # ended and reaped on leaving the block

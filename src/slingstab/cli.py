@@ -854,10 +854,14 @@ def simulate(
         from . import raster
 
         raster.check(*raster.FIGURE_INCHES["simulate"], dpi or raster.DPI)
-    res = simulation.simulate_response(*p.params, tau, perturb=pert, duration=duration, method=method.value,
-                                       rtol=rtol, atol=atol, vehicle=veh)
-    from . import charts
+    run = functools.partial(simulation.simulate_response, *p.params, tau, perturb=pert, duration=duration,
+                            method=method.value, rtol=rtol, atol=atol, vehicle=veh)
+    from .workers import in_background
 
+    with in_background(run, what="the simulation worker") as result:
+        from . import charts  # matplotlib loads here while the worker imports scipy.integrate and integrates
+
+        res = result()
     _freeze_imports()
     directory = outputs.ensure_directory(out_dir)
     paths = [directory / f"{name}.{fmt}" for fmt in fmts] + [directory / f"{name}.csv"]

@@ -1,10 +1,11 @@
 """Forked worker processes that compute side by side and die with their parent.
 
 :func:`in_order` hands tasks ``0 .. n-1`` to forked workers, each the next as
-soon as it is done with one, and yields their results in task order.  The
-workers inherit the imported libraries (``fork``, Linux only, see
-:func:`fork_is_safe`) and send back only bytes and exceptions; whatever is
-written is written by the parent.
+soon as it is done with one, and yields their results in task order;
+:func:`in_background` runs one function in a worker while this process goes
+on.  The workers inherit the imported libraries (``fork``, Linux only, see
+:func:`fork_is_safe`) and send back only pickles of results and exceptions;
+whatever is written is written by the parent.
 
 A worker holds nothing of its parent's that could keep it, or a reader of the
 parent's stdout, waiting once the parent is gone: it closes the other workers'
@@ -166,10 +167,11 @@ def _start(ctx, fn, n_jobs, todo, procs, conns, busy):
 def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker", order=None):
     """Yield ``(i, fn(i))`` for ``i`` in ``range(n_tasks)``, in order, computed by ``n_jobs`` forked workers.
 
-    ``fn`` runs in the workers (inherited through ``fork``: it need not pickle); its results
-    and exceptions cross as pickles.  An exception of ``fn`` is raised here; a worker that
-    dies is a :class:`WorkerDied` (naming the signal that killed it), not a hang; on any exit
-    the workers are ended and reaped.
+    The workers are forked at the call and start on their first tasks at once; the results come as
+    the returned generator is iterated.  ``fn`` runs in the workers (inherited through ``fork``: it
+    need not pickle); its results and exceptions cross as pickles.  An exception of ``fn`` is raised
+    here; a worker that dies is a :class:`WorkerDied` (naming the signal that killed it), not a hang;
+    once the generator ends (or is closed or collected) the workers are ended and reaped.
 
     Parameters
     ----------
@@ -179,15 +181,32 @@ def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker", order=None):
         The order the tasks are handed out (default ``0 .. n-1``); the longest first keeps the
         workers equally busy to the end.  Results are yielded in task order all the same.
     """
+    procs, busy, todo = _fork(fn, n_jobs, range(n_tasks) if order is None else order)
+    return _answers(procs, busy, todo, n_tasks, what)
+
+
+def _fork(fn, n_jobs: int, order):
+    """Fork ``n_jobs`` workers serving ``fn`` on the tasks of ``order``: (workers, the busy ones, tasks left)."""
     import multiprocessing
-    from multiprocessing.connection import wait
 
     ctx = multiprocessing.get_context("fork")
-    todo = iter(range(n_tasks) if order is None else order)
-    procs, conns, busy, done, ready = {}, [], set(), {}, 0
+    todo = iter(order)
+    procs, busy = {}, set()
     try:
         with _frozen_heap():
-            _start(ctx, fn, n_jobs, todo, procs, conns, busy)
+            _start(ctx, fn, n_jobs, todo, procs, [], busy)
+    except BaseException:
+        _end(procs)
+        raise
+    return procs, busy, todo
+
+
+def _answers(procs, busy, todo, n_tasks, what):
+    """The generator of :func:`in_order`: answers in task order, the next task to each worker that answers."""
+    from multiprocessing.connection import wait
+
+    done, ready = {}, 0
+    try:
         while ready < n_tasks:
             for conn in wait(list(busy)):
                 try:
@@ -207,9 +226,43 @@ def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker", order=None):
                 yield ready, done.pop(ready)
                 ready += 1
     finally:
-        for proc in procs.values():
-            if proc.is_alive():
-                proc.terminate()
-        for conn, proc in procs.items():
-            proc.join()
-            conn.close()
+        _end(procs)
+
+
+def _end(procs) -> None:
+    """End the workers still running and reap them all."""
+    for proc in procs.values():
+        if proc.is_alive():
+            proc.terminate()
+    for conn, proc in procs.items():
+        proc.join()
+        conn.close()
+
+
+@contextlib.contextmanager
+def in_background(fn, what: str = "a worker"):
+    """Run ``fn()`` in a forked worker from now on, while this process goes on; yields ``result()`` to wait for it.
+
+    ``result()`` returns what ``fn()`` returned (a pickle of it) or raises its exception (see
+    :func:`in_order`); on leaving the block the worker is ended and reaped, done or not.  Where a
+    fork is unsafe (:func:`fork_is_safe`) or this process may use one CPU only, ``fn`` runs in
+    ``result()`` itself, here.
+
+    Examples
+    --------
+    >>> with in_background(lambda: sum(range(10))) as result:
+    ...     pass  # import or compute something else meanwhile
+    ...     total = result()
+    >>> total
+    45
+    """
+    if not fork_is_safe() or usable_cpus() < 2:
+        yield fn
+        return
+    procs, busy, todo = _fork(lambda _: fn(), 1, [0])
+    answers = _answers(procs, busy, todo, 1, what)
+    try:
+        yield lambda: next(answers)[1]
+    finally:
+        answers.close()
+        _end(procs)  # also when the answer was never asked for (the generator never started)
