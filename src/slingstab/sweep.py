@@ -497,7 +497,7 @@ def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_
         cols = [text[i] for text, i in zip(axis_text, idx)]
         cols += [stability.verdict_name(v[start:stop]) for v in flat]
         cols += [_fmt(e[start:stop]) for e in extra]
-        fh.write("".join(",".join(row) + "\n" for row in zip(*cols)))
+        fh.write("\n".join(map(",".join, zip(*cols))) + "\n")
     return total
 
 
