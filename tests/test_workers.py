@@ -38,11 +38,15 @@ def test_tasks_are_handed_out_in_the_given_order_and_answered_in_task_order():
 
 
 def test_the_callers_garbage_collector_is_as_it_was():
-    import gc
+    import subprocess
+    import sys
 
-    assert gc.get_freeze_count() == 0
-    assert list(workers.in_order(str, 3, 2)) == [(0, "0"), (1, "1"), (2, "2")]
-    assert gc.get_freeze_count() == 0 and gc.isenabled()
+    code = ("import gc; from slingstab import workers; assert gc.get_freeze_count() == 0; "
+            "assert list(workers.in_order(str, 3, 2)) == [(0, '0'), (1, '1'), (2, '2')]; "
+            "print(gc.get_freeze_count(), gc.isenabled())")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.split() == ["0", "True"]  # a fresh interpreter's collector, untouched by the forks
 
 
 def test_more_workers_than_tasks():
