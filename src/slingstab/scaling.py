@@ -76,20 +76,9 @@ def _drag_constant_of(name, area, constant, air_density):
     return drag_constant(area, air_density) if area is not None else constant
 
 
-def nondimensionalize(
-    helicopter_mass,
-    load_mass,
-    speed,
-    tether_length=math.nan,
-    load_drag_constant=None,
-    helicopter_drag_constant=None,
-    drag_weight=None,
-    gravity=STANDARD_GRAVITY,
-    *,
-    load_drag_area=None,
-    helicopter_drag_area=None,
-    air_density=SEA_LEVEL_DENSITY,
-) -> Nondimensional:
+def nondimensionalize(helicopter_mass, load_mass, speed, tether_length=math.nan, load_drag_constant=None,
+                      helicopter_drag_constant=None, drag_weight=None, gravity=STANDARD_GRAVITY, *,
+                      load_drag_area=None, helicopter_drag_area=None, air_density=SEA_LEVEL_DENSITY) -> Nondimensional:
     """Turn a dimensional configuration into (m̂, ℓ̂, D/W, b), paper's scaling.
 
     Parameters
