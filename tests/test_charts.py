@@ -362,3 +362,30 @@ def test_log_axes_of_the_critical_length_charts_are_written_out():
         assert all(float(text.replace(",", "")) == pytest.approx(x) for text, x in shown)
         assert {round(x / 10 ** np.floor(np.log10(x) + 1e-9)) for _, x in shown} <= set(every)
         assert [t.get_text() for t in ax.get_yticklabels() if t.get_text()]  # ℓ̂c over many decades: labelled
+
+
+def _shown_log_labels(axis):
+    """(text, value) of the labels drawn inside ``axis``'s view."""
+    lo, hi = sorted(axis.get_view_interval())
+    coord = 0 if axis.axis_name == "x" else 1
+    return [(t.get_text(), t.get_position()[coord]) for t in axis.get_ticklabels()
+            if t.get_text() and lo <= t.get_position()[coord] <= hi]
+
+
+def test_log_axes_below_one_ten_thousandth_and_within_a_decade_are_written_out():
+    """τ̂ from 10⁻⁶ and D/W from 10⁻⁵ are labelled 0.000001 and 0.00001 (not 1e-06), and an ℓ̂c axis
+    narrower than from one of 1, 2, 5 to the next (τ̂ 0.3..3 here, ℓ̂c ≈ 5.4..19) has labels enough for a scale."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    wide_lag = charts.critical_length_lag_plot(critical.critical_length_vs_lag(
+        [0.1, 1.0], 1.0, 1.0, np.geomspace(1e-6, 1e4, 41)))
+    wide_drag = charts.critical_length_plot(critical.critical_length_vs_drag(np.geomspace(1e-5, 1e5, 41), 0.5))
+    narrow = charts.critical_length_lag_plot(critical.critical_length_vs_lag([0.5], 1.0, 1.0, np.geomspace(0.3, 3, 30)))
+    for fig in (wide_lag, wide_drag, narrow):
+        FigureCanvasAgg(fig).draw()
+        for axis in (fig.axes[0].xaxis, fig.axes[0].yaxis):
+            shown = _shown_log_labels(axis)
+            assert len(shown) >= 2, shown
+            assert all(set(text) <= set("0123456789.,") for text, _ in shown), shown
+            assert all(float(text.replace(",", "")) == pytest.approx(v) for text, v in shown)
+    assert "0.000001" in [text for text, _ in _shown_log_labels(wide_lag.axes[0].xaxis)]

@@ -699,10 +699,23 @@ def _readable_log_axis(axis):
 
     lo, hi = sorted(axis.get_view_interval())
     subs = (1.0, 2.0, 5.0) if lo > 0 and math.log10(hi / lo) <= READABLE_DECADES else (1.0,)
+    if len(subs) > 1 and np.count_nonzero(_in_view(LogLocator(base=10, subs=subs), lo, hi)) < 2:
+        subs = tuple(float(k) for k in range(1, 10))  # under a decade wide: one label alone gives no scale
     axis.set_major_locator(LogLocator(base=10, subs=subs))
     axis.set_minor_locator(LogLocator(base=10, subs=tuple(float(k) for k in range(2, 10) if k not in subs)))
-    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}" if v >= 1 else f"{v:.3g}"))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}" if v >= 1 else _decimal(v)))
     axis.set_minor_formatter(NullFormatter())
+
+
+def _in_view(locator, lo, hi):
+    """The ticks ``locator`` places between ``lo`` and ``hi``."""
+    ticks = locator.tick_values(lo, hi)
+    return ticks[(ticks >= lo) & (ticks <= hi)]
+
+
+def _decimal(v) -> str:
+    """``v`` < 1 as a decimal fraction of at most 3 significant digits: 0.00001, never 1e-05."""
+    return np.format_float_positional(v, precision=3, unique=True, fractional=False, trim="-")
 
 
 def _shown_label(lengths, label: str) -> str:
