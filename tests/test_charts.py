@@ -389,3 +389,24 @@ def test_log_axes_below_one_ten_thousandth_and_within_a_decade_are_written_out()
             assert all(set(text) <= set("0123456789.,") for text, _ in shown), shown
             assert all(float(text.replace(",", "")) == pytest.approx(v) for text, v in shown)
     assert "0.000001" in [text for text, _ in _shown_log_labels(wide_lag.axes[0].xaxis)]
+
+
+def test_titles_of_a_journal_column_figure_wrap_inside_it():
+    """89 mm at 8 pt (the guide's example): a title longer than the figure is wide wraps onto a second
+    line, inside the figure, instead of being cut at both edges; so does a critical-length-lag note."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    with charts.layout(width=89 / 25.4, points=8):
+        grid, fine = _ch54_region(n=(9, 9))
+        speed = charts.stability_region_speed_plot(grid, fine=fine, label="CH-54", log_tether=True)
+        lag = charts.critical_length_lag_plot(critical.critical_length_vs_lag([0.1, 1.0], 1.0, 1.0,
+                                                                               np.geomspace(1e-6, 1e4, 21)))
+    for fig in (speed, lag):
+        canvas = FigureCanvasAgg(fig)
+        with charts.style(8):
+            canvas.draw()
+        inside = fig.bbox.padded(1)
+        texts = fig.texts + fig.axes[0].texts
+        for t in texts:
+            box = t.get_window_extent(canvas.get_renderer())
+            assert inside.x0 <= box.x0 and box.x1 <= inside.x1, (t.get_text(), box, fig.bbox)

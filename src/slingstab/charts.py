@@ -452,7 +452,7 @@ def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = 
                 _limit_strip(ax, limit, subsystem, idx, x, y, REGION_CMAP, REGION_NORM, present)
         _label_edges(axes, rows, cols, x, y)
         _region_legend(fig, present, lines)
-        fig.suptitle(title or f"{subsystem.capitalize()} stability" + (f", {fixed}" if fixed else ""))
+        fig.suptitle(title or f"{subsystem.capitalize()} stability" + (f", {fixed}" if fixed else ""), wrap=True)
     return fig
 
 
@@ -510,7 +510,7 @@ def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "comb
         _label_edges(axes, rows, cols, x, y)
         cb = fig.colorbar(mesh, ax=list(axes), extend="both", shrink=0.9)
         cb.set_label(r"largest Re $\lambda$ [g/v]  (black: 0)")
-        fig.suptitle(title or f"{subsystem.capitalize()} growth rate" + (f", {fixed}" if fixed else ""))
+        fig.suptitle(title or f"{subsystem.capitalize()} growth rate" + (f", {fixed}" if fixed else ""), wrap=True)
     return fig
 
 
@@ -600,7 +600,7 @@ def critical_length_plot(curves, subsystem: str = "combined", *, overlay_analyti
         ax.legend(handles=handles, loc="lower left", bbox_to_anchor=(0.0, 0.04), frameon=False)
         ms = sorted(set(curves.mass_ratio.tolist()))
         fig.suptitle(title or "Critical length vs drag-to-weight ratio" +
-                     (f", {SYMBOLS['mass_ratio']} = {_fmt(ms[0])}" if len(ms) == 1 else ""))
+                     (f", {SYMBOLS['mass_ratio']} = {_fmt(ms[0])}" if len(ms) == 1 else ""), wrap=True)
     return fig
 
 
@@ -658,7 +658,7 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
         ax.text(0.98, 0.04, "τ̂ → ∞: no critical length\n(thrust fixed in inertial axes)",
                 transform=ax.transAxes, ha="right", va="bottom", fontsize="small")
         ax.text(0.02, 0.96, "each curve: unstable above, every shorter tether stable below", transform=ax.transAxes,
-                ha="left", va="top", fontsize="small")
+                ha="left", va="top", fontsize="small", wrap=True)
         handles, _ = ax.get_legend_handles_labels()
         if shown.pop("static", False):
             handles.append(Line2D([], [], color="0.3", lw=0.9, ls=(0, (4, 3)),
@@ -667,7 +667,7 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
         handles += _critical_marks(shown)
         ax.legend(handles=handles, loc="lower right", bbox_to_anchor=(1.0, 0.14), frameon=False, fontsize="small")
         fig.suptitle(title or f"Critical length vs thrust lag, D/W = {_fmt(curves.drag_weight)}, "
-                              f"b = {_fmt(curves.ballistic_ratio)}")
+                              f"b = {_fmt(curves.ballistic_ratio)}", wrap=True)
     return fig
 
 
@@ -772,7 +772,7 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
         handles, _ = ax.get_legend_handles_labels()
         handles += _critical_marks({"zero": any(np.any(c == 0) for _, c, _, _ in points)})
         ax.legend(handles=handles, loc="upper right", frameon=False)
-        fig.suptitle(title or f"Critical length vs airspeed, {label}, b = {_fmt(curves.ballistic_ratio)}")
+        fig.suptitle(title or f"Critical length vs airspeed, {label}, b = {_fmt(curves.ballistic_ratio)}", wrap=True)
     return fig
 
 
@@ -817,7 +817,7 @@ def stability_region_speed_plot(grid, *, fine=None, label: str = "vehicle", subs
         where = f"D/W = {_fmt(dw)} at {ref:.0f} kt" if dw is not None else \
             f"D/W = {_fmt(grid.drag_weight[0])} … {_fmt(grid.drag_weight[-1])}"
         fig.suptitle(title or f"{label}: {subsystem} stability, {SYMBOLS['mass_ratio']} = {_fmt(grid.mass_ratio)}, "
-                              f"b = {_fmt(b)}, {where}")
+                              f"b = {_fmt(b)}, {where}", wrap=True)
     return fig
 
 
