@@ -170,8 +170,10 @@ def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker", order=None):
     The workers are forked at the call and start on their first tasks at once; the results come as
     the returned generator is iterated.  ``fn`` runs in the workers (inherited through ``fork``: it
     need not pickle); its results and exceptions cross as pickles.  An exception of ``fn`` is raised
-    here; a worker that dies is a :class:`WorkerDied` (naming the signal that killed it), not a hang;
-    once the generator ends (or is closed or collected) the workers are ended and reaped.
+    here; a worker that dies is a :class:`WorkerDied` (naming the signal that killed it), not a hang.
+    Once the generator has ended, or is closed or collected after its first answer was asked for,
+    the workers are ended and reaped (:func:`in_background` ends them even before that); they never
+    outlive this process.
 
     Parameters
     ----------
