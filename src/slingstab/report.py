@@ -15,7 +15,8 @@ STATE_LABELS = {"u": "u", "gamma": "γ", "q": "q", "delta": "δ", "phi": "φ", "
 _num = schemas.num  # JSON has no inf or NaN
 
 
-def _fmt(x, width=10, prec=4):
+def _cell(x, width=10, prec=4):
+    """A number right-aligned in a damp-table column of ``width``: ``prec`` significant digits, — for none, ∞."""
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return "—".rjust(width)
     if math.isinf(x):
@@ -53,8 +54,8 @@ def modes_table(title: str, d: dict, time_unit: str) -> str:
         eig = f"{re:+.5g}" if im == 0 else f"{re:+.5g} {'+' if im > 0 else '-'} {abs(im):.5g}i"
         shape = [complex(v["real"], v["imag"]) for v in e["shape"].values()]
         lines.append(
-            f"{eig:>24}  {_fmt(e['damping_ratio'], 8, 3)}  {_fmt(e['natural_frequency'], 14)}  "
-            f"{_fmt(e['period'], 9)}  {_fmt(e['time_to_double'], 9)}  {_fmt(e['time_to_half'], 9)}  "
+            f"{eig:>24}  {_cell(e['damping_ratio'], 8, 3)}  {_cell(e['natural_frequency'], 14)}  "
+            f"{_cell(e['period'], 9)}  {_cell(e['time_to_double'], 9)}  {_cell(e['time_to_half'], 9)}  "
             f"{e['mode']}{' (structural zero, not an instability)' if e['structural'] else ''}"
         )
         lines.append(f"{'':>24}  {'':>8}  {'':>14}  {'':>9}  {'':>9}  {'':>9}    {_shape_text(d['states'], shape)}")

@@ -465,7 +465,7 @@ def critical_length_vs_speed(veh, speeds) -> SpeedCurves:
 GRID_COLUMNS = PARAMETERS + ("longitudinal", "lateral", "combined")
 
 
-def _fmt(values, parameter=False) -> np.ndarray:
+def _csv_numbers(values, parameter=False) -> np.ndarray:
     """Numbers as CSV text; a NaN or ±inf result (an undefined field, e.g. hurwitz without a complex pair)
     is an empty cell.  A ``parameter`` column keeps ``inf``: τ̂ = ∞ is a value of the thrust lag
     (constant thrust axes), not an undefined result."""
@@ -487,7 +487,7 @@ def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_
     """
     params = result.parameters
     fh.write(",".join(params + GRID_COLUMNS[len(PARAMETERS):] + tuple(fields)) + "\n")
-    axis_text = [_fmt(result.axes[p], parameter=True) for p in params]
+    axis_text = [_csv_numbers(result.axes[p], parameter=True) for p in params]
     flat = [result.longitudinal.ravel(), result.lateral.ravel(), result.combined.ravel()]
     extra = [result.fields[f].ravel() for f in fields]
     total = result.size
@@ -496,7 +496,7 @@ def write_grid_csv(fh, result: SweepResult, fields: tuple[str, ...] = (), chunk_
         idx = np.unravel_index(np.arange(start, stop), result.shape)
         cols = [text[i] for text, i in zip(axis_text, idx)]
         cols += [stability.verdict_name(v[start:stop]) for v in flat]
-        cols += [_fmt(e[start:stop]) for e in extra]
+        cols += [_csv_numbers(e[start:stop]) for e in extra]
         fh.write("\n".join(map(",".join, zip(*cols))) + "\n")
     return total
 
@@ -507,7 +507,7 @@ def write_rows_csv(fh, columns: dict, parameters=("thrust_lag",)) -> int:
     The ``parameters`` columns keep ``inf`` (τ̂ = ∞ is a value); elsewhere a non-finite number is an empty cell.
     """
     names = list(columns)
-    cols = [c if np.asarray(c).dtype.kind in "OUS" else _fmt(c, parameter=name in parameters)
+    cols = [c if np.asarray(c).dtype.kind in "OUS" else _csv_numbers(c, parameter=name in parameters)
             for name, c in columns.items()]
     fh.write(",".join(names) + "\n")
     n = 0
