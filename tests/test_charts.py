@@ -374,14 +374,17 @@ def _shown_log_labels(axis):
 
 def test_log_axes_below_one_ten_thousandth_and_within_a_decade_are_written_out():
     """τ̂ from 10⁻⁶ and D/W from 10⁻⁵ are labelled 0.000001 and 0.00001 (not 1e-06), and an ℓ̂c axis
-    narrower than from one of 1, 2, 5 to the next (τ̂ 0.3..3 here, ℓ̂c ≈ 5.4..19) has labels enough for a scale."""
+    narrower than from one of 1, 2, 5 to the next (τ̂ 0.3..3 here, ℓ̂c ≈ 5.4..19), or than from one integer of
+    its decade to the next, has labels enough for a scale, each saying its own value."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     wide_lag = charts.critical_length_lag_plot(critical.critical_length_vs_lag(
         [0.1, 1.0], 1.0, 1.0, np.geomspace(1e-6, 1e4, 41)))
     wide_drag = charts.critical_length_plot(critical.critical_length_vs_drag(np.geomspace(1e-5, 1e5, 41), 0.5))
     narrow = charts.critical_length_lag_plot(critical.critical_length_vs_lag([0.5], 1.0, 1.0, np.geomspace(0.3, 3, 30)))
-    for fig in (wide_lag, wide_drag, narrow):
+    # D/W 1..1.2 and ℓ̂c(Eq. 13) = 4.24..3.2: no two of 1, 2, ..., 9 on either axis; ticks in between, each its value
+    narrowest = charts.critical_length_plot(critical.critical_length_vs_drag(np.geomspace(1.0, 1.2, 10), 0.5))
+    for fig in (wide_lag, wide_drag, narrow, narrowest):
         FigureCanvasAgg(fig).draw()
         for axis in (fig.axes[0].xaxis, fig.axes[0].yaxis):
             shown = _shown_log_labels(axis)

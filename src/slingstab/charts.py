@@ -695,15 +695,16 @@ def _readable_log_axis(axis):
     At 1, 2 and 5 of every decade over up to :data:`READABLE_DECADES` decades, at the decades
     over more (where matplotlib's locator may step by several); the other integers unlabelled.
     """
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+    from matplotlib.ticker import AutoLocator, FuncFormatter, LogLocator, NullFormatter
 
     lo, hi = sorted(axis.get_view_interval())
     subs = (1.0, 2.0, 5.0) if lo > 0 and math.log10(hi / lo) <= READABLE_DECADES else (1.0,)
-    if len(subs) > 1 and np.count_nonzero(_in_view(LogLocator(base=10, subs=subs), lo, hi)) < 2:
+    if len(subs) > 1 and len(_in_view(LogLocator(base=10, subs=subs), lo, hi)) < 2:
         subs = tuple(float(k) for k in range(1, 10))  # under a decade wide: one label alone gives no scale
-    axis.set_major_locator(LogLocator(base=10, subs=subs))
+    major = LogLocator(base=10, subs=subs)
+    axis.set_major_locator(major if len(_in_view(major, lo, hi)) >= 2 else AutoLocator())  # narrower still
     axis.set_minor_locator(LogLocator(base=10, subs=tuple(float(k) for k in range(2, 10) if k not in subs)))
-    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:,.0f}" if v >= 1 else _decimal(v)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: _written_out(v)))
     axis.set_minor_formatter(NullFormatter())
 
 
@@ -713,9 +714,12 @@ def _in_view(locator, lo, hi):
     return ticks[(ticks >= lo) & (ticks <= hi)]
 
 
-def _decimal(v) -> str:
-    """``v`` < 1 as a decimal fraction of at most 3 significant digits: 0.00001, never 1e-05."""
-    return np.format_float_positional(v, precision=3, unique=True, fractional=False, trim="-")
+def _written_out(v) -> str:
+    """A tick value written out: 20,000 for a whole number, else its shortest decimals (1.025, 0.00001),
+    never 2×10⁴ or 1e-05; 6 significant digits at most, which hides the float noise of a locator's steps."""
+    if v >= 1 and abs(v - round(v)) <= 1e-9 * v:
+        return f"{round(v):,}"
+    return np.format_float_positional(v, precision=6, unique=True, fractional=False, trim="-")
 
 
 def _shown_label(lengths, label: str) -> str:
