@@ -188,7 +188,8 @@ def _png(fig: Figure, dpi: int) -> bytes:
         fig.set_edgecolor(saved[2])
 
 
-def _fmt(x) -> str:
+def _short(x) -> str:
+    """A parameter's value as titles and legends show it: 4 significant digits."""
     return f"{x:.4g}"
 
 
@@ -210,10 +211,10 @@ def _panels(result: SweepResult, x: str, y: str):
             if len(lists) > 1:
                 k[lists[1]] = c
             idx = tuple(slice(None) if p in (x, y) else k.get(p, 0) for p in result.parameters)
-            title = ", ".join(f"{SYMBOLS[p]} = {_fmt(result.axes[p][k[p]])}" for p in lists)
+            title = ", ".join(f"{SYMBOLS[p]} = {_short(result.axes[p][k[p]])}" for p in lists)
             panels.append((title, idx))
     # τ̂ = 0 is the paper's default and is not named
-    fixed = ", ".join(f"{SYMBOLS[p]} = {_fmt(result.axes[p][0])}" for p in others
+    fixed = ", ".join(f"{SYMBOLS[p]} = {_short(result.axes[p][0])}" for p in others
                       if p not in lists and not (p == "thrust_lag" and result.axes[p][0] == 0))
     return panels, rows, cols, fixed
 
@@ -530,11 +531,11 @@ def _no_stable_length(ax, x, zero, color):
 def _curve_tag(curves, k):
     """The label of curve ``k``: its m̂, and b and τ̂ when they vary or differ from the paper's."""
     m, b, tau = curves.mass_ratio[k], curves.ballistic_ratio[k], curves.thrust_lag[k]
-    tag = f"{SYMBOLS['mass_ratio']} = {_fmt(m)}"
+    tag = f"{SYMBOLS['mass_ratio']} = {_short(m)}"
     if len(set(curves.ballistic_ratio.tolist())) > 1 or b != 1:
-        tag += f", b = {_fmt(b)}"
+        tag += f", b = {_short(b)}"
     if len(set(curves.thrust_lag.tolist())) > 1 or tau != 0:
-        tag += f", {SYMBOLS['thrust_lag']} = {'∞' if np.isinf(tau) else _fmt(tau)}"
+        tag += f", {SYMBOLS['thrust_lag']} = {'∞' if np.isinf(tau) else _short(tau)}"
     return tag
 
 
@@ -600,7 +601,7 @@ def critical_length_plot(curves, subsystem: str = "combined", *, overlay_analyti
         ax.legend(handles=handles, loc="lower left", bbox_to_anchor=(0.0, 0.04), frameon=False)
         ms = sorted(set(curves.mass_ratio.tolist()))
         fig.suptitle(title or "Critical length vs drag-to-weight ratio" +
-                     (f", {SYMBOLS['mass_ratio']} = {_fmt(ms[0])}" if len(ms) == 1 else ""), wrap=True)
+                     (f", {SYMBOLS['mass_ratio']} = {_short(ms[0])}" if len(ms) == 1 else ""), wrap=True)
     return fig
 
 
@@ -634,7 +635,7 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
             c = colors[k % len(colors)]
             crit = curves.critical_length[k]
             y = _positive(crit)
-            ax.plot(tau, y, color=c, lw=1.6, label=f"{SYMBOLS['mass_ratio']} = {_fmt(m)}")
+            ax.plot(tau, y, color=c, lw=1.6, label=f"{SYMBOLS['mass_ratio']} = {_short(m)}")
             dyn = np.array([("dynamic" in str(x)) for x in curves.kind[k]])
             if dyn.any():
                 ax.plot(tau[dyn], y[dyn], ls="none", marker="o", ms=3, color=c)
@@ -666,8 +667,8 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
                                         "\nwhere it is not the critical length (not reached)"))
         handles += _critical_marks(shown)
         ax.legend(handles=handles, loc="lower right", bbox_to_anchor=(1.0, 0.14), frameon=False, fontsize="small")
-        fig.suptitle(title or f"Critical length vs thrust lag, D/W = {_fmt(curves.drag_weight)}, "
-                              f"b = {_fmt(curves.ballistic_ratio)}", wrap=True)
+        fig.suptitle(title or f"Critical length vs thrust lag, D/W = {_short(curves.drag_weight)}, "
+                              f"b = {_short(curves.ballistic_ratio)}", wrap=True)
     return fig
 
 
@@ -742,7 +743,7 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
                 curves.lateral, "Eq. (18): lateral" + (" = longitudinal (b = 1)" if b1 and subsystem != "lateral" else "")))
         if not b1 and subsystem in ("longitudinal", "combined"):
             ax.plot(v, curves.longitudinal / unit, color="C1", ls=(0, (5, 3)),
-                    label=_shown_label(curves.longitudinal, f"longitudinal, b = {_fmt(curves.ballistic_ratio)}"))
+                    label=_shown_label(curves.longitudinal, f"longitudinal, b = {_short(curves.ballistic_ratio)}"))
         if overlay_analytic:
             ax.axhline(curves.asymptote / unit, color="0.35", ls=(0, (4, 3)), lw=1.0,
                        label=f"asymptote (M+m)/$K_L$ = {curves.asymptote / unit:,.0f} {length_unit}")
@@ -776,7 +777,7 @@ def critical_length_speed_plot(curves: SpeedCurves, *, label: str = "vehicle", s
         handles, _ = ax.get_legend_handles_labels()
         handles += _critical_marks({"zero": any(np.any(c == 0) for _, c, _, _ in points)})
         ax.legend(handles=handles, loc="upper right", frameon=False)
-        fig.suptitle(title or f"Critical length vs airspeed, {label}, b = {_fmt(curves.ballistic_ratio)}", wrap=True)
+        fig.suptitle(title or f"Critical length vs airspeed, {label}, b = {_short(curves.ballistic_ratio)}", wrap=True)
     return fig
 
 
@@ -818,10 +819,10 @@ def stability_region_speed_plot(grid, *, fine=None, label: str = "vehicle", subs
         ref = grid.reference_speed / KNOT
         dw = float(np.interp(grid.reference_speed, grid.speed, grid.drag_weight)) if X.min() <= ref <= X.max() \
             else None
-        where = f"D/W = {_fmt(dw)} at {ref:.0f} kt" if dw is not None else \
-            f"D/W = {_fmt(grid.drag_weight[0])} … {_fmt(grid.drag_weight[-1])}"
-        fig.suptitle(title or f"{label}: {subsystem} stability, {SYMBOLS['mass_ratio']} = {_fmt(grid.mass_ratio)}, "
-                              f"b = {_fmt(b)}, {where}", wrap=True)
+        where = f"D/W = {_short(dw)} at {ref:.0f} kt" if dw is not None else \
+            f"D/W = {_short(grid.drag_weight[0])} … {_short(grid.drag_weight[-1])}"
+        fig.suptitle(title or f"{label}: {subsystem} stability, {SYMBOLS['mass_ratio']} = {_short(grid.mass_ratio)}, "
+                              f"b = {_short(b)}, {where}", wrap=True)
     return fig
 
 
@@ -872,7 +873,7 @@ def verdict_map(axes: dict, codes, fixed: dict | None = None, subsystem: str = "
         ax.set_xlabel(LABELS[names[0]])
         ax.legend(handles=[Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
                            for i in sorted(set(np.unique(c).tolist()))], loc="best", fontsize="small")
-        shown = ", ".join(f"{SYMBOLS[p]} = {_fmt(v)}" for p, v in (fixed or {}).items()
+        shown = ", ".join(f"{SYMBOLS[p]} = {_short(v)}" for p, v in (fixed or {}).items()
                           if not (p == "thrust_lag" and v == 0))
         ax.set_title(f"{subsystem.capitalize()} stability" + (f", {shown}" if shown else ""))
     return ax.figure
