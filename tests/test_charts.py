@@ -3,6 +3,7 @@
 Regenerate on purpose with:
     python -m pytest --mpl-generate-path=tests/baseline tests/test_charts.py
 """
+import matplotlib
 import numpy as np
 import pytest
 
@@ -394,6 +395,12 @@ def test_log_axes_below_one_ten_thousandth_and_within_a_decade_are_written_out()
     assert "0.000001" in [text for text, _ in _shown_log_labels(wide_lag.axes[0].xaxis)]
 
 
+#: matplotlib 3.7.0 (the floor) measures a wrapped text as one line, so constrained layout places a wrapped
+#: title as if it were not (matplotlib#25336, fixed upstream by #25346); the pinned matplotlib does not.
+WRAPPED_TEXT_MEASURED = tuple(int(p) for p in matplotlib.__version__.split(".")[:2]) >= (3, 8)
+
+
+@pytest.mark.skipif(not WRAPPED_TEXT_MEASURED, reason="matplotlib < 3.8 measures wrapped text unwrapped (#25336)")
 def test_titles_of_a_journal_column_figure_wrap_inside_it():
     """89 mm at 8 pt (the guide's example): a title longer than the figure is wide wraps onto a second
     line, inside the figure, instead of being cut at both edges; so does a critical-length-lag note."""
