@@ -145,8 +145,9 @@ def _frozen_heap():
             gc.unfreeze()
 
 
-def _start(ctx, fn, n_jobs, todo, procs, conns, busy):
+def _start(ctx, fn, n_jobs, todo, procs, busy):
     """Fork ``n_jobs`` workers serving ``fn``, each sent its first task from ``todo`` (None: nothing left)."""
+    conns = []  # the parent ends so far: each new worker closes them all (see _isolate)
     for _ in range(n_jobs):
         parent, child = ctx.Pipe()
         conns.append(parent)
@@ -196,7 +197,7 @@ def _fork(fn, n_jobs: int, order):
     procs, busy = {}, set()
     try:
         with _frozen_heap():
-            _start(ctx, fn, n_jobs, todo, procs, [], busy)
+            _start(ctx, fn, n_jobs, todo, procs, busy)
     except BaseException:
         _end(procs)
         raise
