@@ -34,11 +34,11 @@ STYLE = Path(__file__).with_name("slingstab.mplstyle")
 #: Axis labels: the paper's symbols in Unicode (m̂, ℓ̂, τ̂, as in the titles and the command line); mathtext
 #: only where Unicode has no form (the subscripts H and L).
 LABELS = {
-    "mass_ratio": "mass ratio m̂ = m/M",
-    "length": "tether length ℓ̂ = ℓg/v²",
-    "drag_weight": "load drag/weight D/W = tan θₑ",
-    "ballistic_ratio": r"ballistic ratio b = $(K_H/M)/(K_L/m)$",
-    "thrust_lag": "thrust lag τ̂ = τg/v",
+    "mass_ratio": f"mass ratio {SYMBOLS['mass_ratio']} = m/M",
+    "length": f"tether length {SYMBOLS['length']} = ℓg/v²",
+    "drag_weight": f"load drag/weight {SYMBOLS['drag_weight']} = tan θₑ",
+    "ballistic_ratio": f"ballistic ratio {SYMBOLS['ballistic_ratio']} = $(K_H/M)/(K_L/m)$",
+    "thrust_lag": f"thrust lag {SYMBOLS['thrust_lag']} = τg/v",
 }
 # region fills: index = verdict code (0 stable, 1 static, 2 dynamic, 3 both, 4 marginal)
 REGION_NAMES = ("stable", "static", "dynamic", "static+dynamic", "marginal")
@@ -656,7 +656,7 @@ def critical_length_lag_plot(curves, *, title: str | None = None) -> Figure:
         ax.set_xlabel(LABELS["thrust_lag"])
         ax.set_ylabel(r"critical length $\hat{\ell}_c = \ell_c g/v^2$ (governing)")
         ax.grid(True, which="both", lw=0.3, color="0.85")
-        ax.text(0.98, 0.04, "τ̂ → ∞: no critical length\n(thrust fixed in inertial axes)",
+        ax.text(0.98, 0.04, f"{SYMBOLS['thrust_lag']} → ∞: no critical length\n(thrust fixed in inertial axes)",
                 transform=ax.transAxes, ha="right", va="bottom", fontsize="small")
         ax.text(0.02, 0.96, "each curve: unstable above, every shorter tether stable below", transform=ax.transAxes,
                 ha="left", va="top", fontsize="small", wrap=True)

@@ -83,7 +83,9 @@ def _lag_limit(chart, x, y):
         return None
     values = [axis_values(getattr(chart.grid, p)) for p in chart.grid.parameters()]
     values[-1] = np.array([np.inf])
-    return "τ̂ = ∞", sweep.sweep_response(*values)
+    from .domain import SYMBOLS
+
+    return f"{SYMBOLS['thrust_lag']} = ∞", sweep.sweep_response(*values)
 
 
 def _scale(spec):
