@@ -335,18 +335,6 @@ def test_layout_sets_size_and_text_size():
     assert ax.get_xticklabels()[0].get_fontsize() == pytest.approx(7 * 8 / 9)
 
 
-def test_separation_mask_is_the_window_where_verdicts_differ():
-    """A line is drawn within ``reach`` cells of a verdict change: scipy.ndimage's max ≠ min over the window."""
-    from scipy.ndimage import maximum_filter, minimum_filter
-
-    rng = np.random.default_rng(7)
-    for shape, reach in (((641, 641), 2), ((9, 1), 1), ((5, 7), 3), ((2, 2), 8)):
-        codes = np.where(rng.random(shape) < 0.97, 0, rng.integers(1, 5, shape)).astype(np.uint8)
-        size = 2 * reach + 1
-        want = maximum_filter(codes, size=size, mode="nearest") != minimum_filter(codes, size=size, mode="nearest")
-        assert np.array_equal(charts._separating(codes, reach), want), (shape, reach)
-
-
 def test_log_axes_of_the_critical_length_charts_are_written_out():
     """Numbers as an engineer writes them on every log axis: 1, 2, 5 of each decade over a few decades,
     the decades over many (never an axis left without labels)."""

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import contextlib
 import contextvars
-import functools
 import io
 import math
 from pathlib import Path
@@ -239,17 +238,11 @@ def _separating(codes, reach: int = 1) -> np.ndarray:
     verdicts, not where it runs through one region (Eq. (16)'s m̂ = 1 across the
     static region, a dynamic boundary inside a region that is unstable anyway).
     """
-    lo = hi = np.pad(np.asarray(codes), reach, mode="edge")  # the grid's edge verdicts continue outwards
-    for axis in (0, 1):  # the square window's extremes, one axis after the other
-        n = lo.shape[axis] - 2 * reach
-        lo = functools.reduce(np.minimum, (_shifted(lo, k, n, axis) for k in range(2 * reach + 1)))
-        hi = functools.reduce(np.maximum, (_shifted(hi, k, n, axis) for k in range(2 * reach + 1)))
-    return hi != lo
+    from scipy.ndimage import maximum_filter, minimum_filter
 
-
-def _shifted(a, k: int, n: int, axis: int):
-    """``n`` rows (axis 0) or columns (axis 1) of 2-D ``a`` from index ``k`` on: a view."""
-    return a[k:k + n] if axis == 0 else a[:, k:k + n]
+    c = np.asarray(codes)
+    size = 2 * reach + 1
+    return maximum_filter(c, size=size, mode="nearest") != minimum_filter(c, size=size, mode="nearest")
 
 
 def _zero_contour(ax, X, Y, Z, color, width: float, dashes=None) -> bool:
