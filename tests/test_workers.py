@@ -68,11 +68,13 @@ def _fail(exc):
 
 
 def test_an_exception_in_a_worker_is_raised_here():
+    # one worker takes the tasks in order, so what comes before the failure is known exactly; with two, a
+    # failing task 2 may overtake a slow task 0 (the exception is raised as soon as it arrives)
     got = []
     with pytest.raises(ZeroDivisionError, match="^planted$"):
-        for i, value in workers.in_order(_fail(ZeroDivisionError("planted")), 5, 2):
+        for i, value in workers.in_order(_fail(ZeroDivisionError("planted")), 5, 1):
             got.append(value)
-    assert got in ([0], [0, 1])  # in order, none after the failure (task 1 may still be on its way)
+    assert got == [0, 1]  # in order, none after the failure
 
 
 def test_an_exception_that_cannot_cross_says_what_it_was():
