@@ -224,9 +224,10 @@ def chart_sets(tmp_path_factory):
 class Watched:
     """A subprocess whose stderr (with -X importtime lines) is read by a thread."""
 
-    def __init__(self, cmd, pre_exec_ignore_hup=False):
+    def __init__(self, cmd, pre_exec_ignore_hup=False, session=False):
         env = {**os.environ, "PYTHONPROFILEIMPORTTIME": "1"}
-        self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
+        self.proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env,
+                                     start_new_session=session)  # session: its workers share its process group
         self.lines, self.seen, self.cond = [], set(), threading.Condition()
         self.thread = threading.Thread(target=self._read, daemon=True)
         self.thread.start()
@@ -740,3 +741,30 @@ def test_a_second_signal_soon_after_the_first_still_ends_in_one_line(tmp_path, m
         if code != 0:
             _check_signal_outcome(code, err, code - 128)
         no_temporaries(out)
+
+
+def _group_is_gone(pgid) -> bool:
+    try:
+        os.killpg(pgid, 0)  # a zombie counts: a worker nobody reaped is still there
+    except ProcessLookupError:
+        return True
+    return False
+
+
+@pytest.mark.parametrize("signals", [(signal.SIGINT,), (signal.SIGINT, signal.SIGTERM)], ids=["INT", "INT-TERM"])
+def test_no_chart_worker_outlives_an_interrupted_run(tmp_path, signals):
+    """Interrupted while workers still draw: when the command has exited, every worker has ended and been reaped."""
+    cfg = tmp_path / "paper.yaml"
+    cfg.write_text(Path(__file__).parents[1].joinpath("configs", "paper.yaml").read_text())
+    out = tmp_path / "out"
+    out.mkdir()
+    w = Watched(argv("chart", cfg, out_dir_option(), out, "--quiet", "--jobs", "2"), session=True)
+    w.wait_for_import("json")
+    w.wait_for_temporary(out)  # the first chart is being written, the other four are still being drawn
+    for s in signals:  # back to back: the second comes while the first unwinds, the workers still drawing
+        w.proc.send_signal(s)
+    code, err = w.finish()
+    assert _group_is_gone(w.proc.pid), "a worker was left behind"
+    if code != 0:
+        _check_signal_outcome(code, err, code - 128)
+    no_temporaries(out)

@@ -1213,6 +1213,9 @@ def main(argv=None):
         code = _exit_code(exc)
     finally:
         errors.running = False
+        # a signal at a file set's very edge (a function's first instruction, before its cleanup's
+        # try) unwinds past it: what is still registered goes now, before the process ends
+        errors.remove_temporaries()
         errors.restore_signal_handlers(previous)  # in-process callers (tests) get their own handlers back
     raise SystemExit(code)
 

@@ -74,6 +74,8 @@ _pending = None  # a signal that arrived inside one
 _caught = None  # the signal already raised as Interrupted (None: none yet)
 #: Temporary files not yet renamed (outputs.FileSet keeps it), removed by :func:`_die`.
 temporaries: set = set()
+#: Process ids of the worker processes running now (slingstab.workers keeps it), killed by :func:`_die`.
+children: set = set()
 
 
 def interrupted_message(signum: int) -> str:
@@ -104,17 +106,39 @@ def block_for_exit() -> None:
         signal.pthread_sigmask(signal.SIG_BLOCK, SIGNALS)
 
 
+def remove_temporaries() -> None:
+    """Remove every temporary file still registered (none is left when each file set has ended)."""
+    import os
+
+    for tmp in list(temporaries):
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        temporaries.discard(tmp)
+
+
+def _kill_children() -> None:
+    """SIGKILL the registered workers and reap them: none writes a byte after the one line."""
+    import os
+
+    for pid in list(children):
+        try:
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+        except OSError:  # already reaped, or not ours
+            pass
+        children.discard(pid)
+
+
 def _die(signum) -> None:
-    """Remove the temporary files, write the one line and end the process now (no unwinding)."""
+    """End the workers, remove the temporary files, write the one line and end the process now (no unwinding)."""
     import os
 
     block_for_exit()  # a further signal must not interrupt this, and so add a second line
     try:
-        for tmp in list(temporaries):
-            try:
-                os.unlink(tmp)
-            except OSError:
-                pass
+        _kill_children()
+        remove_temporaries()
         os.write(2, (interrupted_message(signum) + "\n").encode())
     finally:
         os._exit(128 + signum)
@@ -149,6 +173,14 @@ def register_temporary(path) -> None:
 
 def forget_temporary(path) -> None:
     temporaries.discard(str(path))
+
+
+def register_child(pid: int) -> None:
+    children.add(int(pid))
+
+
+def forget_child(pid: int) -> None:
+    children.discard(int(pid))
 
 
 class _QuietInterrupts:

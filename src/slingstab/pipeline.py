@@ -339,14 +339,15 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
         from .workers import in_order
 
         largest_first = sorted(range(len(config.charts)), key=lambda i: -grid_size(config.charts[i]))
-        drawn = in_order(lambda i: _render(config, raw, i, dpi), len(config.charts), n_jobs,
-                         what="a chart-drawing worker", order=largest_first)
-        for i, contents in drawn:
-            with outputs.FileSet() as fileset:
-                for f, content in zip(all_files[i], contents):
-                    with fileset.writing(f) as tmp, open(tmp, "wb") as fh:
-                        fh.write(content)
-            _done(i, all_files[i], written, progress, log, grid_size(config.charts[i]))
+        # the workers end on leaving, an exception included: before the run reports it
+        with in_order(lambda i: _render(config, raw, i, dpi), len(config.charts), n_jobs,
+                      what="a chart-drawing worker", order=largest_first) as drawn:
+            for i, contents in drawn:
+                with outputs.FileSet() as fileset:
+                    for f, content in zip(all_files[i], contents):
+                        with fileset.writing(f) as tmp, open(tmp, "wb") as fh:
+                            fh.write(content)
+                _done(i, all_files[i], written, progress, log, grid_size(config.charts[i]))
         return written
     from . import charts
 

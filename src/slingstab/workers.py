@@ -23,6 +23,8 @@ import pickle
 import signal
 import sys
 
+from . import errors
+
 #: ``prctl(2)`` option: the signal this process gets when its parent dies (linux/prctl.h).
 PR_SET_PDEATHSIG = 1
 #: Signals held back while a worker is forked, until it has its own handlers (the parent's would
@@ -155,6 +157,7 @@ def _start(ctx, fn, n_jobs, todo, procs, busy):
         held = signal.pthread_sigmask(signal.SIG_BLOCK, HELD)  # until the child has its own handlers
         try:
             proc.start()
+            errors.register_child(proc.pid)  # a second signal's exit kills it first (errors._die)
         finally:
             signal.pthread_sigmask(signal.SIG_SETMASK, held)
         child.close()
@@ -169,12 +172,11 @@ def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker", order=None):
     """Yield ``(i, fn(i))`` for ``i`` in ``range(n_tasks)``, in order, computed by ``n_jobs`` forked workers.
 
     The workers are forked at the call and start on their first tasks at once; the results come as
-    the returned generator is iterated.  ``fn`` runs in the workers (inherited through ``fork``: it
+    the returned iterator is iterated.  ``fn`` runs in the workers (inherited through ``fork``: it
     need not pickle); its results and exceptions cross as pickles.  An exception of ``fn`` is raised
     here; a worker that dies is a :class:`WorkerDied` (naming the signal that killed it), not a hang.
-    Once the generator has ended, or is closed or collected after its first answer was asked for,
-    the workers are ended and reaped (:func:`in_background` ends them even before that); they never
-    outlive this process.
+    Once the iterator has ended or is closed (:class:`Answers`; ``with in_order(...) as answers``),
+    the workers are ended and reaped; they never outlive this process.
 
     Parameters
     ----------
@@ -185,7 +187,35 @@ def in_order(fn, n_tasks: int, n_jobs: int, what: str = "a worker", order=None):
         workers equally busy to the end.  Results are yielded in task order all the same.
     """
     procs, busy, todo = _fork(fn, n_jobs, range(n_tasks) if order is None else order)
-    return _answers(procs, busy, todo, n_tasks, what)
+    return Answers(procs, _answers(procs, busy, todo, n_tasks, what))
+
+
+class Answers:
+    """What :func:`in_order` returns: an iterator of ``(i, fn(i))``, and a context manager.
+
+    :meth:`close` (also on leaving a ``with`` block) ends and reaps the workers whether or not an
+    answer was asked for yet; a bare generator's ``close`` does nothing before its first answer.
+    """
+
+    def __init__(self, procs, answers):
+        self._procs, self._answers = procs, answers
+
+    def __iter__(self):
+        return self
+
+    def __next__(self):
+        return next(self._answers)
+
+    def close(self) -> None:
+        self._answers.close()
+        _end(self._procs)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> bool:
+        self.close()
+        return False
 
 
 def _fork(fn, n_jobs: int, order):
@@ -239,6 +269,8 @@ def _end(procs) -> None:
             proc.terminate()
     for conn, proc in procs.items():
         proc.join()
+        if proc.pid is not None:
+            errors.forget_child(proc.pid)
         conn.close()
 
 
@@ -262,10 +294,5 @@ def in_background(fn, what: str = "a worker"):
     if not fork_is_safe() or usable_cpus() < 2:
         yield fn
         return
-    procs, busy, todo = _fork(lambda _: fn(), 1, [0])
-    answers = _answers(procs, busy, todo, 1, what)
-    try:
+    with in_order(lambda _: fn(), 1, 1, what) as answers:  # ended on leaving, answered or not
         yield lambda: next(answers)[1]
-    finally:
-        answers.close()
-        _end(procs)  # also when the answer was never asked for (the generator never started)
