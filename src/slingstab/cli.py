@@ -997,8 +997,9 @@ def _exit_code(exc: BaseException) -> int:
     """Report ``exc`` in (at most) one line and return the exit code (see :mod:`slingstab.errors`)."""
     from . import errors
     from .errors import Interrupted, OutputError
-    from .workers import WorkerDied
 
+    workers = sys.modules.get(f"{__package__}.workers")  # never imported: no worker can have died
+    WorkerDied = workers.WorkerDied if workers is not None else ()
     names = _names(exc)
     if isinstance(exc, SystemExit):
         return exc.code if isinstance(exc.code, int) else (0 if exc.code is None else 1)
