@@ -111,6 +111,29 @@ def test_swallowed_signal_is_not_lost_and_second_ctrl_c_works(tmp_path):
     assert sorted(p.name for p in tmp_path.iterdir()) == ["a.txt"]  # b.txt's temporary removed
 
 
+LEFT_OPEN = textwrap.dedent(
+    """
+    import sys
+    from pathlib import Path
+    from slingstab import cli, outputs
+    d = Path(sys.argv[1])
+    files = outputs.FileSet()
+    files.write_text(d / "b.txt", "partial")   # a temporary whose set never ends (as when a signal
+    try:                                       # lands on the first instruction of its __exit__)
+        cli.main(["--version"])
+    except SystemExit as exc:
+        print("exit", exc.code)
+    """
+)
+
+
+def test_a_temporary_still_registered_when_the_command_ends_is_removed(tmp_path):
+    r = subprocess.run([sys.executable, "-c", LEFT_OPEN, str(tmp_path)], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.endswith("exit 0\n"), r.stdout
+    assert list(tmp_path.iterdir()) == []
+
+
 # --------------------------------------------------------------------------
 # red-team #2 and #12: sweep never writes over its input, and says plainly what it needs
 # --------------------------------------------------------------------------
