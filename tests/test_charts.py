@@ -383,6 +383,23 @@ def test_log_axes_below_one_ten_thousandth_and_within_a_decade_are_written_out()
     assert "0.000001" in [text for text, _ in _shown_log_labels(wide_lag.axes[0].xaxis)]
 
 
+def test_region_chart_log_axes_are_written_out():
+    """A stability region over log ℓ̂ and log τ̂ (the thrust-lag example's plane) is labelled 1, 10, 1,000
+    and 0.001, not 10⁰ and 10⁻³, like the critical-length charts."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    res = sweep.sweep_response(0.5, np.geomspace(0.3, 3000, 21), 1.0, 1.0, thrust_lag=np.geomspace(1e-3, 1e3, 13),
+                               fields=REGION_FIELDS["longitudinal"])
+    fig = charts.stability_region_plot(res, "length", "thrust_lag", "longitudinal", xscale="log", yscale="log")
+    FigureCanvasAgg(fig).draw()
+    ax = next(a for a in fig.axes if a.get_yscale() == "log" and a.get_xscale() == "log")
+    for axis in (ax.xaxis, ax.yaxis):
+        shown = _shown_log_labels(axis)
+        assert len(shown) >= 3 and all(set(text) <= set("0123456789.,") for text, _ in shown), shown
+        assert all(float(text.replace(",", "")) == pytest.approx(v) for text, v in shown)
+    assert {"1,000", "0.001"} <= {text for text, _ in _shown_log_labels(ax.yaxis)}
+
+
 #: matplotlib 3.7.0 (the floor) measures a wrapped text as one line, so constrained layout places a wrapped
 #: title as if it were not (matplotlib#25336, fixed upstream by #25346); the pinned matplotlib does not.
 WRAPPED_TEXT_MEASURED = tuple(int(p) for p in matplotlib.__version__.split(".")[:2]) >= (3, 8)

@@ -470,6 +470,9 @@ def _finish_panel(ax, result, x, y, xscale, yscale, title):
     _set_scales(ax, xscale, yscale)
     ax.set_xlim(result.axes[x].min(), result.axes[x].max())
     ax.set_ylim(result.axes[y].min(), result.axes[y].max())
+    for axis, scale in ((ax.xaxis, xscale), (ax.yaxis, yscale)):
+        if scale == "log":  # numbers written out, as on the critical-length charts
+            _readable_log_axis(axis)
     if title:
         ax.set_title(title)
 
