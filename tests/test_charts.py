@@ -400,6 +400,24 @@ def test_region_chart_log_axes_are_written_out():
     assert {"1,000", "0.001"} <= {text for text, _ in _shown_log_labels(ax.yaxis)}
 
 
+@pytest.mark.parametrize("width_mm", [89, 120, 183])
+def test_region_legend_fits_across_the_figure(width_mm):
+    """Every verdict and line of Fig. 2a's legend inside a journal-column (89 mm), 120 mm and full-page
+    (183 mm) figure at 8 pt: as many columns as fit, none cut at the figure's edges."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    res = sweep.sweep_response(np.linspace(0.02, 3, 41), np.linspace(1, 800, 41), 0.1, 1.0,
+                               fields=REGION_FIELDS["longitudinal"])
+    with charts.layout(width=width_mm / 25.4, points=8):
+        fig = charts.stability_region_plot(res, "length", "mass_ratio", "longitudinal",
+                                           fine=refine.refine_panels(res, "longitudinal", "length", "mass_ratio"))
+        FigureCanvasAgg(fig).draw()
+    assert {"stable", "static", "dynamic", "static boundary (computed)", "divergence / oscillation divide"} \
+        <= _legend_labels(fig)
+    box, page = fig.legends[0].get_window_extent(), fig.bbox
+    assert page.x0 <= box.x0 and box.x1 <= page.x1 and page.y0 <= box.y0, (box, page)
+
+
 #: matplotlib 3.7.0 (the floor) measures a wrapped text as one line, so constrained layout places a wrapped
 #: title as if it were not (matplotlib#25336, fixed upstream by #25346); the pinned matplotlib does not.
 WRAPPED_TEXT_MEASURED = tuple(int(p) for p in matplotlib.__version__.split(".")[:2]) >= (3, 8)

@@ -377,8 +377,39 @@ def _fill(ax, X, Y, codes, cmap, norm):
     ax.add_image(image)
 
 
-#: Width of a legend column [em of the legend's text]: the longest label and its handle.
-LEGEND_COLUMN_EM = 17
+def _legend_width(columns, font) -> float:
+    """Width [pt] of a frameless legend whose columns hold these labels (matplotlib's own text metrics)."""
+    from matplotlib.textpath import TextPath
+
+    rc, em = matplotlib.rcParams, font.get_size_in_points()
+    def width(text):  # a blank pad has no glyphs (and TextPath fails on one)
+        return TextPath((0, 0), text, prop=font).get_extents().width if text.strip() else 0.0
+
+    widest = [max(width(text) for text in column) for column in columns]
+    handle = (rc["legend.handlelength"] + rc["legend.handletextpad"]) * em
+    return sum(widest) + len(widest) * handle + (len(widest) - 1) * rc["legend.columnspacing"] * em
+
+
+def _legend_layout(fig, patches, lines):
+    """(handles, ncol) of the widest legend layout that fits across ``fig``: three columns, else the
+    verdicts in one column and the lines in another, else one column.
+
+    matplotlib fills the columns one after the other, the first ones longer by one where the
+    handles do not divide evenly (as ``numpy.array_split``).
+    """
+    rc = matplotlib.rcParams
+    font = matplotlib.font_manager.FontProperties(size=rc["legend.fontsize"])
+    margin = rc["legend.borderaxespad"] + rc["legend.borderpad"]  # each side [em]
+    room = fig.get_figwidth() * 72 - 2 * margin * font.get_size_in_points()  # [pt]
+    handles = patches + lines
+    rows = max(len(patches), len(lines))
+    pad = [Line2D([], [], linestyle="none", label=" ") for _ in range(2 * rows - len(handles))]
+    two = patches + pad[:rows - len(patches)] + lines + pad[rows - len(patches):]
+    for layout, ncol in ((handles, min(3, len(handles))), (two, 2)):
+        labels = [h.get_label() for h in layout]
+        if ncol > 1 and _legend_width(np.array_split(np.array(labels, dtype=object), ncol), font) <= room:
+            return layout, ncol
+    return handles, 1
 
 
 def _region_legend(fig, present, lines):
@@ -386,11 +417,9 @@ def _region_legend(fig, present, lines):
 
     As many columns (at most 3) as fit across the figure at the legend's text size.
     """
-    em = matplotlib.font_manager.FontProperties(size=matplotlib.rcParams["legend.fontsize"]).get_size_in_points()
-    ncol = int(max(1, min(3, fig.get_figwidth() * 72 // (LEGEND_COLUMN_EM * em))))
-    handles = [Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
+    patches = [Patch(facecolor=REGION_COLORS[i], edgecolor="0.4", lw=0.5, label=REGION_NAMES[i])
                for i in range(len(REGION_NAMES)) if i in present]
-    handles += [lines[k] for k in LINE_STYLES if k in lines]
+    handles, ncol = _legend_layout(fig, patches, [lines[k] for k in LINE_STYLES if k in lines])
     fig.legend(handles=handles, loc="outside lower center", ncol=ncol, frameon=False)
 
 
