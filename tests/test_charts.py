@@ -418,6 +418,31 @@ def test_region_legend_fits_across_the_figure(width_mm):
     assert page.x0 <= box.x0 and box.x1 <= page.x1 and page.y0 <= box.y0, (box, page)
 
 
+def test_a_row_of_panels_flows_into_rows_in_a_narrow_figure():
+    """Six ballistic ratios at 89 mm and 8 pt: two columns of three rows, each panel still a plot (at least
+    1.2 in wide), every panel inside the figure and one m̂ label beside the rows; at the chart's own width
+    the six stay in one row."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    b = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0]
+    res = sweep.sweep_response(np.linspace(0.05, 3, 9), np.linspace(0.2, 20, 9), 1.0, b,
+                               fields=REGION_FIELDS["longitudinal"])
+    with charts.layout(width=89 / 25.4, points=8):
+        narrow = charts.stability_region_plot(res, "length", "mass_ratio", "longitudinal")
+        FigureCanvasAgg(narrow).draw()
+    wide = charts.stability_region_plot(res, "length", "mass_ratio", "longitudinal")
+    FigureCanvasAgg(wide).draw()
+    for fig, shape in ((narrow, (3, 2)), (wide, (1, 6))):
+        panels = [ax for ax in fig.axes if ax.get_title().startswith("b = ")]
+        assert [ax.get_title() for ax in panels] == [f"b = {v:g}" for v in b]
+        boxes = [ax.get_position() for ax in panels]
+        assert (len({round(p.y0, 3) for p in boxes}), len({round(p.x0, 3) for p in boxes})) == shape
+        assert all(0 <= p.x0 and p.x1 <= 1 and 0 <= p.y0 and p.y1 <= 1 for p in boxes)
+    assert min(p.width for p in (ax.get_position() for ax in narrow.axes)) * narrow.get_figwidth() >= 1.2
+    assert [ax.get_ylabel() for ax in narrow.axes if ax.get_ylabel()] == []
+    assert charts.LABELS["mass_ratio"] in [t.get_text() for t in narrow.texts]
+
+
 #: matplotlib 3.7.0 (the floor) measures a wrapped text as one line, so constrained layout places a wrapped
 #: title as if it were not (matplotlib#25336, fixed upstream by #25346); the pinned matplotlib does not.
 WRAPPED_TEXT_MEASURED = tuple(int(p) for p in matplotlib.__version__.split(".")[:2]) >= (3, 8)

@@ -224,11 +224,34 @@ def _grid2d(arr, idx, x, y):
     return a if PARAMETERS.index(y) < PARAMETERS.index(x) else a.T
 
 
+#: The narrowest panel [em of the base text]: both axes' tick labels and a plot between them.
+MIN_PANEL_EM = 14
+
+
+def _flow(rows: int, cols: int) -> tuple[int, int]:
+    """One row of panels re-flowed into several where the width :func:`layout` asks for leaves each too narrow."""
+    width, _, points = _LAYOUT.get()
+    if rows != 1 or cols < 2 or width is None:
+        return rows, cols
+    fit = max(1, int(width * 72 // (MIN_PANEL_EM * (points or matplotlib.rcParams["font.size"]))))
+    return (rows, cols) if fit >= cols else (-(-cols // fit), fit)
+
+
 def _new_figure(rows, cols, kind):
-    """A figure of ``rows`` x ``cols`` panels of chart ``kind``'s panel size (:mod:`slingstab.raster`)."""
+    """A figure of ``rows`` x ``cols`` panels of chart ``kind``'s panel size (:mod:`slingstab.raster`).
+
+    A single row is re-flowed (:func:`_flow`) into a narrow width; returns the figure, the
+    ``rows * cols`` panels' axes in order (row by row) and the number of columns drawn.
+    """
+    n = rows * cols
+    rows, cols = _flow(rows, cols)
     fig = _make_figure(raster.grid_inches(rows, cols, raster.PANEL_INCHES[kind]))
-    axes = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True)
-    return fig, axes.ravel()
+    grid = fig.subplots(rows, cols, squeeze=False, sharex=True, sharey=True).ravel()
+    for ax in grid[n:]:  # the last row's empty places
+        ax.remove()
+    for ax in grid[max(n - cols, 0):n]:  # each column's lowest panel shows its x tick labels
+        ax.xaxis.set_tick_params(labelbottom=True)
+    return fig, grid[:n], cols
 
 
 def _separating(codes, reach: int = 1) -> np.ndarray:
@@ -453,7 +476,7 @@ def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = 
     """
     with style():
         panels, rows, cols, fixed = _panels(result, x, y)
-        fig, axes = _new_figure(rows, cols, "stability-region")
+        fig, axes, cols = _new_figure(rows, cols, "stability-region")
         X, Y = np.meshgrid(result.axes[x], result.axes[y])
         fine_mesh = None if fine is None else np.meshgrid(fine.axes[x], fine.axes[y])
         present, lines = set(), {}
@@ -473,7 +496,7 @@ def stability_region_plot(result: SweepResult, x: str, y: str, subsystem: str = 
             _draw_boundaries(ax, grids, fields, names, lines)
             if limit is not None:
                 _limit_strip(ax, limit, subsystem, idx, x, y, REGION_CMAP, REGION_NORM, present)
-        _label_edges(axes, rows, cols, x, y)
+        _label_edges(axes, cols, x, y)
         _region_legend(fig, present, lines)
         fig.suptitle(title or f"{subsystem.capitalize()} stability" + (f", {fixed}" if fixed else ""), wrap=True)
     return fig
@@ -506,12 +529,17 @@ def _finish_panel(ax, result, x, y, xscale, yscale, title):
         ax.set_title(title)
 
 
-def _label_edges(axes, rows, cols, x, y):
-    """Axis labels on the bottom row and the left column of a panel grid only."""
-    for ax in axes.reshape(rows, cols)[-1]:
+def _label_edges(axes, cols, x, y):
+    """Axis labels on each column's lowest panel, and on the left column: one beside all its rows.
+
+    A label per row would be longer than a panel is high, and run into the next.
+    """
+    for ax in axes[-cols:]:
         ax.set_xlabel(LABELS[x])
-    for ax in axes.reshape(rows, cols)[:, 0]:
-        ax.set_ylabel(LABELS[y])
+    if len(axes) > cols:
+        axes[0].get_figure().supylabel(LABELS[y], fontsize=matplotlib.rcParams["axes.labelsize"])
+    else:
+        axes[0].set_ylabel(LABELS[y])
 
 
 def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "combined", *,
@@ -522,7 +550,7 @@ def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "comb
     field = result.fields[name]
     with style():
         panels, rows, cols, fixed = _panels(result, x, y)
-        fig, axes = _new_figure(rows, cols, "growth-rate")
+        fig, axes, cols = _new_figure(rows, cols, "growth-rate")
         X, Y = np.meshgrid(result.axes[x], result.axes[y])
         finite = np.abs(field[np.isfinite(field)])
         vmax = float(np.percentile(finite, 99)) if finite.size else 1.0
@@ -533,7 +561,7 @@ def growth_rate_plot(result: SweepResult, x: str, y: str, subsystem: str = "comb
             mesh = ax.pcolormesh(X, Y, Z, cmap="RdBu_r", norm=norm, shading="nearest", rasterized=True)
             _zero_contour(ax, X, Y, Z, "k", 1.2)
             _finish_panel(ax, result, x, y, xscale, yscale, ptitle)
-        _label_edges(axes, rows, cols, x, y)
+        _label_edges(axes, cols, x, y)
         cb = fig.colorbar(mesh, ax=list(axes), extend="both", shrink=0.9)
         cb.set_label(r"largest Re $\lambda$ [g/v]  (black: 0)")
         fig.suptitle(title or f"{subsystem.capitalize()} growth rate" + (f", {fixed}" if fixed else ""), wrap=True)
@@ -818,7 +846,7 @@ def stability_region_speed_plot(grid, *, fine=None, label: str = "vehicle", subs
     """
     unit = LENGTH_UNITS[length_unit]
     with style():
-        fig, axes = _new_figure(1, 1, "stability-region-speed")
+        fig, axes, _ = _new_figure(1, 1, "stability-region-speed")
         ax = axes[0]
         X, Y = np.meshgrid(grid.speed / KNOT, grid.tether / unit)
         grids = [(X, Y, region_codes(grid.verdict(subsystem)).T)]
