@@ -341,12 +341,14 @@ class FigureSpec(Strict):
     """A chart's printed size and text size, e.g. a journal column: ``{width: 89mm, font_size: 8}``.
 
     ``width``, ``height``: lengths with their unit (``3.5in``, ``89mm``, ``8.9cm``); a missing height
-    keeps the chart's own aspect ratio.  ``font_size``: the base text size [pt]; titles, labels,
+    keeps the chart's own aspect ratio; a row of panels that would each be narrower than 14 em of
+    the base text flows into rows first.  ``font_size``: the base text size [pt]; titles, labels,
     legends and ticks keep their proportions to it.  The pixel size of a PNG is the size times the dpi.
     """
 
     width: Optional[str] = Field(None, description="Figure width, a length with its unit (3.5in, 89mm, 8.9cm); "
-                                                   "default: the chart's own (6 to 6.4 in, wider with panels).")
+                                                   "default: the chart's own (6 to 6.4 in, wider with panels); a row of panels too narrow "
+                                                   "at this width flows into rows.")
     height: Optional[str] = Field(None, description="Figure height, a length with its unit; default: the chart's "
                                                     "own aspect ratio at the given width.")
     font_size: Optional[float] = Field(None, description="Base text size [pt], 4 to 36 (default 9); titles, "
