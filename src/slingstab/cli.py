@@ -1209,6 +1209,7 @@ def main(argv=None):
         errors.finishing = True
     except BaseException as exc:  # noqa: B036 -- everything becomes one line and a code
         errors.finishing = True  # from here a second signal would only contradict the first's line
+        errors.kill_children()  # a worker whose set never ended must not write after the line
         if errors._caught is not None and not isinstance(exc, errors.Interrupted):
             exc = errors.Interrupted(errors._caught)  # whatever followed a swallowed signal is its echo
         code = _exit_code(exc)

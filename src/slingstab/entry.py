@@ -3,8 +3,9 @@
 :func:`main` installs the SIGINT/SIGTERM/SIGHUP handlers (:mod:`slingstab.errors`
 imports only :mod:`signal`) before typer, numpy or matplotlib load, so that a
 signal from then on is one line and exit 128+n.  Importing this module changes
-nothing; what happens before ``main`` runs (interpreter start-up, ``site``) is
-outside slingstab.
+nothing; what happens before ``main`` runs (interpreter start-up, ``site``, and
+importing this package, this module and :mod:`signal`, which the handlers need)
+gets Python's default handling.
 """
 from .errors import install_signal_handlers
 

@@ -118,8 +118,12 @@ def remove_temporaries() -> None:
         temporaries.discard(tmp)
 
 
-def _kill_children() -> None:
-    """SIGKILL the registered workers and reap them: none writes a byte after the one line."""
+def kill_children() -> None:
+    """SIGKILL the registered workers and reap them: none writes a byte after the one line.
+
+    None is registered once each worker set has ended; what is left (a signal between forking and
+    the block that ends them) goes here, before the line is written.
+    """
     import os
 
     for pid in list(children):
@@ -137,7 +141,7 @@ def _die(signum) -> None:
 
     block_for_exit()  # a further signal must not interrupt this, and so add a second line
     try:
-        _kill_children()
+        kill_children()
         remove_temporaries()
         os.write(2, (interrupted_message(signum) + "\n").encode())
     finally:
