@@ -402,13 +402,11 @@ def _fill(ax, X, Y, codes, cmap, norm):
 
 def _legend_width(columns, font) -> float:
     """Width [pt] of a frameless legend whose columns hold these labels (matplotlib's own text metrics)."""
-    from matplotlib.textpath import TextPath
+    from matplotlib.textpath import text_to_path
 
     rc, em = matplotlib.rcParams, font.get_size_in_points()
-    def width(text):  # a blank pad has no glyphs (and TextPath fails on one)
-        return TextPath((0, 0), text, prop=font).get_extents().width if text.strip() else 0.0
-
-    widest = [max(width(text) for text in column) for column in columns]
+    widest = [max(text_to_path.get_text_width_height_descent(text, font, ismath=False)[0] for text in column)
+              for column in columns]
     handle = (rc["legend.handlelength"] + rc["legend.handletextpad"]) * em
     return sum(widest) + len(widest) * handle + (len(widest) - 1) * rc["legend.columnspacing"] * em
 
