@@ -152,3 +152,39 @@ def test_a_failed_rename_rolls_the_set_back(tmp_path, unflag):
             unflag.append(tmp_path / "a.yaml")
             _chattr("+i", tmp_path / "a.yaml")
     assert _snapshot(tmp_path) == {"a.csv": b"old csv", "a.yaml": b"old yaml"}
+
+
+POLL = """
+import os, sys, time
+path, stop = sys.argv[1], sys.argv[2]
+missing = 0
+while not os.path.exists(stop):
+    try:
+        os.stat(path)
+    except FileNotFoundError:
+        missing += 1
+print(missing)
+"""
+
+
+def test_a_target_never_goes_missing_while_its_set_is_committed(tmp_path):
+    """A reader polling an output (a viewer, a make rule) always finds it: old until the rename, then new."""
+    import sys
+    import time
+
+    from slingstab import outputs
+
+    target, stop = tmp_path / "a.csv", tmp_path / "stop"
+    target.write_text("old\n")
+    poller = subprocess.Popen([sys.executable, "-c", POLL, str(target), str(stop)], stdout=subprocess.PIPE, text=True)
+    try:
+        time.sleep(0.2)  # the poller is running
+        for k in range(400):
+            with outputs.FileSet() as files:
+                files.write_text(target, f"{k}\n")
+                files.write_text(tmp_path / "b.csv", f"{k}\n")
+    finally:
+        stop.touch()
+        out, _ = poller.communicate(timeout=60)
+    assert target.read_text() == "399\n"
+    assert int(out) == 0, f"{out.strip()} polls found no file"

@@ -219,6 +219,7 @@ def test_failed_chart_run_keeps_previous_outputs(tmp_path):
         _, err = proc.communicate(timeout=60)
     finally:
         proc.kill()
+        proc.wait()  # reaped: no zombie for a later test to count among its children
     assert proc.returncode == 130 and err == "slingstab: interrupted\n", err
     after = {p.name: p.read_bytes() for p in out.iterdir()}
     assert set(after) == set(before)  # no temporary or truncated files

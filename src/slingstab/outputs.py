@@ -258,18 +258,17 @@ class FileSet:
     def commit(self) -> None:
         """Rename every temporary over its target, all or none, with the interrupting signals deferred.
 
-        Each old target is first renamed aside; if any rename fails, the new files already in
-        place are removed and the old ones renamed back, so the set stays the complete old one.
+        Each old target first gets a second name aside (:func:`_keep_aside`; the target itself stays
+        in place until its rename); if any rename fails, the new files already in place are removed
+        and the old ones renamed back, so the set stays the complete old one.
         """
         errors.raise_if_interrupted()  # a signal whose exception was swallowed must not end in a commit
         with blocked_signals():
-            done: list[tuple[Path, Path | None]] = []  # (real target, its old file renamed aside or None)
+            done: list[tuple[Path, Path | None]] = []  # (real target, its old file's name aside or None)
             try:
                 for tmp, real, target in self._pending:
                     try:
-                        aside = _aside(real) if os.path.lexists(real) else None
-                        if aside is not None:
-                            os.replace(real, aside)
+                        aside = _keep_aside(real) if os.path.lexists(real) else None
                         done.append((real, aside))
                         os.replace(tmp, real)
                     except OSError as exc:
@@ -306,6 +305,21 @@ class FileSet:
         else:
             self.discard()
         return False
+
+
+def _keep_aside(real: Path) -> Path:
+    """Give ``real``'s old file a second name beside it (for a roll-back) and return that name.
+
+    A hard link, so that ``real`` itself never goes missing: a reader polling it sees the old
+    file until the rename puts the new one in its place.  Where the file system has no hard
+    links, the old file is renamed aside instead (then ``real`` is absent for that moment).
+    """
+    aside = _aside(real)
+    try:
+        os.link(real, aside, follow_symlinks=False)
+    except OSError:
+        os.replace(real, aside)
+    return aside
 
 
 def _aside(real: Path) -> Path:
