@@ -347,8 +347,8 @@ class FigureSpec(Strict):
     """
 
     width: Optional[str] = Field(None, description="Figure width, a length with its unit (3.5in, 89mm, 8.9cm); "
-                                                   "default: the chart's own (6 to 6.4 in, wider with panels); a row of panels too narrow "
-                                                   "at this width flows into rows.")
+                                                   "default: the chart's own (6 to 6.4 in, wider with panels); "
+                                                   "a row of panels too narrow at this width flows into rows.")
     height: Optional[str] = Field(None, description="Figure height, a length with its unit; default: the chart's "
                                                     "own aspect ratio at the given width.")
     font_size: Optional[float] = Field(None, description="Base text size [pt], 4 to 36 (default 9); titles, "
