@@ -12,7 +12,11 @@ scipy.linalg, scipy.integrate, matplotlib with Agg and pyplot), the reference
 of ``chart`` and ``simulate``; and ``typer_app_seconds``, a typer app with one
 float option, the command-line framework's own cost that every slingstab
 command pays, the reference of the point commands and ``--help``.
-Ratios measured in one run are the claim; absolute times move with the
+slingstab's own modules are byte-compiled first, as ``pip install`` does
+(``--as-is`` skips it): an editable install run with PYTHONDONTWRITEBYTECODE
+set, as on this project's machines, would otherwise compile some 10 000
+lines of source on every run while the libraries of the floor load their
+bytecode.  Ratios measured in one run are the claim; absolute times move with the
 machine and its load.  CPU seconds (the process and its children) are
 reported beside the wall-clock times: on a busy machine they are the steadier
 figure.
@@ -90,12 +94,25 @@ def commands(exe, tmp):
     }
 
 
-def measure(n: int, only=None) -> dict:
+def compile_package() -> str:
+    """Byte-compile the installed slingstab's modules (what ``pip install`` does); returns its directory."""
+    import compileall
+    import importlib.util
+
+    where = Path(importlib.util.find_spec("slingstab").origin).parent
+    if not compileall.compile_dir(str(where), quiet=1):
+        raise SystemExit(f"could not byte-compile {where}")
+    return str(where)
+
+
+def measure(n: int, only=None, as_is: bool = False) -> dict:
     """Best of ``n`` of every command (or of the references and ``only``), interleaved.
 
     The rounds are interleaved (every command once, then again) so that a
     change of the machine's load during the run hits all entries alike.
+    Unless ``as_is``, slingstab is byte-compiled first (:func:`compile_package`).
     """
+    bytecode = "as installed" if as_is else f"compiled before timing: {compile_package()}"
     with tempfile.TemporaryDirectory() as tmp:
         argvs = commands(slingstab_exe(), tmp)
         if only:
@@ -125,6 +142,7 @@ def measure(n: int, only=None) -> dict:
     res["cpu_over_reference_seconds"] = {key.replace("_seconds", ""): cpu[key] - cpu[f"{ref}_seconds"]
                                          for key, (ref, factor, _) in TARGETS.items() if key in cpu and factor == 1}
     res["repeat"] = n
+    res["slingstab_bytecode"] = bytecode
     try:
         load = os.getloadavg()
     except OSError:  # pragma: no cover
@@ -139,8 +157,10 @@ def main(argv=None):
     ap.add_argument("--json", action="store_true", help="print one JSON object")
     ap.add_argument("-n", "--repeat", type=int, default=5, help="best of N runs (default 5)")
     ap.add_argument("--only", default="", help="comma-separated entries (e.g. simulate_example), with the references")
+    ap.add_argument("--as-is", action="store_true",
+                    help="do not byte-compile slingstab first (time the install as it is)")
     args = ap.parse_args(argv)
-    res = measure(args.repeat, [x for x in args.only.split(",") if x])
+    res = measure(args.repeat, [x for x in args.only.split(",") if x], as_is=args.as_is)
     if args.json:
         print(json.dumps(res, indent=2))
         return
