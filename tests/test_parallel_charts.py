@@ -110,6 +110,19 @@ def test_parallel_only_for_several_small_charts(config_file, tmp_path):
     assert pipeline.parallel_jobs(cfg.load(big)[0], 2) == 1
 
 
+def test_charts_without_a_grid_are_handed_out_first_then_the_largest_grids(tmp_path):
+    conf, _ = cfg.load(_config(tmp_path / "mixed.yaml", [
+        {"name": name, "kind": "stability-region", "subsystem": "lateral",
+         "grid": {"mass_ratio": {"start": 0.1, "stop": 3, "num": n}, "length": {"start": 0.5, "stop": 20, "num": 21},
+                  "drag_weight": 1.0}} for name, n in (("small", 5), ("large", 40), ("middle", 21))] + [
+        {"name": "crit", "kind": "critical-length", "grid": {"mass_ratio": 0.5, "drag_weight": {"start": 0.1, "stop": 10, "num": 5}}}]))
+    assert [conf.charts[i].name for i in pipeline.drawing_order(conf)] == ["crit", "large", "middle", "small"]
+    paper, _ = cfg.load(Path(__file__).resolve().parents[1] / "configs" / "paper.yaml")
+    # Fig. 3 (log-log, the slowest to draw) first; the four 161 x 161 regions in the config's order
+    assert [paper.charts[i].name for i in pipeline.drawing_order(paper)] == ["fig3", "fig2a", "fig2b", "fig5a",
+                                                                             "fig5b"]
+
+
 @pytest.mark.parametrize("cpus", [1, 2])
 def test_default_jobs_are_the_cpus_this_process_may_use(config_file, cpus):
     allowed = sorted(os.sched_getaffinity(0))

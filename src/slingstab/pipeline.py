@@ -338,10 +338,9 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
         from . import charts  # noqa: F401  (imported once here, inherited by the workers)
         from .workers import in_order
 
-        largest_first = sorted(range(len(config.charts)), key=lambda i: -grid_size(config.charts[i]))
         # the workers end on leaving, an exception included: before the run reports it
         with in_order(lambda i: _render(config, raw, i, dpi), len(config.charts), n_jobs,
-                      what="a chart-drawing worker", order=largest_first) as drawn:
+                      what="a chart-drawing worker", order=drawing_order(config)) as drawn:
             for i, contents in drawn:
                 with outputs.FileSet() as fileset:
                     for f, content in zip(all_files[i], contents):
@@ -362,6 +361,18 @@ def run(config: cfg.Config, raw, out_dir, progress=None, log=None, protected=(),
             fileset.write_text(files[-1], cfg.chart_yaml(raw, i, chart.formats))
         _done(i, files, written, None, log, 0)
     return written
+
+
+def drawing_order(config: cfg.Config) -> list[int]:
+    """The order :func:`run`'s workers are handed the charts: the costliest first, so none is left to the end.
+
+    A chart's grid points measure the cost of a grid chart; charts without a grid (the
+    critical-length kinds: a root search per curve point, drawn on log axes with their minor
+    ticks) have no such measure and go first, since one long task handed out last keeps
+    one worker busy while the others wait.  Ties keep the config's order.
+    """
+    sizes = [grid_size(c) for c in config.charts]
+    return sorted(range(len(sizes)), key=lambda i: (sizes[i] > 0, -sizes[i]))
 
 
 def _done(i, files, written, progress, log, size):
