@@ -301,7 +301,7 @@ print(json.dumps({k: [before[k], after[k]] for k in before if before[k] != after
 
 
 def test_importing_any_module_changes_no_global_state():
-    names = ["slingstab." + m.name for m in pkgutil.iter_modules(slingstab.__path__) if m.name != "__main__"]
+    names = ["slingstab." + m.name for m in pkgutil.iter_modules(slingstab.__path__)]  # __main__ included
     if importlib.util.find_spec("bokeh") is None:  # the explore extra is optional: its page needs Bokeh
         names.remove("slingstab.explore_app")
     assert "slingstab.charts" in names and "slingstab.cli" in names

@@ -1,9 +1,12 @@
-"""``python -m slingstab``: the command line (signal handlers before any heavy import)."""
-from .errors import install_signal_handlers
+"""``python -m slingstab``: the command line (signal handlers before any heavy import).
 
-install_signal_handlers()
-
-from .entry import main  # noqa: E402  (the console script's, signals held at the end)
-
+Importing this module otherwise changes nothing: the handlers are installed only when it runs
+as the program.
+"""
 if __name__ == "__main__":
+    from .errors import install_signal_handlers
+
+    install_signal_handlers()
+    from .entry import main
+
     main()
