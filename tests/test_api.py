@@ -181,6 +181,23 @@ def test_sweep_response_shape_is_the_array_arguments_lengths():
     np.testing.assert_array_equal(res.lateral == stability.STABLE, L < lc)
 
 
+def test_every_export_resolves_and_the_figures_draw_the_results():
+    assert all(getattr(slingstab, name) is not None for name in slingstab.__all__)
+    from matplotlib.figure import Figure
+
+    curves = slingstab.critical_length_vs_drag([0.1, 1.0, 10.0], mass_ratio=0.5)
+    # each point of the curve is the point answer (Eq. (13) here)
+    assert curves.critical_length[0, 1] == pytest.approx(slingstab.critical_length(0.5, 1.0).critical_length,
+                                                         rel=1e-12)
+    assert isinstance(slingstab.critical_length_plot(curves), Figure)
+    lag = slingstab.critical_length_vs_lag([0.5], 1.0, 1.0, [0.01, 0.3])
+    assert isinstance(slingstab.critical_length_lag_plot(lag), Figure)
+    assert isinstance(slingstab.critical_length(0.5, 1.0), slingstab.CriticalLength)
+    sim = slingstab.simulate_response(0.5, 2.0, 1.0, perturb={"delta": 0.01})
+    assert isinstance(sim, slingstab.SimulationResult)
+    assert isinstance(slingstab.response_figure(sim), Figure)
+
+
 def test_sweep_response_with_a_thrust_lag_axis_and_scalars():
     res = slingstab.sweep_response(0.5, 5.0, 1.0, thrust_lag=[0.0, 1.0, math.inf])
     assert res.shape == (3,) and list(res.axes) == ["thrust_lag"]
