@@ -79,6 +79,20 @@ def test_modes_is_what_the_command_line_prints(args, kwargs, cli_args):
     assert res.to_text(matrices=True) + "\n" == cli("modes", *cli_args, "--matrices")
 
 
+@pytest.mark.parametrize("kwargs,cli_args", [
+    ({}, []),  # b not given: assumed 1, as the command line says without -b
+    ({"ballistic_ratio": 1.0}, ["-b", 1]),
+    ({"thrust_lag": math.inf}, ["--thrust-lag", "inf"]),
+    ({"ballistic_ratio": 2.0, "thrust_lag": 0.5}, ["-b", 2, "--thrust-lag", 0.5]),
+])
+def test_critical_length_is_what_the_command_line_prints(kwargs, cli_args):
+    res = slingstab.critical_length(0.5, 1.0, **kwargs)
+    args = ["critical-length", "--mass-ratio", 0.5, "--drag-weight", 1, *cli_args]
+    assert res.to_dict() == json.loads(cli(*args, "--json"))
+    assert str(res) + "\n" == cli(*args)
+    assert res.ballistic_source == ("given" if "ballistic_ratio" in kwargs else "assumed b = 1")
+
+
 def test_dimensional_modes_are_in_seconds():
     veh = slingstab.Vehicle.ch54()
     res = slingstab.modes(vehicle=veh, tether="200 ft")

@@ -42,6 +42,23 @@ B_SOURCES = {
 }
 
 
+def ballistic_source(ballistic_ratio=None, vehicle=None) -> str:
+    """Where b comes from, a key of :data:`B_SOURCES`: given, a vehicle's helicopter drag area, else assumed 1.
+
+    Parameters
+    ----------
+    ballistic_ratio : float, optional
+        b [-] as the user gave it (None: not given).
+    vehicle : slingstab.vehicle.Vehicle, optional
+        The dimensional inputs, whose helicopter drag area (if any) sets b.
+    """
+    if ballistic_ratio is not None:
+        return "given"
+    if vehicle is not None and vehicle.helicopter_drag_constant is not None:
+        return "helicopter drag area"
+    return "assumed b = 1"
+
+
 def thrust_law(thrust_lag: float) -> str:
     """The thrust law for τ̂ = ``thrust_lag`` [-] (0: the paper's; inf: inertial axes)."""
     if thrust_lag == 0:

@@ -422,6 +422,7 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
     """
     p, veh = resolve_point(**point, need_length=False)
     from . import critical, report
+    from .assumptions import ballistic_source
 
     if fail_if_unstable and math.isnan(p.length):
         raise InputError("--fail-if-unstable needs a tether length (--tether or --length) to judge")
@@ -430,7 +431,7 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
         _number_in("length-limit", length_limit, critical.LENGTH_MIN, 1e6)
     res = critical.critical_length(p.mass_ratio, p.drag_weight, p.ballistic_ratio, tau, length_limit=length_limit)
     doc = report.critical_length_document(res, veh=veh, p=p, length=p.length,
-                                          ballistic_source=_ballistic_source(point, veh))
+                                          ballistic_source=ballistic_source(point["ballistic_ratio"], veh))
     print(doc.dump() if as_json else report.critical_length_text(doc))
     if fail_if_unstable and doc.instability:
         raise typer.Exit(EXIT_UNSTABLE)
@@ -441,15 +442,6 @@ def _number_in(name, value, low, high):
 
     if not (math.isfinite(value) and low < value <= high):
         raise InputError(f"--{name} must be above {low:g} and at most {high:g} (got {units.shown(value)})")
-
-
-def _ballistic_source(point, veh) -> str:
-    """Where b comes from: given, from the helicopter drag area, or assumed 1."""
-    if point["ballistic_ratio"] is not None:
-        return "given"
-    if veh is not None and veh.helicopter_drag_constant is not None:
-        return "helicopter drag area"
-    return "assumed b = 1"
 
 
 # --------------------------------------------------------------------------

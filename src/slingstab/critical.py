@@ -318,6 +318,8 @@ class CriticalLength:
     length_min, length_limit : float
         The ℓ̂ range searched [-] (``length_limit`` inf: exact on (0, ∞), the paper's thrust law).
     longitudinal, lateral : SubsystemCriticalLength
+    ballistic_source : str
+        Where b comes from, a key of :data:`slingstab.assumptions.B_SOURCES` ("given", "assumed b = 1").
     """
 
     mass_ratio: float
@@ -328,6 +330,7 @@ class CriticalLength:
     length_limit: float
     longitudinal: SubsystemCriticalLength
     lateral: SubsystemCriticalLength
+    ballistic_source: str = "given"
 
     @property
     def governing(self) -> SubsystemCriticalLength:
@@ -403,12 +406,13 @@ class CriticalLength:
         return json.loads(report.critical_length_document(self).dump())
 
     def __str__(self) -> str:
+        """``slingstab critical-length``'s text for these nondimensional numbers."""
         from . import report
 
         return report.critical_length_text(report.critical_length_document(self))
 
 
-def critical_length(mass_ratio, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0, *,
+def critical_length(mass_ratio, drag_weight, ballistic_ratio=None, thrust_lag=0.0, *,
                     length_limit=None) -> CriticalLength:
     """The longest tether ℓ̂c such that every shorter one is stable, for any thrust lag.
 
@@ -418,8 +422,9 @@ def critical_length(mass_ratio, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0
         m̂ = m/M [-].
     drag_weight : float
         Load D/W = tan θe > 0 [-].
-    ballistic_ratio : float
-        b = (K_H/M)/(K_L/m) [-].
+    ballistic_ratio : float, optional
+        b = (K_H/M)/(K_L/m) [-]; default 1, the paper's, reported as assumed (as the command line
+        reports it without ``--ballistic-ratio``).
     thrust_lag : float
         τ̂ = τ g/v ≥ 0 [-], inf allowed.  At τ̂ = 0 the static boundaries are
         Eq. (13) (lateral, and longitudinal for b = 1) and the b ≠ 1 boundary.
@@ -443,6 +448,10 @@ def critical_length(mass_ratio, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0
     >>> slingstab.critical_length(2.0, 1.0).words()              # m̂ > 1: Eq. (16) fails at every length
     'no stable tether length: unstable (dynamic) at every length'
     """
+    from .assumptions import ballistic_source
+
+    source = ballistic_source(ballistic_ratio)
+    ballistic_ratio = 1.0 if ballistic_ratio is None else ballistic_ratio
     for name, value in (("mass_ratio", mass_ratio), ("drag_weight", drag_weight),
                         ("ballistic_ratio", ballistic_ratio), ("thrust_lag", thrust_lag)):
         domain.check(name, value, name)
@@ -459,7 +468,7 @@ def critical_length(mass_ratio, drag_weight, ballistic_ratio=1.0, thrust_lag=0.0
     subs = {s: subsystem_critical_length(s, mass_ratio, drag_weight, ballistic_ratio, tau, length_limit=hi)
             for s in SUBSYSTEMS}
     return CriticalLength(float(mass_ratio), float(drag_weight), float(ballistic_ratio), tau, LENGTH_MIN, hi,
-                          subs["longitudinal"], subs["lateral"])
+                          subs["longitudinal"], subs["lateral"], source)
 
 
 @dataclass

@@ -146,13 +146,16 @@ def _ballistic_assumption(res, veh, p, source) -> str:
             f"quotes D/W); from the two drag areas b = {other:.4g}, governing ℓc = {ell:.5g} ft")
 
 
-def critical_length_document(res, *, veh=None, p=None, ballistic_source="given", length=math.nan,
+def critical_length_document(res, *, veh=None, p=None, ballistic_source=None, length=math.nan,
                              ) -> schemas.CriticalLengthDocument:
     """``critical-length --json`` of a :class:`slingstab.critical.CriticalLength`.
 
     ``veh``/``p`` (a :class:`~slingstab.vehicle.Vehicle` and its nondimensional point) add the
-    dimensional inputs and lengths; ``length`` (ℓ̂ [-]) adds the verdict at that tether.
+    dimensional inputs and lengths; ``length`` (ℓ̂ [-]) adds the verdict at that tether;
+    ``ballistic_source`` (default the result's own) says where b comes from
+    (:func:`slingstab.assumptions.ballistic_source`).
     """
+    ballistic_source = ballistic_source or res.ballistic_source
     from . import assumptions
     from .vehicle import FOOT
 
