@@ -214,6 +214,14 @@ class Range(Strict):
         return self
 
     def values(self):
+        """The axis's ``num`` values from ``start`` to ``stop``, both included.
+
+        Returns
+        -------
+        numpy.ndarray
+            Evenly spaced (``linear``) or geometrically spaced (``log``) floats, in the
+            parameter's own units.
+        """
         import numpy as np
 
         if self.spacing == "log":
@@ -299,9 +307,11 @@ class Grid(Strict):
         return list(PARAMETERS) + (["thrust_lag"] if self.thrust_lag is not None else [])
 
     def ranges(self) -> list[str]:
+        """The names of the parameters given as a range (the plot's axes), in :meth:`parameters` order."""
         return [p for p in self.parameters() if isinstance(getattr(self, p), Range)]
 
     def lists(self) -> list[str]:
+        """The names of the parameters given as a list (one panel per value), in :meth:`parameters` order."""
         return [p for p in self.parameters() if isinstance(getattr(self, p), list)]
 
 

@@ -57,10 +57,12 @@ class Interrupted(BaseException):
 
     @property
     def exit_code(self) -> int:
+        """The process's exit code: 128 + the signal number (130 for SIGINT)."""
         return 128 + self.signum
 
     @property
     def name(self) -> str:
+        """The signal's name, e.g. ``"SIGTERM"`` (``"signal N"`` for a number with no name)."""
         try:
             return signal.Signals(self.signum).name
         except ValueError:  # pragma: no cover
@@ -79,6 +81,18 @@ children: set = set()
 
 
 def interrupted_message(signum: int) -> str:
+    """The one line printed on an interrupt by signal ``signum`` (no signal name for SIGINT, Ctrl-C).
+
+    Parameters
+    ----------
+    signum : int
+        The signal number.
+
+    Returns
+    -------
+    str
+        ``"slingstab: interrupted"`` or ``"slingstab: interrupted by SIGTERM"`` (etc.), no newline.
+    """
     name = signal.Signals(signum).name
     return "slingstab: interrupted" if name == "SIGINT" else f"slingstab: interrupted by {name}"
 
@@ -172,18 +186,22 @@ def raise_if_interrupted() -> None:
 
 
 def register_temporary(path) -> None:
+    """Record ``path`` as a temporary file to remove if the run ends by a signal."""
     temporaries.add(str(path))
 
 
 def forget_temporary(path) -> None:
+    """Stop tracking temporary file ``path`` (renamed or removed); no error if it is not tracked."""
     temporaries.discard(str(path))
 
 
 def register_child(pid: int) -> None:
+    """Record worker process ``pid`` to be killed and reaped if the run ends by a signal."""
     children.add(int(pid))
 
 
 def forget_child(pid: int) -> None:
+    """Stop tracking worker process ``pid`` (it has ended); no error if it is not tracked."""
     children.discard(int(pid))
 
 

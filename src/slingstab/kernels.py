@@ -27,6 +27,7 @@ STATIC, DYNAMIC, MARGINAL = 1, 2, 4
 
 
 def available() -> bool:
+    """True if numba could be imported, so the compiled classifier can run (else the sweep uses numpy)."""
     return numba is not None
 
 

@@ -232,11 +232,37 @@ class FileSet:
             raise OutputError(target, exc) from None
 
     def write_text(self, target, text: str) -> Path:
+        """Write ``text`` as UTF-8 (newlines as given) for ``target``, renamed into place at commit.
+
+        Parameters
+        ----------
+        target : str or os.PathLike
+            The output path; a special file (device, FIFO) is written directly.
+        text : str
+            The content.
+
+        Returns
+        -------
+        pathlib.Path
+            ``target``.
+
+        Raises
+        ------
+        OutputError
+            The file could not be written; the message names ``target``.
+        """
         with self.writing(target) as tmp, open(tmp, "w", encoding="utf-8", newline="") as fh:
             fh.write(text)
         return Path(target)
 
     def write_bytes(self, target, content: bytes) -> Path:
+        """Write ``content`` for ``target``, renamed into place at commit (as :meth:`write_text`).
+
+        Returns
+        -------
+        pathlib.Path
+            ``target``.
+        """
         with self.writing(target) as tmp, open(tmp, "wb") as fh:
             fh.write(content)
         return Path(target)

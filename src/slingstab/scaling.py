@@ -39,6 +39,7 @@ class Nondimensional:
 
     @property
     def params(self) -> tuple[float, float, float, float]:
+        """(m̂, ℓ̂, D/W, b) [-], in the order the stability functions take them."""
         return (self.mass_ratio, self.length, self.drag_weight, self.ballistic_ratio)
 
 

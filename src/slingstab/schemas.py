@@ -63,14 +63,17 @@ def described(text: str, default=dataclasses.MISSING):
     return dataclasses.field(default=default, metadata={"description": text})
 
 
-def record(cls):
+def record(cls=None, *, describe: bool = True):
     """Make ``cls`` a keyword-only dataclass with the documents' pydantic configuration.
 
-    The class's own docstring (None if it has none) is kept as ``_schema_description`` for the schema:
-    :mod:`dataclasses` puts a generated signature into an empty ``__doc__``.
+    The class's own docstring (None if it has none) is kept as ``_schema_description``, the only
+    description the schema gives the object (:mod:`dataclasses` puts a generated signature into an
+    empty ``__doc__``).  ``@record(describe=False)`` keeps the docstring out of the schema.
     """
+    if cls is None:
+        return lambda c: record(c, describe=describe)
     cls.__pydantic_config__ = CONFIG
-    cls._schema_description = cls.__doc__
+    cls._schema_description = cls.__doc__ if describe else None
     return dataclasses.dataclass(kw_only=True)(cls)
 
 
@@ -127,6 +130,15 @@ class Complex:
 
     @classmethod
     def of(cls, z, scale: float = 1.0) -> "Complex":
+        """``z / scale`` as a :class:`Complex`.
+
+        Parameters
+        ----------
+        z : complex
+            Any number with ``.real`` and ``.imag`` (a Python or numpy complex, or a float).
+        scale : float
+            Divisor of both parts (e.g. a time scale, to give a rate in another unit of time).
+        """
         return cls(real=float(z.real) / scale, imag=float(z.imag) / scale)
 
 
@@ -176,11 +188,15 @@ class Eigenvalue(Complex):
     shape: dict[str, Complex] = described("eigenvector, largest component 1; q, r per time_unit. " + STATES_HELP)
 
 
-# The JSON form of slingstab.stability.SubsystemModes (built by its to_record); like
-# Eigenvalue (stability.Mode.to_record) it declares what each field means.  No docstring: the
-# published schema gives this object no description.
-@record
+# The published schema gives this object no description: describe=False keeps the docstring out.
+@record(describe=False)
 class SubsystemModes:
+    """The JSON form of one subsystem's modes (:meth:`slingstab.stability.SubsystemModes.to_record`).
+
+    Like :class:`Eigenvalue` (:meth:`slingstab.stability.Mode.to_record`), it declares what each
+    field means; eigenvalues and the matrix are in the document's ``time_unit``.
+    """
+
     states: list[str] = described("the state vector: " + "; ".join(f"{k}: {v}" for k, v in STATE_MEANINGS.items()))
     eigenvalues: list[Eigenvalue]
     stable: bool
@@ -412,7 +428,8 @@ def json_schema(name: str) -> dict:
     """The JSON Schema of ``config`` (input) or of a ``--json`` document (output).
 
     The documents' schemas are pydantic's serialization-mode schemas of the dataclasses
-    (``pydantic.TypeAdapter``); the class docstrings become the objects' descriptions.
+    (``pydantic.TypeAdapter``); the class docstrings become the objects' descriptions
+    (not that of a class made with ``record(describe=False)``).
     """
     if name == "config":
         from .config import Config
@@ -449,6 +466,8 @@ def _generator():
             doc = schema["cls"]._schema_description
             if doc:  # pydantic < 2.7 does not describe stdlib dataclasses; later ones do, the same way
                 out.setdefault("description", inspect.cleandoc(doc))
+            else:  # later ones also read a docstring that record(describe=False) keeps out
+                out.pop("description", None)
             return out
 
     return Generator
