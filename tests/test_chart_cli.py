@@ -226,6 +226,9 @@ def test_vehicle_sweep_in_metric_units_and_its_refusals(tmp_path):
                    "--speed")
     assert_refused(slingstab("sweep", "--ch54", "--speed", "20kt:90kt:1", "--tether", "1ft", "--output", "-"),
                    "NUM must be")
+    for num in ("٣٠", "²", "3.0"):  # digits 0-9 only, as every count of the command line
+        assert_refused(slingstab("sweep", "--ch54", "--speed", f"20kt:90kt:{num}", "--tether", "1ft", "--output", "-"),
+                       f"NUM must be a whole number from 2 to 1,000,000 (got {num!r})")
 
 
 def test_region_speed_chart_writes_its_grid_in_the_users_units(tmp_path):

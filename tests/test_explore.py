@@ -63,6 +63,40 @@ def test_bad_links_are_one_line(text, fragment):
     assert fragment in str(exc.value) and "\n" not in str(exc.value)
 
 
+@pytest.mark.parametrize("text, fragment", [
+    ("drag_weight=1_000", "drag_weight='1_000': not a number (digits 0-9"),
+    ("drag_weight=٣", "drag_weight='٣': not a number (digits 0-9"),
+    ("drag_weight=inf", "drag_weight='inf': not a number"),  # inf is τ̂'s word only, as on the command line
+    ("drag_weight=Infinity", "drag_weight='Infinity': not a number"),
+    ("drag_weight=nan", "drag_weight='nan': not a number"),
+    ("drag_weight=1e999", "too large for a double"),
+    ("thrust_lag=Infinity", "thrust_lag='Infinity': not a number (digits 0-9, e.g. 0.5 or 1e-3, or inf)"),
+    ("thrust_lag=1_0", "thrust_lag='1_0': not a number"),
+    ("thrust_lag=-inf", "thrust_lag='-inf': not a number"),
+    ("length=0.3:1_000", "length='1_000': not a number"),
+    ("length=٣:20", "length='٣': not a number"),
+    ("mass_ratio=0.1:3:٣٠", "NUM must be an integer from 2"),
+    ("mass_ratio=0.1:3:²", "NUM must be an integer from 2"),
+    ("mode=dimensional&speed=50:1_000", "speed='1_000': not a number"),
+])
+def test_numbers_are_the_command_lines_grammar(text, fragment):
+    """One number grammar: what `units.parse_number` (every CLI number option) refuses, a link refuses."""
+    with pytest.raises(InputError) as exc:
+        explore.parse_query(query(text))
+    assert fragment in str(exc.value) and "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize("key, text", [("drag_weight", "0.5"), ("drag_weight", "1e-3"), ("drag_weight", " 2 "),
+                                       ("ballistic_ratio", "+1.5E0"), ("thrust_lag", "0.3"), ("thrust_lag", "inf"),
+                                       ("thrust_lag", "+INF")])
+def test_numbers_the_command_line_reads_are_read_alike(key, text):
+    """A number reads as the CLI reads it: `units.parse_number`, and τ̂ as `--thrust-lag` (inf included)."""
+    from slingstab import cli, units
+
+    cli_value = cli.thrust_lag_value(text, None, None) if key == "thrust_lag" else units.parse_number(text)
+    assert explore.parse_query({key: text}).fixed[key] == cli_value
+
+
 def test_map_is_the_sweep_verdicts():
     """The page's fill is the sweep's verdicts (here against the flat eig engine, another code path)."""
     view = explore.parse_query(query(ISSUE_QUERY.replace("0.3:20", "0.3:20:60").replace("0.05:3", "0.05:3:50")))
@@ -199,7 +233,7 @@ def test_page_switches_axes_scales_and_mode_and_reports_typing_errors():
     p.y_range.value = "0.05:3"
     assert p.message.text == ""
     bad = page({"drag_weight": "abc"})
-    assert bad.message.text == "error in the link: drag_weight='abc': not a number; showing the default view"
+    assert bad.message.text == "error in the link: drag_weight='abc': not a number (digits 0-9, e.g. 0.5 or 1e-3); showing the default view"
     bad.sliders["drag_weight"].value = 0.1  # the user moves on: the message goes
     assert bad.message.text == "" and "drag_weight: 1.2589" in bad.yaml.text
     p.x.value = "drag_weight"  # its default range comes with it, on the slider's log scale

@@ -191,10 +191,11 @@ def thrust_lag_value(text, p, veh) -> float:
     """``--thrust-lag`` as τ̂ [-]: a number or inf, or with dimensional inputs a time with a unit."""
     if text is None:
         return 0.0
-    t = str(text).strip()
-    if t.lower() in ("inf", "+inf"):
-        return math.inf
     from . import units
+
+    t = str(text).strip()
+    if units.is_infinity(t):
+        return math.inf
 
     try:
         value = units.parse_number(t)
@@ -752,9 +753,10 @@ def _lag_axis(text):
     import numpy as np
 
     from . import sweep as sw
+    from . import units
 
     t = str(text).strip()
-    if t.lower() in ("inf", "+inf"):
+    if units.is_infinity(t):
         return np.array([np.inf])
     try:
         values = np.atleast_1d(sw.range_values(sw.parse_range_spec(t, "thrust-lag")))

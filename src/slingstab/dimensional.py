@@ -142,7 +142,11 @@ def quantity_range(text: str, kind: str, option: str) -> np.ndarray:
     else:
         stop = units.parse(parts[1], kind, option)
         spacing = parts[3] if len(parts) == 4 else "linear"
-        if not parts[2].strip().isdigit() or not 2 <= int(parts[2]) <= MAX_AXIS_POINTS:
+        try:
+            num = units.parse_count(parts[2])
+        except ValueError:
+            num = 0
+        if not 2 <= num <= MAX_AXIS_POINTS:
             raise InputError(f"{option}: NUM must be a whole number from 2 to {MAX_AXIS_POINTS:,} (got {parts[2]!r})")
         if spacing not in ("linear", "log"):
             raise InputError(f"{option}: spacing must be 'linear' or 'log' (got {spacing!r})")

@@ -103,13 +103,28 @@ class View:
 
 
 def _number(key: str, text: str) -> float:
+    """A number of the query, by the command line's one grammar (:func:`slingstab.units.parse_number`).
+
+    ``thrust_lag`` also takes the word ``inf``, exactly as ``--thrust-lag`` does
+    (:func:`slingstab.units.is_infinity`).  No ``1_000``, ``٣``, ``nan`` or ``Infinity``.
+
+    Raises
+    ------
+    InputError
+        One line naming the key.
+    """
+    from . import units
+
     try:
-        x = float(text)
+        return units.parse_number(text)
+    except units.OutOfRange as exc:
+        raise InputError(f"{key}={text!r}: {exc}") from None
     except ValueError:
-        raise InputError(f"{key}={text!r}: not a number") from None
-    if math.isnan(x):
-        raise InputError(f"{key}={text!r}: not a number")
-    return x
+        pass
+    if key == "thrust_lag" and units.is_infinity(text):
+        return math.inf
+    raise InputError(f"{key}={text!r}: not a number (digits 0-9, e.g. 0.5 or 1e-3"
+                     f"{', or inf' if key == 'thrust_lag' else ''})") from None
 
 
 def check_value(key: str, x: float) -> float:
@@ -136,9 +151,14 @@ def parse_axis(key: str, text: str) -> Axis:
     start, stop = (check_value(key, _number(key, p)) for p in parts[:2])
     num = DEFAULT_POINTS
     if len(parts) == 3:
-        if not parts[2].isdigit() or not 2 <= int(parts[2]) <= MAX_POINTS:
+        from . import units
+
+        try:
+            num = units.parse_count(parts[2])  # digits 0-9, as the command line's ranges
+        except ValueError:
+            num = 0
+        if not 2 <= num <= MAX_POINTS:
             raise InputError(f"{key}={text!r}: NUM must be an integer from 2 to {MAX_POINTS}")
-        num = int(parts[2])
     if not start < stop < math.inf:
         raise InputError(f"{key}={text!r}: START must be below STOP (both finite)")
     if spacing == "log" and min(start, stop) <= 0:

@@ -20,7 +20,7 @@ import numpy as np
 from . import analytic, model, stability
 from .domain import MAX_AXIS_POINTS, PARAMETERS
 from .errors import InputError
-from .units import OutOfRange, parse_number  # noqa: F401  (the one number grammar)
+from .units import OutOfRange, parse_count, parse_number  # noqa: F401  (the one number grammar)
 
 #: Value of each parameter when a sweep does not give it (τ̂ = 0: the paper's thrust law).
 DEFAULTS = {"ballistic_ratio": 1.0, "thrust_lag": 0.0}
@@ -517,9 +517,6 @@ def write_rows_csv(fh, columns: dict, parameters=("thrust_lag",)) -> int:
     return n
 
 
-_INTEGER = re.compile(r"\s*[0-9]{1,12}\s*\Z")
-
-
 def parse_range_spec(text: str, name: str):
     """``"start:stop:num[:log]"`` or a number → (start, stop, num, spacing), nothing allocated.
 
@@ -536,9 +533,7 @@ def parse_range_spec(text: str, name: str):
         num, spacing = 1, "value"
         if len(parts) > 1:
             stop = parse_number(parts[1])
-            if not _INTEGER.match(parts[2]):
-                raise ValueError
-            num, spacing = int(parts[2]), (parts[3] if len(parts) == 4 else "linear")
+            num, spacing = parse_count(parts[2]), (parts[3] if len(parts) == 4 else "linear")
     except OutOfRange as exc:
         raise ValueError(f"--{name}: {exc}") from None
     except ValueError:

@@ -124,6 +124,30 @@ def parse_number(text: str) -> float:
     return number_value(text)
 
 
+_WHOLE_COUNT = re.compile(r"\s*[0-9]{1,12}\s*\Z")
+
+
+def parse_count(text: str) -> int:
+    """A count, such as a range's number of points: digits 0-9 only (at most 12), spaces around allowed.
+
+    Raises
+    ------
+    ValueError
+        Anything else (``1e3``, ``٣٠``, ``²``, ``-2``).
+    """
+    if not isinstance(text, str) or not _WHOLE_COUNT.match(text):
+        raise ValueError(f"{text!r} is not a whole number (digits 0-9)")
+    return int(text)
+
+
+def is_infinity(text) -> bool:
+    """True for the word that gives a thrust lag τ̂ = ∞ (thrust fixed in inertial axes): ``inf`` or ``+inf``.
+
+    Any case, spaces around allowed; ``Infinity`` and ``-inf`` are not it.
+    """
+    return isinstance(text, str) and text.strip().lower() in ("inf", "+inf")
+
+
 def shown(x: float) -> str:
     """``x`` as its shortest round-trip decimal, so a message prints the number as given (1000001, 1e-07)."""
     text = repr(float(x))
