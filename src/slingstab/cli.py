@@ -70,6 +70,8 @@ def _root(
 # Choices
 # --------------------------------------------------------------------------
 class Engine(str, Enum):
+    """``--engine``: how grid verdicts are computed (:func:`slingstab.stability.verdicts`); all agree."""
+
     auto = "auto"
     compiled = "compiled"
     hurwitz = "hurwitz"
@@ -77,6 +79,8 @@ class Engine(str, Enum):
 
 
 class Method(str, Enum):
+    """``simulate --method``: the :func:`scipy.integrate.solve_ivp` method."""
+
     DOP853 = "DOP853"
     RK45 = "RK45"
     RK23 = "RK23"
@@ -86,6 +90,8 @@ class Method(str, Enum):
 
 
 class SchemaName(str, Enum):
+    """``schema NAME``: the input config or one of the ``--json`` documents."""
+
     config = "config"
     modes = "modes"
     critical_length = "critical-length"
@@ -93,6 +99,8 @@ class SchemaName(str, Enum):
 
 
 class ExampleName(str, Enum):
+    """``example NAME``: the shipped example configs."""
+
     paper = "paper"
     ch54 = "ch54"
     general_b = "general-b"

@@ -86,6 +86,7 @@ def thrust_lag_text(tau: float, unit_time: float | None = None) -> str:
 
 
 def parameters_text(p) -> str:
+    """The nondimensional point ``p`` (:class:`slingstab.scaling.Nondimensional`) on one line, θe in degrees."""
     theta = math.degrees(math.atan(p.drag_weight))
     return (
         f"m̂ = {p.mass_ratio:.6g}   ℓ̂ = {p.length:.6g}   D/W = {p.drag_weight:.6g} (θe = {theta:.2f}°)   "
@@ -94,6 +95,7 @@ def parameters_text(p) -> str:
 
 
 def parameters_dict(p) -> schemas.Parameters:
+    """The nondimensional point ``p`` as the documents' ``parameters`` record (ℓ̂ null when not given)."""
     return schemas.Parameters(
         mass_ratio=p.mass_ratio, length=_num(p.length), drag_weight=p.drag_weight,
         ballistic_ratio=p.ballistic_ratio, theta_e_deg=math.degrees(math.atan(p.drag_weight)),

@@ -207,6 +207,7 @@ class Answers:
         return next(self._answers)
 
     def close(self) -> None:
+        """End and reap the workers, whether or not every answer was taken."""
         self._answers.close()
         _end(self._procs)
 
