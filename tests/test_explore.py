@@ -56,14 +56,7 @@ def test_issue_link_reads_and_writes_back():
     ("drag_wieght=1", "unknown key 'drag_wieght'"),
     ("ballistic_ratio=-1", "ballistic_ratio must be > 0"),
     ("mode=dimensional&helicopter_mass=620slug", "missing"),
-])
-def test_bad_links_are_one_line(text, fragment):
-    with pytest.raises(InputError) as exc:
-        explore.parse_query(query(text))
-    assert fragment in str(exc.value) and "\n" not in str(exc.value)
-
-
-@pytest.mark.parametrize("text, fragment", [
+    # one number grammar: what `units.parse_number` (every CLI number option) refuses, a link refuses
     ("drag_weight=1_000", "drag_weight='1_000': not a number (digits 0-9"),
     ("drag_weight=٣", "drag_weight='٣': not a number (digits 0-9"),
     ("drag_weight=inf", "drag_weight='inf': not a number"),  # inf is τ̂'s word only, as on the command line
@@ -79,8 +72,7 @@ def test_bad_links_are_one_line(text, fragment):
     ("mass_ratio=0.1:3:²", "NUM must be an integer from 2"),
     ("mode=dimensional&speed=50:1_000", "speed='1_000': not a number"),
 ])
-def test_numbers_are_the_command_lines_grammar(text, fragment):
-    """One number grammar: what `units.parse_number` (every CLI number option) refuses, a link refuses."""
+def test_bad_links_are_one_line(text, fragment):
     with pytest.raises(InputError) as exc:
         explore.parse_query(query(text))
     assert fragment in str(exc.value) and "\n" not in str(exc.value)
