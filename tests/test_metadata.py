@@ -6,7 +6,8 @@ from packaging.version import Version  # matplotlib's dependency
 
 from conftest import ROOT
 
-#: The Python versions the floors are tested on (numpy 1.24, scipy 1.10, matplotlib 3.7 have no 3.12 wheels).
+#: The Python versions CI tests (.ci/run: the floors on 3.10, the pinned versions on 3.11; numpy 1.24,
+#: scipy 1.10, matplotlib 3.7 have no 3.12 wheels).
 TESTED_PYTHONS = {"3.10", "3.11"}
 
 

@@ -861,7 +861,10 @@ def _leaves(t) -> list:
 
 
 def _models(t) -> list:
-    return [leaf for leaf in _leaves(t) if isinstance(leaf, type) and issubclass(leaf, BaseModel)]
+    """The pydantic models among the types an annotation may hold (:func:`_leaves`)."""
+    # get_origin first: Python 3.10 counts a generic alias such as list[float] as a type
+    return [leaf for leaf in _leaves(t) if get_origin(leaf) is None and isinstance(leaf, type)
+            and issubclass(leaf, BaseModel)]
 
 
 def valid_keys(loc) -> list[str]:
