@@ -143,16 +143,15 @@ def quantity_range(text: str, kind: str, option: str) -> np.ndarray:
         stop = units.parse(parts[1], kind, option)
         spacing = parts[3] if len(parts) == 4 else "linear"
         try:
-            num = units.parse_count(parts[2])
+            num = units.parse_count(parts[2], 2, MAX_AXIS_POINTS)
         except ValueError:
-            num = 0
-        if not 2 <= num <= MAX_AXIS_POINTS:
-            raise InputError(f"{option}: NUM must be a whole number from 2 to {MAX_AXIS_POINTS:,} (got {parts[2]!r})")
+            raise InputError(f"{option}: NUM must be a whole number from 2 to {MAX_AXIS_POINTS:,} "
+                             f"(got {parts[2]!r})") from None
         if spacing not in ("linear", "log"):
             raise InputError(f"{option}: spacing must be 'linear' or 'log' (got {spacing!r})")
         if start == stop:
             raise InputError(f"{option}: start and stop must differ; for one value give just the quantity")
-        values = (np.geomspace if spacing == "log" else np.linspace)(start, stop, int(parts[2]))
+        values = (np.geomspace if spacing == "log" else np.linspace)(start, stop, num)
     if not (np.all(np.isfinite(values)) and np.all(values > 0)):
         raise InputError(f"{option}: every value must be a finite quantity > 0 (got {text!r})")
     return values

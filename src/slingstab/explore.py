@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import domain
+from . import domain, units
 from .errors import InputError
 from .sweep import PARAMETERS
 
@@ -113,8 +113,6 @@ def _number(key: str, text: str) -> float:
     InputError
         One line naming the key.
     """
-    from . import units
-
     try:
         return units.parse_number(text)
     except units.OutOfRange as exc:
@@ -151,14 +149,10 @@ def parse_axis(key: str, text: str) -> Axis:
     start, stop = (check_value(key, _number(key, p)) for p in parts[:2])
     num = DEFAULT_POINTS
     if len(parts) == 3:
-        from . import units
-
         try:
-            num = units.parse_count(parts[2])  # digits 0-9, as the command line's ranges
+            num = units.parse_count(parts[2], 2, MAX_POINTS)  # digits 0-9, as the command line's ranges
         except ValueError:
-            num = 0
-        if not 2 <= num <= MAX_POINTS:
-            raise InputError(f"{key}={text!r}: NUM must be an integer from 2 to {MAX_POINTS}")
+            raise InputError(f"{key}={text!r}: NUM must be an integer from 2 to {MAX_POINTS}") from None
     if not start < stop < math.inf:
         raise InputError(f"{key}={text!r}: START must be below STOP (both finite)")
     if spacing == "log" and min(start, stop) <= 0:
@@ -375,8 +369,6 @@ def _dimensional_points(view: View):
 
 
 def _length_metre(unit):
-    from . import units
-
     return units.parse(f"1{unit}", "length", "tether_unit")
 
 

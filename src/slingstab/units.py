@@ -127,17 +127,25 @@ def parse_number(text: str) -> float:
 _WHOLE_COUNT = re.compile(r"\s*[0-9]{1,12}\s*\Z")
 
 
-def parse_count(text: str) -> int:
+def parse_count(text: str, lowest: int = 0, highest: int | None = None) -> int:
     """A count, such as a range's number of points: digits 0-9 only (at most 12), spaces around allowed.
+
+    Parameters
+    ----------
+    lowest, highest : int, optional
+        The counts allowed, both included (default: any).
 
     Raises
     ------
     ValueError
-        Anything else (``1e3``, ``٣٠``, ``²``, ``-2``).
+        Anything else (``1e3``, ``٣٠``, ``²``, ``-2``), or a count outside ``lowest`` to ``highest``.
     """
     if not isinstance(text, str) or not _WHOLE_COUNT.match(text):
         raise ValueError(f"{text!r} is not a whole number (digits 0-9)")
-    return int(text)
+    count = int(text)
+    if count < lowest or (highest is not None and count > highest):
+        raise ValueError(f"{count} is not from {lowest} to {highest}")
+    return count
 
 
 def is_infinity(text) -> bool:
