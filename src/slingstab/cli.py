@@ -430,6 +430,8 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
     With --tether or --length, also the verdict at that length.
     """
     p, veh = resolve_point(**point, need_length=False)
+    import dataclasses
+
     from . import critical, report
     from .assumptions import ballistic_source
 
@@ -439,8 +441,8 @@ def critical_length(point, thrust_lag: ThrustLagOpt = None, length_limit: Annota
     if length_limit is not None:
         _number_in("length-limit", length_limit, critical.LENGTH_MIN, 1e6)
     res = critical.critical_length(p.mass_ratio, p.drag_weight, p.ballistic_ratio, tau, length_limit=length_limit)
-    doc = report.critical_length_document(res, veh=veh, p=p, length=p.length,
-                                          ballistic_source=ballistic_source(point["ballistic_ratio"], veh))
+    res = dataclasses.replace(res, ballistic_source=ballistic_source(point["ballistic_ratio"], veh))
+    doc = report.critical_length_document(res, veh=veh, p=p, length=p.length)
     print(doc.dump() if as_json else report.critical_length_text(doc))
     if fail_if_unstable and doc.instability:
         raise typer.Exit(EXIT_UNSTABLE)

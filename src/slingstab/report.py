@@ -129,12 +129,12 @@ def _within(res, length):
     return bool(length < crit)
 
 
-def _ballistic_assumption(res, veh, p, source) -> str:
+def _ballistic_assumption(res, veh, p) -> str:
     """Where b comes from and why; with a quoted D/W and both drag areas, the other b and its critical length too."""
     from . import assumptions
 
-    text = assumptions.B_SOURCES[source]
-    other = None if veh is None or source != "helicopter drag area" or math.isnan(veh.drag_weight) \
+    text = assumptions.B_SOURCES[res.ballistic_source]
+    other = None if veh is None or res.ballistic_source != "helicopter drag area" or math.isnan(veh.drag_weight) \
         else veh.ballistic_ratio_from_areas
     if other is None:
         return text
@@ -148,16 +148,14 @@ def _ballistic_assumption(res, veh, p, source) -> str:
             f"quotes D/W); from the two drag areas b = {other:.4g}, governing ℓc = {ell:.5g} ft")
 
 
-def critical_length_document(res, *, veh=None, p=None, ballistic_source=None, length=math.nan,
+def critical_length_document(res, *, veh=None, p=None, length=math.nan,
                              ) -> schemas.CriticalLengthDocument:
     """``critical-length --json`` of a :class:`slingstab.critical.CriticalLength`.
 
     ``veh``/``p`` (a :class:`~slingstab.vehicle.Vehicle` and its nondimensional point) add the
-    dimensional inputs and lengths; ``length`` (ℓ̂ [-]) adds the verdict at that tether;
-    ``ballistic_source`` (default the result's own) says where b comes from
-    (:func:`slingstab.assumptions.ballistic_source`).
+    dimensional inputs and lengths; ``length`` (ℓ̂ [-]) adds the verdict at that tether.  Where b
+    comes from is the result's ``ballistic_source``.
     """
-    ballistic_source = ballistic_source or res.ballistic_source
     from . import assumptions
     from .vehicle import FOOT
 
@@ -188,10 +186,10 @@ def critical_length_document(res, *, veh=None, p=None, ballistic_source=None, le
         asymptote_ft=None if unit is None or asymptote is None else asymptote * unit / FOOT,
         asymptote_m=None if unit is None or asymptote is None else asymptote * unit,
         drag_weight_source=None if veh is None else ("quoted" if not math.isnan(veh.drag_weight) else "drag area"),
-        ballistic_ratio_source=ballistic_source, inputs=inputs_dict(veh, p),
+        ballistic_ratio_source=res.ballistic_source, inputs=inputs_dict(veh, p),
         length=length if has_length else None, within_critical_length=_within(res, length) if has_length else None,
         stable=stable, instability=instability, verdict=verdict,
-        assumptions=assumptions.model_assumptions(res.thrust_lag) + [_ballistic_assumption(res, veh, p, ballistic_source)],
+        assumptions=assumptions.model_assumptions(res.thrust_lag) + [_ballistic_assumption(res, veh, p)],
         warnings=assumptions.length_caveats(govb.critical_length_m, None if veh is None else veh.tether_length),
     )
 
