@@ -88,6 +88,22 @@ def test_a_worker_killed_by_a_signal_names_it():
     assert info.value.exit_code == 128 + signal.SIGKILL
 
 
+def test_a_worker_killed_before_its_first_task_names_the_signal():
+    # the order is read between a worker's fork and its first task: a worker killed there (by the
+    # OOM killer, or a user who found it at once) is a lost connection, not the user's closed pipe
+    import multiprocessing
+
+    def order():
+        for proc in multiprocessing.active_children():
+            os.kill(proc.pid, signal.SIGKILL)
+            proc.join(10)
+        yield from range(3)
+
+    with pytest.raises(workers.WorkerDied, match="^a test worker was killed by SIGKILL$") as info:
+        list(workers.in_order(str, 3, 1, what="a test worker", order=order()))
+    assert info.value.exit_code == 128 + signal.SIGKILL
+
+
 def test_a_worker_that_exits_by_itself_is_a_bug():
     with pytest.raises(workers.WorkerDied, match="^a worker exited with status 7$") as info:
         list(workers.in_order(lambda i: os._exit(7), 3, 2))

@@ -163,7 +163,8 @@ def _start(ctx, fn, n_jobs, todo, procs, busy):
         child.close()
         procs[parent] = proc
         task = next(todo, None)
-        parent.send(task)
+        with contextlib.suppress(OSError):  # it died at once: _answers reads the lost connection
+            parent.send(task)               # and reports how (WorkerDied), never a broken pipe
         if task is not None:
             busy.add(parent)
 
