@@ -43,11 +43,16 @@ def _caught_signals(pid: int) -> int:
 
 
 def _wait_for_handlers(proc, timeout=60.0):
-    """Wait until slingstab's handlers are installed (SIGTERM caught: Python itself never catches it)."""
+    """Wait until slingstab's handlers are installed: SIGTERM and SIGHUP caught (Python itself catches neither).
+
+    Both, since they are installed one after the other: a SIGHUP sent once SIGTERM is caught but
+    before its own handler is there would meet the kernel's default.
+    """
+    wanted = (1 << (signal.SIGTERM - 1)) | (1 << (signal.SIGHUP - 1))
     end = time.monotonic() + timeout
     while time.monotonic() < end and proc.poll() is None:
         try:
-            if _caught_signals(proc.pid) & (1 << (signal.SIGTERM - 1)):
+            if (_caught_signals(proc.pid) & wanted) == wanted:
                 return True
         except FileNotFoundError:
             return False

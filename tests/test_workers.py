@@ -153,3 +153,39 @@ def test_in_background_left_early_ends_its_worker():
     with workers.in_background(lambda: time.sleep(60)):
         (pid,) = _children()  # the answer is never asked for
     assert not Path(f"/proc/{pid}").exists()  # ended and reaped on leaving the block
+
+
+def test_a_signal_held_during_the_fork_still_ends_and_reaps_the_worker():
+    # a SIGTERM that arrives while a worker is forked is held until the fork is done, and then
+    # unwinds the caller: the worker just forked is ended and reaped all the same (no library
+    # caller is left with a process it never heard of).  In a subprocess: the fork hook stays.
+    import subprocess
+    import sys
+
+    code = """if True:
+        import os, signal
+        from pathlib import Path
+        from slingstab import workers
+
+        class Stop(Exception):
+            pass
+
+        def stop(*_):
+            raise Stop
+
+        signal.signal(signal.SIGTERM, stop)
+        sent = []
+        def after_fork():  # in the parent, right after the fork, the signal still held
+            if not sent:
+                sent.append(os.kill(os.getpid(), signal.SIGTERM))
+        os.register_at_fork(after_in_parent=after_fork)
+        try:
+            list(workers.in_order(str, 3, 1))
+            print("no signal")
+        except Stop:
+            me = os.getpid()
+            print("children", Path(f"/proc/{me}/task/{me}/children").read_text().split())
+    """
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout == "children []\n"

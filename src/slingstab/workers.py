@@ -157,11 +157,13 @@ def _start(ctx, fn, n_jobs, todo, procs, busy):
         held = signal.pthread_sigmask(signal.SIG_BLOCK, HELD)  # until the child has its own handlers
         try:
             proc.start()
+            procs[parent] = proc  # before a signal held meanwhile unwinds: then _end reaps it too
             errors.register_child(proc.pid)  # a second signal's exit kills it first (errors._die)
         finally:
+            child.close()
+            if parent not in procs:  # the fork failed
+                parent.close()
             signal.pthread_sigmask(signal.SIG_SETMASK, held)
-        child.close()
-        procs[parent] = proc
         task = next(todo, None)
         with contextlib.suppress(OSError):  # it died at once: _answers reads the lost connection
             parent.send(task)               # and reports how (WorkerDied), never a broken pipe
