@@ -161,8 +161,10 @@ def test_a_signal_held_during_the_fork_still_ends_and_reaps_the_worker():
     # caller is left with a process it never heard of).  In a subprocess: the fork hook stays.
     import subprocess
     import sys
+    import textwrap
 
-    code = """if True:
+    code = textwrap.dedent(
+        """
         import os, signal
         from pathlib import Path
         from slingstab import workers
@@ -174,10 +176,11 @@ def test_a_signal_held_during_the_fork_still_ends_and_reaps_the_worker():
             raise Stop
 
         signal.signal(signal.SIGTERM, stop)
-        sent = []
+        forks = []
         def after_fork():  # in the parent, right after the fork, the signal still held
-            if not sent:
-                sent.append(os.kill(os.getpid(), signal.SIGTERM))
+            forks.append(True)
+            if len(forks) == 1:
+                os.kill(os.getpid(), signal.SIGTERM)
         os.register_at_fork(after_in_parent=after_fork)
         try:
             list(workers.in_order(str, 3, 1))
@@ -185,7 +188,8 @@ def test_a_signal_held_during_the_fork_still_ends_and_reaps_the_worker():
         except Stop:
             me = os.getpid()
             print("children", Path(f"/proc/{me}/task/{me}/children").read_text().split())
-    """
+        """
+    )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     assert r.stdout == "children []\n"
